@@ -1,0 +1,81 @@
+cmake_minimum_required(VERSION 3.22)
+project(rockslide VERSION 0.1.0 LANGUAGES C CXX)
+
+# Layering (each folder one library; a folder may only link the ones above it):
+#   pipeline  (config, options, registry, runner, provenance, HDF5/JSON output helpers)
+#   dem       (the particle engine: Eigen + OpenMP only, no GDAL, no VTK)
+#   terrain   (DEM raster I/O — the only place that includes GDAL — sites, meshing, rasters)
+#   render    (off-screen figures — the only place that includes VTK rendering / OSMesa)
+#   stages    (thin pipeline adapters over the libraries above)
+#   rockslide (the CLI)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(ROCKSLIDE_BUILD_TESTS "Build the test suite" ON)
+option(ROCKSLIDE_BUILD_BENCH "Build the benchmarks" ON)
+option(ROCKSLIDE_TSAN "Build with ThreadSanitizer" OFF)
+option(ROCKSLIDE_NATIVE "Compile for this CPU (-march=native); off for portable builds" OFF)
+
+if(ROCKSLIDE_TSAN)
+  add_compile_options(-fsanitize=thread -g)
+  add_link_options(-fsanitize=thread)
+endif()
+if(ROCKSLIDE_NATIVE)
+  add_compile_options(-march=native)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED CONFIG)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(GDAL REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(yaml-cpp REQUIRED)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+find_package(VTK 9.1 REQUIRED COMPONENTS
+  CommonCore CommonDataModel CommonExecutionModel CommonColor CommonTransforms
+  FiltersCore FiltersGeneral FiltersGeometry FiltersSources FiltersModeling
+  IOXML IOImage IOCore
+  RenderingCore RenderingOpenGL2 RenderingFreeType RenderingAnnotation RenderingContext2D
+  RenderingContextOpenGL2 ChartsCore ViewsContext2D InteractionStyle ImagingCore)
+
+# Code version recorded in every output's provenance.
+execute_process(COMMAND git rev-parse --short=12 HEAD
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE ROCKSLIDE_GIT_COMMIT
+  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT ROCKSLIDE_GIT_COMMIT)
+  set(ROCKSLIDE_GIT_COMMIT "unknown")
+endif()
+
+set(ROCKSLIDE_WARNINGS -Wall -Wextra -Wpedantic -Wno-unused-parameter)
+
+add_subdirectory(pipeline)
+add_subdirectory(dem)
+add_subdirectory(terrain)
+add_subdirectory(render)
+add_subdirectory(stages)
+
+# The CLI. Rendering through OSMesa needs two GL shims defined in the executable itself
+# (see render/OsMesaShim.cpp), hence ENABLE_EXPORTS and OSMesa first on the link line.
+add_executable(rockslide pipeline/cli/main.cpp render/OsMesaShim.cpp)
+target_link_libraries(rockslide PRIVATE PkgConfig::OSMESA rockslide_stages CLI11::CLI11 ${CMAKE_DL_LIBS})
+set_target_properties(rockslide PROPERTIES ENABLE_EXPORTS ON)
+target_compile_options(rockslide PRIVATE ${ROCKSLIDE_WARNINGS})
+
+if(ROCKSLIDE_BUILD_TESTS)
+  enable_testing()
+  include(GoogleTest)
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(ROCKSLIDE_BUILD_BENCH AND EXISTS ${CMAKE_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()

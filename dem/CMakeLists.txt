@@ -1,0 +1,6 @@
+# The particle engine: Eigen and OpenMP only (no GDAL, no VTK), so it can be tested and
+# benchmarked alone.
+file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(rockslide_dem STATIC ${srcs})
+target_link_libraries(rockslide_dem PUBLIC rockslide_pipeline Eigen3::Eigen OpenMP::OpenMP_CXX)
+target_compile_options(rockslide_dem PRIVATE ${ROCKSLIDE_WARNINGS})
