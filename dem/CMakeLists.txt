@@ -1,6 +1,9 @@
 # The particle engine: Eigen and OpenMP only (no GDAL, no VTK), so it can be tested and
 # benchmarked alone.
 file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(NOT srcs)
+  set(srcs ${CMAKE_SOURCE_DIR}/cmake/empty.cpp)
+endif()
 add_library(rockslide_dem STATIC ${srcs})
 target_link_libraries(rockslide_dem PUBLIC rockslide_pipeline Eigen3::Eigen OpenMP::OpenMP_CXX)
 target_compile_options(rockslide_dem PRIVATE ${ROCKSLIDE_WARNINGS})

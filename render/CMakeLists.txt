@@ -3,6 +3,9 @@
 # (the GL shims must be defined in the executable, see the file).
 file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(FILTER srcs EXCLUDE REGEX "OsMesaShim\\.cpp$")
+if(NOT srcs)
+  set(srcs ${CMAKE_SOURCE_DIR}/cmake/empty.cpp)
+endif()
 add_library(rockslide_render STATIC ${srcs})
 target_link_libraries(rockslide_render PUBLIC PkgConfig::OSMESA rockslide_terrain PRIVATE ${VTK_LIBRARIES} ${CMAKE_DL_LIBS})
 target_compile_options(rockslide_render PRIVATE ${ROCKSLIDE_WARNINGS})

@@ -1,0 +1,1 @@
+// Placeholder so a library folder with no sources yet still builds.

@@ -1,0 +1,2 @@
+// rockslide CLI — being written.
+int main() { return 0; }
