@@ -55,7 +55,7 @@ if(NOT ROCKSLIDE_GIT_COMMIT)
   set(ROCKSLIDE_GIT_COMMIT "unknown")
 endif()
 
-set(ROCKSLIDE_WARNINGS -Wall -Wextra -Wpedantic -Wno-unused-parameter)
+set(ROCKSLIDE_WARNINGS -Wall -Wextra -Wpedantic -Wno-unused-parameter -Wno-restrict)
 
 add_subdirectory(pipeline)
 add_subdirectory(dem)
