@@ -120,9 +120,11 @@ public:
 
 private:
     std::string where(const std::string& key) const {
+        // A value set on the command line is reported as such, even where the file has the key.
+        if (m_overridden.count(key)) return "--set " + key;
         auto it = m_conv.lines.find(key);
         if (it != m_conv.lines.end()) return fmt::format("{}:{}", m_file, it->second);
-        return m_overridden.count(key) ? "--set " + key : m_file;
+        return m_file;
     }
 
     void applyOverride(json& tree, const std::string& text) {
