@@ -1,0 +1,55 @@
+#pragma once
+// A contact law between two materials, composed as LAMMPS/LIGGGHTS granular sub-models:
+// a normal model (linear spring or Hertz), a tangential model (incremental spring with a
+// Coulomb limit mu |Fn|; Mindlin no-slip stiffness for Hertz) and a viscous damping model.
+// The engine picks the composed kernel once per law (a switch outside the contact loop), never
+// a virtual call per contact.
+#include <cstdint>
+#include <limits>
+
+namespace rockslide::dem {
+
+enum class NormalModel : std::uint8_t {
+    Linear,  // Fn = kn delta (PFC linear model)
+    Hertz    // Fn = 4/3 E* sqrt(R* delta) delta (Hertz 1882; Johnson 1985 eq. 4.22)
+};
+
+enum class DampingModel : std::uint8_t {
+    None,
+    // Coefficient of restitution e, normal and tangential dashpots.
+    //  Linear: c = 2 beta sqrt(m* k), beta = -ln e / sqrt(pi^2 + ln^2 e) (exact for a linear
+    //  spring-dashpot: Tsuji et al. 1992, Chung & Ooi 2011 sec. 2).
+    //  Hertz: c = 2 beta' sqrt(5/6) sqrt(m* S_n), S_n = 2 E* sqrt(R* delta) (Tsuji et al. 1992
+    //  form as in LIGGGHTS/Antypov & Elliott 2011); beta' is solved numerically at set-up so the
+    //  restitution of a head-on Hertz impact equals e (velocity independent for this form).
+    Restitution,
+    DampingRatio,      // Linear only: c = 2 zeta sqrt(m* k), zeta = dampingRatio
+    MassProportional,  // c = dampingRate * m* (LIGGGHTS hooke/stiffness gamma, LAMMPS gamma_n)
+};
+
+struct ContactLaw {
+    NormalModel normal = NormalModel::Linear;
+    // Linear model
+    double normalStiffness = 0.0;  // kn, N/m
+    double shearStiffness = 0.0;   // ks, N/m
+    // Hertz-Mindlin model: effective moduli of the pair (see hertzMindlin()).
+    double effectiveYoungs = 0.0;  // E* = 1 / ((1-nu1^2)/E1 + (1-nu2^2)/E2), Pa
+    double effectiveShear = 0.0;   // G* = 1 / (2(2-nu1)(1+nu1)/E1 + 2(2-nu2)(1+nu2)/E2), Pa
+    double poissonRatio = 0.25;    // for the Rayleigh critical timestep only
+    double friction = 0.0;         // Coulomb mu (|Ft| <= mu |Fn|)
+    DampingModel damping = DampingModel::None;
+    double restitution = 1.0;      // e in (0, 1]
+    double dampingRatio = 0.0;     // zeta >= 0
+    double dampingRate = 0.0;      // 1/s
+    bool shearDamping = true;      // tangential dashpot as well (same ratio / rate)
+
+    // PFC linear: kn, ks, mu, restitution e (1 = no damping).
+    static ContactLaw linear(double kn, double ks, double mu, double e = 1.0);
+    // Hertz-Mindlin from each side's E (Pa) and nu. A rigid wall: E2 = infinity.
+    static ContactLaw hertzMindlin(double e1, double nu1, double e2, double nu2, double mu,
+                                   double restitution = 1.0);
+    // Throws rockslide::ConfigError (key "contact_law.<field>") if a coefficient is out of range.
+    void validate() const;
+};
+
+}  // namespace rockslide::dem
