@@ -208,6 +208,8 @@ public:
     struct Impl;
 
 private:
+    void prepare();
+    void checkGuards();
     enum : std::uint8_t { FlagFixed = 1, FlagRotationLocked = 2, FlagLost = 4 };
     SimulationSettings m_settings;
     std::vector<Vec3> m_x, m_v, m_w, m_f, m_t;

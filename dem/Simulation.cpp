@@ -1,0 +1,465 @@
+// Simulation: particles, laws, walls, time stepping, guard rails, diagnostics.
+// Forces are in SimulationForces.cpp, neighbour lists in SimulationNeighbours.cpp,
+// checkpoints in SimulationCheckpoint.cpp.
+#include "dem/Simulation.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <numbers>
+
+#include "dem/detail/SimulationImpl.hpp"
+#include "pipeline/Errors.hpp"
+
+namespace rockslide::dem {
+
+Simulation::Simulation(SimulationSettings settings)
+    : m_settings(std::move(settings)), m_impl(std::make_unique<Impl>()) {}
+
+Simulation::~Simulation() = default;
+
+std::int32_t Simulation::addParticle(const Vec3& position, double radius, double density,
+                                     std::int32_t material, std::int32_t group) {
+    if (!(std::isfinite(radius) && radius > 0.0))
+        throw ConfigError("", "particles.radius",
+                          fmt::format("particle {}: radius {} m is not positive", size(), radius),
+                          "give every particle a positive radius");
+    if (!(std::isfinite(density) && density > 0.0))
+        throw ConfigError("", "particles.density",
+                          fmt::format("particle {}: density {} kg/m3 is not positive", size(), density),
+                          "give every particle a positive density");
+    if (!position.allFinite())
+        throw ConfigError("", "particles.position",
+                          fmt::format("particle {}: position is not finite", size()), "");
+    if (material < 0)
+        throw ConfigError("", "particles.material", "material ids must be >= 0", "");
+    const double mass = 4.0 / 3.0 * std::numbers::pi * radius * radius * radius * density;
+    const double inertia = 0.4 * mass * radius * radius;
+    m_x.push_back(position);
+    m_v.push_back(Vec3::Zero());
+    m_w.push_back(Vec3::Zero());
+    m_f.push_back(Vec3::Zero());
+    m_t.push_back(Vec3::Zero());
+    m_r.push_back(radius);
+    m_m.push_back(mass);
+    m_invM.push_back(1.0 / mass);
+    m_inertia.push_back(inertia);
+    m_invI.push_back(1.0 / inertia);
+    m_material.push_back(material);
+    m_group.push_back(group);
+    m_flags.push_back(0);
+    m_impl->prepared = false;
+    m_impl->listsValid = false;
+    m_impl->forcesValid = false;
+    return static_cast<std::int32_t>(m_x.size() - 1);
+}
+
+void Simulation::reserve(std::size_t n) {
+    for (auto* a : {&m_x, &m_v, &m_w, &m_f, &m_t}) a->reserve(n);
+    for (auto* a : {&m_r, &m_m, &m_invM, &m_inertia, &m_invI}) a->reserve(n);
+    m_material.reserve(n);
+    m_group.reserve(n);
+    m_flags.reserve(n);
+}
+
+void Simulation::setFixed(std::int32_t i, bool fixed) {
+    if (fixed) {
+        m_flags[i] |= FlagFixed;
+        m_v[i].setZero();
+        m_w[i].setZero();
+    } else {
+        m_flags[i] &= static_cast<std::uint8_t>(~FlagFixed);
+    }
+}
+
+void Simulation::setRotationLocked(std::int32_t i, bool locked) {
+    if (locked) {
+        m_flags[i] |= FlagRotationLocked;
+        m_w[i].setZero();
+    } else {
+        m_flags[i] &= static_cast<std::uint8_t>(~FlagRotationLocked);
+    }
+}
+
+void Simulation::setGroupFixed(std::int32_t group, bool fixed) {
+    for (std::size_t i = 0; i < size(); ++i)
+        if (m_group[i] == group && !(m_flags[i] & FlagLost)) setFixed(static_cast<std::int32_t>(i), fixed);
+}
+
+std::size_t Simulation::lostCount() const {
+    return static_cast<std::size_t>(
+        std::count_if(m_flags.begin(), m_flags.end(), [](std::uint8_t f) { return f & FlagLost; }));
+}
+
+void Simulation::setContactLaw(std::int32_t a, std::int32_t b, const ContactLaw& law) {
+    if (a < 0 || b < 0) throw ConfigError("", "contact_law", "material ids must be >= 0", "");
+    law.validate();
+    Impl& s = *m_impl;
+    const std::int32_t need = std::max(a, b) + 1;
+    if (need > s.nMaterials) {
+        std::vector<ContactLaw> laws(static_cast<std::size_t>(need * need));
+        std::vector<std::uint8_t> set(static_cast<std::size_t>(need * need), 0);
+        for (std::int32_t p = 0; p < s.nMaterials; ++p)
+            for (std::int32_t q = 0; q < s.nMaterials; ++q) {
+                laws[p * need + q] = s.laws[p * s.nMaterials + q];
+                set[p * need + q] = s.lawSet[p * s.nMaterials + q];
+            }
+        s.laws = std::move(laws);
+        s.lawSet = std::move(set);
+        s.nMaterials = need;
+    }
+    s.laws[a * s.nMaterials + b] = law;
+    s.laws[b * s.nMaterials + a] = law;
+    s.lawSet[a * s.nMaterials + b] = 1;
+    s.lawSet[b * s.nMaterials + a] = 1;
+    s.prepared = false;
+    s.listsValid = false;
+}
+
+const ContactLaw* Simulation::contactLaw(std::int32_t a, std::int32_t b) const {
+    const Impl& s = *m_impl;
+    if (a < 0 || b < 0 || a >= s.nMaterials || b >= s.nMaterials) return nullptr;
+    return s.lawSet[a * s.nMaterials + b] ? &s.laws[a * s.nMaterials + b] : nullptr;
+}
+
+void Simulation::setWallMesh(WallMesh mesh) {
+    const auto nv = static_cast<std::int32_t>(mesh.vertices.size());
+    if (mesh.surfaceIds.size() != mesh.triangles.size())
+        throw ConfigError("", "walls.mesh.surface_ids",
+                          fmt::format("{} surface ids for {} triangles", mesh.surfaceIds.size(),
+                                      mesh.triangles.size()),
+                          "give one surface id per triangle");
+    for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+        for (auto v : mesh.triangles[t])
+            if (v < 0 || v >= nv)
+                throw ConfigError("", "walls.mesh.triangles",
+                                  fmt::format("triangle {} indexes vertex {} of {}", t, v, nv), "");
+        if (mesh.surfaceIds[t] < 0)
+            throw ConfigError("", "walls.mesh.surface_ids",
+                              fmt::format("triangle {} has negative surface id", t), "");
+    }
+    for (const auto& v : mesh.vertices)
+        if (!v.allFinite()) throw ConfigError("", "walls.mesh.vertices", "non-finite vertex", "");
+    m_mesh = std::move(mesh);
+    detail::buildTopology(m_mesh, m_impl->topo);
+    m_impl->prepared = false;
+    m_impl->listsValid = false;
+}
+
+void Simulation::setSurfaceMaterial(std::int32_t surfaceId, std::int32_t material) {
+    if (surfaceId < 0 || material < 0)
+        throw ConfigError("", "walls.surface_material", "ids must be >= 0", "");
+    auto& sm = m_impl->surfaceMaterial;
+    if (static_cast<std::size_t>(surfaceId) >= sm.size()) sm.resize(surfaceId + 1, -1);
+    sm[surfaceId] = material;
+    m_impl->prepared = false;
+}
+
+std::int32_t Simulation::addPlane(const Vec3& point, const Vec3& normal, std::int32_t material) {
+    if (!(normal.norm() > 0.0) || !point.allFinite() || !normal.allFinite())
+        throw ConfigError("", "walls.plane", "a plane needs a finite point and non-zero normal", "");
+    m_impl->planes.push_back({point, normal.normalized(), material});
+    m_impl->prepared = false;
+    return static_cast<std::int32_t>(m_impl->planes.size() - 1);
+}
+
+ForceModule& Simulation::addModule(std::unique_ptr<ForceModule> module) {
+    m_modules.push_back(std::move(module));
+    m_impl->prepared = false;
+    return *m_modules.back();
+}
+
+int Simulation::threads() const {
+    return m_settings.threads > 0 ? m_settings.threads : omp_get_max_threads();
+}
+
+// ---------------------------------------------------------------------------------------------
+// Timestep
+
+double Simulation::criticalTimestep() const {
+    const Impl& s = *m_impl;
+    if (size() == 0) return std::numeric_limits<double>::infinity();
+    double mMin = std::numeric_limits<double>::infinity();
+    double rSqrtRhoMin = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < size(); ++i) {
+        mMin = std::min(mMin, m_m[i]);
+        const double rho = m_m[i] / (4.0 / 3.0 * std::numbers::pi * m_r[i] * m_r[i] * m_r[i]);
+        rSqrtRhoMin = std::min(rSqrtRhoMin, m_r[i] * std::sqrt(rho));
+    }
+    double kMax = 0.0;
+    double dt = std::numeric_limits<double>::infinity();
+    for (std::int32_t a = 0; a < s.nMaterials; ++a)
+        for (std::int32_t b = a; b < s.nMaterials; ++b) {
+            if (!s.lawSet[a * s.nMaterials + b]) continue;
+            const ContactLaw& law = s.laws[a * s.nMaterials + b];
+            if (law.normal == NormalModel::Linear) {
+                kMax = std::max({kMax, law.normalStiffness, law.shearStiffness});
+            } else {
+                // Rayleigh wave time (Thornton & Randall 1988; Li et al. 2005):
+                // dt_R = pi R sqrt(rho/G) / (0.1631 nu + 0.8766), with the particle shear
+                // modulus G = 2 (2 - nu) G* of two like spheres (smaller, i.e. safer, for walls).
+                const double nu = law.poissonRatio;
+                const double g = 2.0 * (2.0 - nu) * law.effectiveShear;
+                dt = std::min(dt, std::numbers::pi * rSqrtRhoMin / std::sqrt(g) /
+                                      (0.1631 * nu + 0.8766));
+            }
+        }
+    double kModules = 0.0;
+    for (const auto& mod : m_modules) kModules = std::max(kModules, mod->maxStiffness(*this));
+    if (kMax + kModules > 0.0) dt = std::min(dt, std::sqrt(mMin / (kMax + kModules)));
+    return dt;
+}
+
+double Simulation::timestep() const {
+    if (m_settings.timestep > 0.0) return m_settings.timestep;
+    return m_settings.timestepSafety * criticalTimestep();
+}
+
+// ---------------------------------------------------------------------------------------------
+// Preparation: compile laws, check that every pair that can meet has a law, walls, timestep.
+
+void Simulation::prepare() {
+    Impl& s = *m_impl;
+    if (s.prepared) return;
+    if (!(m_settings.timestepSafety > 0.0 && m_settings.timestepSafety <= 1.0))
+        throw ConfigError("", "simulation.timestep_safety", "must be in (0, 1]", "");
+    std::vector<std::uint8_t> used(static_cast<std::size_t>(s.nMaterials), 0);
+    std::int32_t maxMat = -1;
+    for (auto m : m_material) maxMat = std::max(maxMat, m);
+    if (maxMat >= s.nMaterials)
+        throw SimulationError(m_step, m_time, -1,
+                              fmt::format("particle material {} has no contact law "
+                                          "(call setContactLaw({}, {}, ...))",
+                                          maxMat, maxMat, maxMat));
+    for (auto m : m_material) used[m] = 1;
+    for (std::int32_t a = 0; a < s.nMaterials; ++a)
+        for (std::int32_t b = 0; b < s.nMaterials; ++b)
+            if (used[a] && used[b] && !s.lawSet[a * s.nMaterials + b])
+                throw SimulationError(m_step, m_time, -1,
+                                      fmt::format("no contact law between particle materials {} and {}", a, b));
+    // Walls
+    s.topo.triMaterial.assign(m_mesh.triangles.size(), -1);
+    for (std::size_t t = 0; t < m_mesh.triangles.size(); ++t) {
+        const auto sid = m_mesh.surfaceIds[t];
+        const std::int32_t mat = static_cast<std::size_t>(sid) < s.surfaceMaterial.size()
+                                     ? s.surfaceMaterial[sid] : -1;
+        if (mat < 0)
+            throw SimulationError(m_step, m_time, -1,
+                                  fmt::format("wall surface id {} has no material (call "
+                                              "setSurfaceMaterial({}, material))", sid, sid));
+        s.topo.triMaterial[t] = mat;
+    }
+    auto checkWall = [&](std::int32_t wallMat, const std::string& what) {
+        for (std::int32_t a = 0; a < s.nMaterials; ++a)
+            if (used[a] && (wallMat >= s.nMaterials || !s.lawSet[a * s.nMaterials + wallMat]))
+                throw SimulationError(m_step, m_time, -1,
+                                      fmt::format("no contact law between particle material {} and "
+                                                  "wall material {} ({})", a, wallMat, what));
+    };
+    {
+        std::vector<std::int32_t> wallMats(s.topo.triMaterial);
+        std::sort(wallMats.begin(), wallMats.end());
+        wallMats.erase(std::unique(wallMats.begin(), wallMats.end()), wallMats.end());
+        for (auto wm : wallMats) checkWall(wm, "mesh");
+        for (const auto& p : s.planes) checkWall(p.material, "plane");
+    }
+    s.compiled.assign(s.laws.size(), CompiledLaw{});
+    for (std::size_t k = 0; k < s.laws.size(); ++k)
+        if (s.lawSet[k]) s.compiled[k] = detail::compileLaw(s.laws[k]);
+    double rMax = 0.0;
+    for (double r : m_r) rMax = std::max(rMax, r);
+    s.skin = m_settings.skin > 0.0 ? m_settings.skin : 0.25 * rMax;
+    detail::buildTriangleGrid(m_mesh, s.topo, 2.0 * (rMax + s.skin));
+    s.dt = timestep();
+    const double dtc = criticalTimestep();
+    if (!(s.dt > 0.0) || !std::isfinite(s.dt))
+        throw SimulationError(m_step, m_time, -1,
+                              "no usable timestep (no stiffness known: set contact laws or "
+                              "settings().timestep)");
+    if (s.dt > dtc * (1.0 + 1e-12))
+        throw SimulationError(m_step, m_time, -1,
+                              fmt::format("timestep {:.6g} s is above the critical timestep "
+                                          "{:.6g} s (lower settings().timestep)", s.dt, dtc));
+    s.prepared = true;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Time stepping: velocity Verlet (kick-drift-kick).
+//   v(n+1/2) = v(n) + dt/2 F(n)/m;  x(n+1) = x(n) + dt v(n+1/2);
+//   F(n+1) = F(x(n+1), v(n+1/2));   v(n+1) = v(n+1/2) + dt/2 F(n+1)/m.
+// Symplectic and second order for conservative forces (Verlet 1967; Allen & Tildesley 1987),
+// with velocities at whole steps for energy bookkeeping; positions are identical to PFC's
+// centred-difference (leapfrog) scheme.
+
+std::int64_t Simulation::run(std::int64_t steps, const StepCallback& callback, std::int64_t every) {
+    prepare();
+    Impl& s = *m_impl;
+    const int nt = threads();
+    if (!s.forcesValid) {
+        s.ensureLists(*this, nt);
+        s.computeForces(*this, nt);
+        s.forcesValid = true;
+    }
+    const double dt = s.dt;
+    const double half = 0.5 * dt;
+    const auto n = static_cast<std::int64_t>(size());
+    std::int64_t done = 0;
+    for (; done < steps; ++done) {
+        // First kick and drift, with the largest displacement since the last list build.
+        double maxDisp2 = 0.0;
+#pragma omp parallel for num_threads(nt) schedule(static) reduction(max : maxDisp2)
+        for (std::int64_t i = 0; i < n; ++i) {
+            const std::uint8_t fl = m_flags[i];
+            if (fl & FlagFixed) continue;
+            m_v[i] += half * m_invM[i] * m_f[i];
+            m_x[i] += dt * m_v[i];
+            if (!(fl & FlagRotationLocked)) m_w[i] += half * m_invI[i] * m_t[i];
+            maxDisp2 = std::max(maxDisp2, (m_x[i] - s.xRef[i]).squaredNorm());
+        }
+        if (!s.listsValid || maxDisp2 > 0.25 * s.skin * s.skin) s.listsValid = false;
+        s.ensureLists(*this, nt);
+        s.computeForces(*this, nt);
+        // Second kick.
+#pragma omp parallel for num_threads(nt) schedule(static)
+        for (std::int64_t i = 0; i < n; ++i) {
+            const std::uint8_t fl = m_flags[i];
+            if (fl & FlagFixed) continue;
+            m_v[i] += half * m_invM[i] * m_f[i];
+            if (!(fl & FlagRotationLocked)) m_w[i] += half * m_invI[i] * m_t[i];
+        }
+        ++m_step;
+        m_time += dt;
+        if (m_settings.guardInterval > 0 && m_step % m_settings.guardInterval == 0) checkGuards();
+        if (callback && every > 0 && m_step % every == 0) {
+            if (!callback(*this)) {
+                ++done;
+                break;
+            }
+            if (!s.prepared) return done + 1 + run(steps - done - 1, callback, every);
+        }
+    }
+    checkGuards();
+    return done;
+}
+
+std::int64_t Simulation::runUntil(double endTime, const StepCallback& callback, std::int64_t every) {
+    prepare();
+    const double dt = m_impl->dt;
+    const double remaining = endTime - m_time;
+    if (remaining <= 0.0) return 0;
+    const auto steps = static_cast<std::int64_t>(std::ceil(remaining / dt - 1e-9));
+    return run(steps, callback, every);
+}
+
+void Simulation::checkGuards() {
+    const auto n = static_cast<std::int64_t>(size());
+    const double vmax2 = m_settings.maxSpeed * m_settings.maxSpeed;
+    for (std::int64_t i = 0; i < n; ++i) {
+        if (m_flags[i] & FlagLost) continue;
+        if (!m_x[i].allFinite() || !m_v[i].allFinite() || !m_w[i].allFinite())
+            throw SimulationError(m_step, m_time, i,
+                                  "position or velocity is NaN/inf (timestep too large, or a "
+                                  "stiffness or damping out of range)");
+        if (m_v[i].squaredNorm() > vmax2)
+            throw SimulationError(m_step, m_time, i,
+                                  fmt::format("runaway speed {:.6g} m/s above the limit {:.6g} m/s",
+                                              m_v[i].norm(), m_settings.maxSpeed));
+        const bool outside = (m_x[i].array() < m_settings.domainMin.array()).any() ||
+                             (m_x[i].array() > m_settings.domainMax.array()).any();
+        if (outside) {
+            if (m_settings.lostPolicy == LostPolicy::Error)
+                throw SimulationError(m_step, m_time, i,
+                                      fmt::format("particle lost: at ({:.6g}, {:.6g}, {:.6g}) m, "
+                                                  "outside the domain box", m_x[i].x(), m_x[i].y(),
+                                                  m_x[i].z()));
+            m_flags[i] |= FlagLost | FlagFixed;
+            m_v[i].setZero();
+            m_w[i].setZero();
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Diagnostics
+
+EnergyReport Simulation::energy() const {
+    EnergyReport e;
+    const Impl& s = *m_impl;
+    for (std::size_t i = 0; i < size(); ++i) {
+        e.kineticTranslational += 0.5 * m_m[i] * m_v[i].squaredNorm();
+        e.kineticRotational += 0.5 * m_inertia[i] * m_w[i].squaredNorm();
+        e.gravitational -= m_m[i] * m_settings.gravity.dot(m_x[i]);
+    }
+    e.elasticContacts = s.elasticEnergy(*this);
+    e.dissipatedFriction = s.dissFriction;
+    e.dissipatedDamping = s.dissDamping;
+    for (const auto& mod : m_modules) {
+        const ModuleEnergy me = mod->energy();
+        e.elasticModules += me.elastic;
+        e.dissipatedModules += me.dissipated;
+    }
+    return e;
+}
+
+std::vector<std::int32_t> Simulation::contactCounts() const {
+    std::vector<std::int32_t> count(size(), 0);
+    const Impl& s = *m_impl;
+    if (!s.listsValid) {
+        for (const auto& [i, j] : neighbourPairs(0.0)) {
+            ++count[i];
+            ++count[j];
+        }
+        return count;
+    }
+    for (std::size_t i = 0; i + 1 < s.pairStart.size(); ++i)
+        for (std::int32_t k = s.pairStart[i]; k < s.pairStart[i + 1]; ++k) {
+            const std::int32_t j = s.pairJ[k];
+            const double rs = m_r[i] + m_r[j];
+            if ((m_x[i] - m_x[j]).squaredNorm() < rs * rs) {
+                ++count[i];
+                ++count[j];
+            }
+        }
+    return count;
+}
+
+double Simulation::coordinationNumber() const {
+    const auto count = contactCounts();
+    double sum = 0.0;
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < size(); ++i) {
+        if (m_flags[i] & (FlagFixed | FlagLost)) continue;
+        sum += count[i];
+        ++n;
+    }
+    return n ? sum / static_cast<double>(n) : 0.0;
+}
+
+std::size_t Simulation::wallContactCount() const {
+    std::size_t n = 0;
+    for (auto c : m_impl->slotCount) n += c;
+    return n;
+}
+
+double Simulation::bytesPerParticle() const {
+    const Impl& s = *m_impl;
+    const double n = std::max<double>(1.0, static_cast<double>(size()));
+    double bytes = 0.0;
+    bytes += 5.0 * sizeof(Vec3) * m_x.capacity();
+    bytes += 5.0 * sizeof(double) * m_r.capacity();
+    bytes += 2.0 * sizeof(std::int32_t) * m_material.capacity() + m_flags.capacity();
+    bytes += sizeof(Vec3) * s.xRef.capacity();
+    bytes += sizeof(std::int32_t) * (s.pairStart.capacity() + s.pairJ.capacity() +
+                                     s.revStart.capacity() + s.revPair.capacity());
+    bytes += sizeof(std::uint16_t) * s.pairLaw.capacity() + s.pairTouch.capacity();
+    bytes += sizeof(Vec3) * (s.pairShear.capacity() + s.pairF.capacity() + s.pairC.capacity());
+    bytes += sizeof(double) * s.pairH.capacity();
+    bytes += sizeof(std::int32_t) * (s.wallStart.capacity() + s.wallTri.capacity());
+    bytes += sizeof(Vec3) * (s.slotNormal.capacity() + s.slotShear.capacity()) + s.slotCount.capacity();
+    bytes += sizeof(std::int32_t) * (s.cellStart.capacity() + s.cellParticles.capacity());
+    return bytes / n;
+}
+
+}  // namespace rockslide::dem

@@ -1,0 +1,192 @@
+// Checkpoints: the complete dynamic state in one binary file, written atomically (temp file,
+// fsync, rename), so a run killed at any moment resumes from the last complete file and
+// continues bit-identically (the neighbour lists and histories are saved as they are, so the
+// next rebuild happens at the same step and every sum runs in the same order).
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include "dem/detail/SimulationImpl.hpp"
+#include "pipeline/Errors.hpp"
+
+namespace rockslide::dem {
+namespace {
+
+constexpr char kMagic[8] = {'R', 'S', 'D', 'E', 'M', 'C', 'K', '1'};
+
+struct Writer {
+    std::ostringstream out;
+    template <class T>
+    void pod(const T& v) {
+        out.write(reinterpret_cast<const char*>(&v), sizeof(T));
+    }
+    template <class T>
+    void vec(const std::vector<T>& v) {
+        pod(static_cast<std::uint64_t>(v.size()));
+        out.write(reinterpret_cast<const char*>(v.data()), static_cast<std::streamsize>(v.size() * sizeof(T)));
+    }
+    void str(const std::string& s) {
+        pod(static_cast<std::uint64_t>(s.size()));
+        out.write(s.data(), static_cast<std::streamsize>(s.size()));
+    }
+};
+
+struct Reader {
+    std::istringstream in;
+    std::string file;
+    template <class T>
+    void pod(T& v) {
+        if (!in.read(reinterpret_cast<char*>(&v), sizeof(T)))
+            throw IoError(file, "checkpoint is truncated", "use an earlier checkpoint");
+    }
+    std::uint64_t count(std::uint64_t elem) {
+        std::uint64_t n = 0;
+        pod(n);
+        if (n > (1ull << 40) / std::max<std::uint64_t>(elem, 1))
+            throw IoError(file, "checkpoint is corrupt (absurd array size)", "");
+        return n;
+    }
+    template <class T>
+    void vec(std::vector<T>& v) {
+        v.resize(count(sizeof(T)));
+        if (!in.read(reinterpret_cast<char*>(v.data()), static_cast<std::streamsize>(v.size() * sizeof(T))))
+            throw IoError(file, "checkpoint is truncated", "use an earlier checkpoint");
+    }
+    std::string str() {
+        std::string s(count(1), '\0');
+        if (!in.read(s.data(), static_cast<std::streamsize>(s.size())))
+            throw IoError(file, "checkpoint is truncated", "");
+        return s;
+    }
+};
+
+// FNV-1a over the payload: a torn or edited file is refused rather than resumed.
+std::uint64_t fnv1a(const std::string& s) {
+    std::uint64_t h = 1469598103934665603ull;
+    for (unsigned char c : s) {
+        h ^= c;
+        h *= 1099511628211ull;
+    }
+    return h;
+}
+
+}  // namespace
+
+void Simulation::saveCheckpoint(const std::filesystem::path& path) const {
+    const Impl& s = *m_impl;
+    Writer w;
+    w.pod(static_cast<std::uint64_t>(size()));
+    w.pod(static_cast<std::uint64_t>(m_mesh.triangles.size()));
+    w.pod(static_cast<std::uint64_t>(s.planes.size()));
+    w.pod(static_cast<std::uint64_t>(m_modules.size()));
+    w.pod(m_time);
+    w.pod(m_step);
+    w.pod(m_rebuilds);
+    w.vec(m_x); w.vec(m_v); w.vec(m_w); w.vec(m_f); w.vec(m_t);
+    w.vec(m_r); w.vec(m_m); w.vec(m_invM); w.vec(m_inertia); w.vec(m_invI);
+    w.vec(m_material); w.vec(m_group); w.vec(m_flags);
+    w.pod(static_cast<std::uint8_t>(s.listsValid));
+    w.pod(static_cast<std::uint8_t>(s.forcesValid));
+    w.pod(s.skin);
+    w.vec(s.xRef); w.vec(s.pairStart); w.vec(s.pairJ); w.vec(s.pairLaw); w.vec(s.pairShear);
+    w.vec(s.revStart); w.vec(s.revPair);
+    w.vec(s.wallStart); w.vec(s.wallTri);
+    w.vec(s.slotNormal); w.vec(s.slotShear); w.vec(s.slotEnergy); w.vec(s.slotCount);
+    w.pod(s.dissFriction);
+    w.pod(s.dissDamping);
+    for (const auto& mod : m_modules) {
+        w.str(mod->name());
+        std::ostringstream ms;
+        mod->save(ms);
+        w.str(ms.str());
+    }
+    const std::string payload = w.out.str();
+    const std::uint64_t hash = fnv1a(payload);
+
+    const std::filesystem::path tmp = path.string() + ".tmp";
+    {
+        const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        if (fd < 0) throw IoError(tmp.string(), std::string("cannot create: ") + std::strerror(errno), "check the folder exists and is writable");
+        auto writeAll = [&](const char* p, std::size_t n) {
+            while (n > 0) {
+                const ssize_t k = ::write(fd, p, n);
+                if (k <= 0) {
+                    ::close(fd);
+                    throw IoError(tmp.string(), std::string("write failed: ") + std::strerror(errno), "check free disk space");
+                }
+                p += k;
+                n -= static_cast<std::size_t>(k);
+            }
+        };
+        writeAll(kMagic, sizeof kMagic);
+        const std::uint64_t len = payload.size();
+        writeAll(reinterpret_cast<const char*>(&len), sizeof len);
+        writeAll(reinterpret_cast<const char*>(&hash), sizeof hash);
+        writeAll(payload.data(), payload.size());
+        if (::fsync(fd) != 0 || ::close(fd) != 0)
+            throw IoError(tmp.string(), "fsync/close failed", "check the disk");
+    }
+    std::error_code ec;
+    std::filesystem::rename(tmp, path, ec);
+    if (ec) throw IoError(path.string(), "cannot rename checkpoint into place: " + ec.message(), "");
+}
+
+void Simulation::loadCheckpoint(const std::filesystem::path& path) {
+    std::ifstream f(path, std::ios::binary);
+    if (!f) throw IoError(path.string(), "cannot open checkpoint", "check the path");
+    std::string all((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    if (all.size() < 24 || std::memcmp(all.data(), kMagic, 8) != 0)
+        throw IoError(path.string(), "not a rockslide DEM checkpoint", "");
+    std::uint64_t len = 0, hash = 0;
+    std::memcpy(&len, all.data() + 8, 8);
+    std::memcpy(&hash, all.data() + 16, 8);
+    if (all.size() - 24 != len) throw IoError(path.string(), "checkpoint is truncated", "use an earlier checkpoint");
+    std::string payload = all.substr(24);
+    if (fnv1a(payload) != hash) throw IoError(path.string(), "checkpoint checksum mismatch (corrupt file)", "");
+    Reader r{std::istringstream(std::move(payload)), path.string()};
+    std::uint64_t n = 0, nTri = 0, nPlanes = 0, nMod = 0;
+    r.pod(n); r.pod(nTri); r.pod(nPlanes); r.pod(nMod);
+    Impl& s = *m_impl;
+    if (nTri != m_mesh.triangles.size() || nPlanes != s.planes.size() || nMod != m_modules.size())
+        throw IoError(path.string(),
+                      "checkpoint does not match this simulation's walls or modules",
+                      "set up the same walls and modules (same order) before loading");
+    prepare();  // laws, walls and timestep of this set-up (particles are replaced below)
+    r.pod(m_time); r.pod(m_step); r.pod(m_rebuilds);
+    r.vec(m_x); r.vec(m_v); r.vec(m_w); r.vec(m_f); r.vec(m_t);
+    r.vec(m_r); r.vec(m_m); r.vec(m_invM); r.vec(m_inertia); r.vec(m_invI);
+    r.vec(m_material); r.vec(m_group); r.vec(m_flags);
+    if (m_x.size() != n) throw IoError(path.string(), "checkpoint is corrupt (particle count)", "");
+    std::uint8_t lv = 0, fv = 0;
+    r.pod(lv); r.pod(fv);
+    r.pod(s.skin);
+    r.vec(s.xRef); r.vec(s.pairStart); r.vec(s.pairJ); r.vec(s.pairLaw); r.vec(s.pairShear);
+    r.vec(s.revStart); r.vec(s.revPair);
+    r.vec(s.wallStart); r.vec(s.wallTri);
+    r.vec(s.slotNormal); r.vec(s.slotShear); r.vec(s.slotEnergy); r.vec(s.slotCount);
+    r.pod(s.dissFriction);
+    r.pod(s.dissDamping);
+    for (auto& mod : m_modules) {
+        const std::string name = r.str();
+        if (name != mod->name())
+            throw IoError(path.string(), "checkpoint module '" + name + "' where this simulation has '" + mod->name() + "'",
+                          "add the same modules in the same order before loading");
+        std::istringstream ms(r.str());
+        mod->load(ms);
+    }
+    const std::size_t np = s.pairJ.size();
+    s.pairF.assign(np, Vec3::Zero());
+    s.pairC.assign(np, Vec3::Zero());
+    s.pairH.assign(np, 0.0);
+    s.pairTouch.assign(np, 0);
+    s.prepared = false;
+    prepare();  // timestep from the loaded particles
+    s.listsValid = lv != 0;
+    s.forcesValid = fv != 0;
+}
+
+}  // namespace rockslide::dem

@@ -1,0 +1,378 @@
+// Force evaluation: particle-particle contacts (per pair, into pair-indexed arrays), then one
+// pass per particle that sums its pairs in a fixed order, adds gravity and wall contacts; then
+// the modules; then local damping. Every sum has an order independent of the thread count, so
+// results are bit-identical for any number of threads.
+//
+// Contact law (per pair, n from j to i, overlap delta = r_i + r_j - |x_i - x_j|):
+//   normal   Fn = Fe(delta) - c_n v_n,  linear Fe = kn delta, Hertz Fe = 4/3 E* sqrt(R*) delta^1.5
+//   shear    Fs <- rotate(Fs) - k_t v_t dt  (incremental, PFC / Cundall & Strack 1979),
+//            k_t = ks (linear) or 8 G* sqrt(R* delta) (Mindlin 1949 no-slip);
+//            if |Fs| > mu |Fn|: Fs = mu |Fn| Fs/|Fs| (sliding, no dashpot), else Ft = Fs - c_t v_t.
+// Torque on each sphere: lever arm to the contact point (r - delta/2 for pairs, |x - p| walls).
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "dem/detail/SimulationImpl.hpp"
+#include "dem/detail/TriangleGeometry.hpp"
+
+namespace rockslide::dem {
+namespace {
+
+constexpr std::int64_t kBlock = 128;  // particles per energy-tally block
+
+struct Tally {
+    double friction = 0.0, damping = 0.0;
+};
+
+// One contact of a sphere (index i) with a partner whose velocity at the contact point is
+// given (zero for walls). Returns the force on i and writes n x Ft, updates the shear history.
+template <bool Hertz>
+inline void contactForce(const CompiledLaw& law, const Vec3& n, double delta, double rEff,
+                         double meff, const Vec3& vrel, double dt, Vec3& shear, Vec3& force,
+                         Vec3& nxFt, Tally& tally) {
+    const double vn = vrel.dot(n);
+    const Vec3 vt = vrel - vn * n;
+    double fe, kn, kt;
+    if constexpr (Hertz) {
+        const double sq = std::sqrt(rEff * delta);
+        fe = (4.0 / 3.0) * law.eStar * sq * delta;
+        kn = 2.0 * law.eStar * sq;
+        kt = 8.0 * law.gStar * sq;
+    } else {
+        fe = law.kn * delta;
+        kn = law.kn;
+        kt = law.ks;
+    }
+    const double cn = law.cSqrtN * std::sqrt(meff * kn) + law.cMassN * meff;
+    const double fn = fe - cn * vn;
+    // Keep the shear force in the current tangent plane (rigid rotation of the contact).
+    Vec3 fs = shear;
+    const double fs2 = fs.squaredNorm();
+    if (fs2 > 0.0) {
+        fs -= fs.dot(n) * n;
+        const double p2 = fs.squaredNorm();
+        if (p2 > 0.0) fs *= std::sqrt(fs2 / p2);
+    }
+    fs -= (kt * dt) * vt;
+    const double lim = law.mu * std::abs(fn);
+    const double fsn2 = fs.squaredNorm();
+    Vec3 ft;
+    if (fsn2 > lim * lim) {
+        // Sliding: the spring energy above the Coulomb limit is dissipated by friction.
+        if (kt > 0.0) tally.friction += (fsn2 - lim * lim) / (2.0 * kt);
+        fs *= lim / std::sqrt(fsn2);
+        ft = fs;
+        tally.damping += cn * vn * vn * dt;
+    } else {
+        const double ct = law.cSqrtT * std::sqrt(meff * kt) + law.cMassT * meff;
+        ft = fs - ct * vt;
+        tally.damping += (cn * vn * vn + ct * vt.squaredNorm()) * dt;
+    }
+    shear = fs;
+    force = fn * n + ft;
+    nxFt = n.cross(ft);
+}
+
+template <bool Hertz, bool Mixed>
+void pairLoop(Simulation::Impl& s, std::span<const Vec3> x, std::span<const Vec3> v,
+              std::span<const Vec3> w, std::span<const double> r, std::span<const double> m,
+              double dt, int nt) {
+    const auto n = static_cast<std::int64_t>(x.size());
+    const std::int64_t nb = (n + kBlock - 1) / kBlock;
+#pragma omp parallel for num_threads(nt) schedule(dynamic, 1)
+    for (std::int64_t b = 0; b < nb; ++b) {
+        Tally tally;
+        const std::int64_t iEnd = std::min(n, (b + 1) * kBlock);
+        for (std::int64_t i = b * kBlock; i < iEnd; ++i) {
+            const Vec3 xi = x[i], vi = v[i], wi = w[i];
+            const double ri = r[i], mi = m[i];
+            for (std::int32_t k = s.pairStart[i]; k < s.pairStart[i + 1]; ++k) {
+                const std::int32_t j = s.pairJ[k];
+                const Vec3 d = xi - x[j];
+                const double rs = ri + r[j];
+                const double d2 = d.squaredNorm();
+                if (d2 >= rs * rs) {
+                    s.pairTouch[k] = 0;
+                    s.pairShear[k].setZero();
+                    continue;
+                }
+                const double dist = std::sqrt(d2);
+                const Vec3 nrm = dist > 0.0 ? Vec3(d / dist) : Vec3(0.0, 0.0, 1.0);
+                const double delta = rs - dist;
+                const double h = 0.5 * delta;
+                const Vec3 vrel = vi - v[j] - ((ri - h) * wi + (r[j] - h) * w[j]).cross(nrm);
+                const double meff = mi * m[j] / (mi + m[j]);
+                const double rEff = ri * r[j] / rs;
+                const CompiledLaw& law = s.compiled[s.pairLaw[k]];
+                if constexpr (Mixed) {
+                    if (law.hertz)
+                        contactForce<true>(law, nrm, delta, rEff, meff, vrel, dt, s.pairShear[k],
+                                           s.pairF[k], s.pairC[k], tally);
+                    else
+                        contactForce<false>(law, nrm, delta, rEff, meff, vrel, dt, s.pairShear[k],
+                                            s.pairF[k], s.pairC[k], tally);
+                } else {
+                    contactForce<Hertz>(law, nrm, delta, rEff, meff, vrel, dt, s.pairShear[k],
+                                        s.pairF[k], s.pairC[k], tally);
+                }
+                s.pairH[k] = h;
+                s.pairTouch[k] = 1;
+            }
+        }
+        s.blockFriction[b] = tally.friction;
+        s.blockDamping[b] = tally.damping;
+    }
+}
+
+// A candidate wall contact of one sphere.
+struct WallHit {
+    Vec3 point;     // closest point on the wall
+    Vec3 normal;    // unit, wall -> sphere centre
+    double dist;    // signed distance centre - wall along normal
+    std::int32_t material;
+    std::uint8_t kind;  // 0 face/plane, 1 edge, 2 vertex
+    std::int32_t id;    // feature id (for a deterministic order)
+};
+
+constexpr int kMaxHits = 24;
+
+double springEnergy(const CompiledLaw& law, double delta, double rEff, const Vec3& shear) {
+    double en, kt;
+    if (law.hertz) {
+        const double sq = std::sqrt(rEff * delta);
+        en = 8.0 / 15.0 * law.eStar * sq * delta * delta;
+        kt = 8.0 * law.gStar * sq;
+    } else {
+        en = 0.5 * law.kn * delta * delta;
+        kt = law.ks;
+    }
+    return en + (kt > 0.0 ? 0.5 * shear.squaredNorm() / kt : 0.0);
+}
+
+}  // namespace
+
+void Simulation::Impl::computeForces(Simulation& sim, int nt) {
+    const auto n = static_cast<std::int64_t>(sim.size());
+    const double dt = this->dt;
+    const std::int64_t nb = (n + kBlock - 1) / kBlock;
+    blockFriction.assign(static_cast<std::size_t>(nb), 0.0);
+    blockDamping.assign(static_cast<std::size_t>(nb), 0.0);
+
+    // Pass 1: pair forces. One kernel per model combination, chosen outside the loop.
+    bool anyHertz = false, anyLinear = false;
+    for (std::size_t k = 0; k < compiled.size(); ++k)
+        if (lawSet[k]) (compiled[k].hertz ? anyHertz : anyLinear) = true;
+    if (anyHertz && anyLinear)
+        pairLoop<false, true>(*this, sim.m_x, sim.m_v, sim.m_w, sim.m_r, sim.m_m, dt, nt);
+    else if (anyHertz)
+        pairLoop<true, false>(*this, sim.m_x, sim.m_v, sim.m_w, sim.m_r, sim.m_m, dt, nt);
+    else
+        pairLoop<false, false>(*this, sim.m_x, sim.m_v, sim.m_w, sim.m_r, sim.m_m, dt, nt);
+    for (std::int64_t b = 0; b < nb; ++b) {
+        dissFriction += blockFriction[b];
+        dissDamping += blockDamping[b];
+    }
+
+    // Pass 2: per particle, fixed order: gravity, own pairs, reverse pairs, walls.
+    const Vec3 g = sim.m_settings.gravity;
+    const WallMesh& mesh = sim.m_mesh;
+    const int nPlanes = static_cast<int>(planes.size());
+#pragma omp parallel for num_threads(nt) schedule(dynamic, 1)
+    for (std::int64_t b = 0; b < nb; ++b) {
+        Tally tally;
+        const std::int64_t iEnd = std::min(n, (b + 1) * kBlock);
+        WallHit hits[kMaxHits];
+        for (std::int64_t i = b * kBlock; i < iEnd; ++i) {
+            const double ri = sim.m_r[i];
+            Vec3 f = sim.m_m[i] * g;
+            Vec3 t = Vec3::Zero();
+            for (std::int32_t k = pairStart[i]; k < pairStart[i + 1]; ++k) {
+                if (!pairTouch[k]) continue;
+                f += pairF[k];
+                t -= (ri - pairH[k]) * pairC[k];
+            }
+            for (std::int32_t q = revStart[i]; q < revStart[i + 1]; ++q) {
+                const std::int32_t k = revPair[q];
+                if (!pairTouch[k]) continue;
+                f -= pairF[k];
+                t -= (ri - pairH[k]) * pairC[k];
+            }
+
+            // Walls: collect touching features.
+            const Vec3 c = sim.m_x[i];
+            int nh = 0;
+            for (int p = 0; p < nPlanes; ++p) {
+                const Plane& pl = planes[p];
+                const double sd = (c - pl.point).dot(pl.normal);
+                if (sd < ri && nh < kMaxHits)
+                    hits[nh++] = {c - sd * pl.normal, pl.normal, sd, pl.material, 0, -1 - p};
+            }
+            const double r2 = ri * ri;
+            for (std::int32_t q = wallStart[i]; q < wallStart[i + 1]; ++q) {
+                const std::int32_t tri = wallTri[q];
+                const auto& tv = mesh.triangles[tri];
+                const auto cp = detail::closestPointOnTriangle(c, mesh.vertices[tv[0]],
+                                                               mesh.vertices[tv[1]], mesh.vertices[tv[2]]);
+                const Vec3 dv = c - cp.point;
+                const double d2 = dv.squaredNorm();
+                if (d2 >= r2 || nh >= kMaxHits) continue;
+                const double dist = std::sqrt(d2);
+                const Vec3 nrm = dist > 0.0 ? Vec3(dv / dist) : topo.normal[tri];
+                // Accept an edge or vertex only inside its Voronoi region (else a face or another
+                // feature of the surface is the true closest one and is found through its own
+                // triangle): edge: the direction is not on the inner side of either adjacent
+                // face; vertex: it has no positive component along any incident edge.
+                constexpr double eps = 1e-6;
+                std::uint8_t kind = 0;
+                std::int32_t id = tri;
+                if (cp.feature >= TriFeature::Edge0 && cp.feature <= TriFeature::Edge2) {
+                    const int side = static_cast<int>(cp.feature) - static_cast<int>(TriFeature::Edge0);
+                    const std::int32_t e = topo.edgeId[tri][side];
+                    bool ok = true;
+                    for (std::int32_t a = topo.edgeTriStart[e]; a < topo.edgeTriStart[e + 1]; ++a)
+                        if (nrm.dot(topo.edgeOutward[topo.edgeTri[a]][topo.edgeSide[a]]) < -eps) ok = false;
+                    if (!ok) continue;
+                    kind = 1;
+                    id = e;
+                } else if (cp.feature >= TriFeature::Vertex0) {
+                    const int corner = static_cast<int>(cp.feature) - static_cast<int>(TriFeature::Vertex0);
+                    const std::int32_t vtx = tv[corner];
+                    bool ok = true;
+                    for (std::int32_t a = topo.vertexEdgeStart[vtx]; a < topo.vertexEdgeStart[vtx + 1]; ++a)
+                        if (nrm.dot(topo.vertexEdgeDir[a]) > eps) ok = false;
+                    if (!ok) continue;
+                    kind = 2;
+                    id = vtx;
+                }
+                hits[nh++] = {cp.point, nrm, dist, topo.triMaterial[tri], kind, id};
+            }
+            if (nh > 1) {
+                // Deterministic order: faces/planes, edges, vertices; then nearest first.
+                std::sort(hits, hits + nh, [](const WallHit& a, const WallHit& b) {
+                    if (a.kind != b.kind) return a.kind < b.kind;
+                    if (a.dist != b.dist) return a.dist < b.dist;
+                    return a.id < b.id;
+                });
+                // One contact per contact point: a sphere on a shared edge or vertex sees the same
+                // point from each triangle.
+                const double tol2 = 1e-10 * r2;
+                int w = 0;
+                for (int h = 0; h < nh; ++h) {
+                    bool dup = false;
+                    for (int a = 0; a < w; ++a)
+                        if ((hits[a].point - hits[h].point).squaredNorm() < tol2) dup = true;
+                    if (!dup) hits[w++] = hits[h];
+                }
+                nh = w;
+            }
+            // Tangential history: each contact takes over the old slot with the closest normal
+            // (cos > 0.5), so a contact that slides from one triangle onto the next keeps it.
+            Vec3 oldN[kWallSlots], oldS[kWallSlots];
+            bool claimed[kWallSlots] = {false, false, false, false};
+            const int nOld = slotCount[i];
+            for (int a = 0; a < nOld; ++a) {
+                oldN[a] = slotNormal[i * kWallSlots + a];
+                oldS[a] = slotShear[i * kWallSlots + a];
+            }
+            int nNew = 0;
+            const Vec3 vi = sim.m_v[i], wi = sim.m_w[i];
+            const double mi = sim.m_m[i];
+            for (int h = 0; h < nh; ++h) {
+                const WallHit& hit = hits[h];
+                int best = -1;
+                double bestDot = 0.5;
+                for (int a = 0; a < nOld; ++a)
+                    if (!claimed[a] && oldN[a].dot(hit.normal) > bestDot) {
+                        bestDot = oldN[a].dot(hit.normal);
+                        best = a;
+                    }
+                Vec3 shear = Vec3::Zero();
+                if (best >= 0) {
+                    claimed[best] = true;
+                    shear = oldS[best];
+                }
+                const double lever = std::max(hit.dist, 0.0);
+                const double delta = ri - hit.dist;
+                const Vec3 vrel = vi - lever * wi.cross(hit.normal);
+                const CompiledLaw& law = compiled[sim.m_material[i] * nMaterials + hit.material];
+                Vec3 force, nxFt;
+                if (law.hertz)
+                    contactForce<true>(law, hit.normal, delta, ri, mi, vrel, dt, shear, force, nxFt, tally);
+                else
+                    contactForce<false>(law, hit.normal, delta, ri, mi, vrel, dt, shear, force, nxFt, tally);
+                f += force;
+                t -= lever * nxFt;
+                if (nNew < kWallSlots) {
+                    slotNormal[i * kWallSlots + nNew] = hit.normal;
+                    slotShear[i * kWallSlots + nNew] = shear;
+                    slotEnergy[i * kWallSlots + nNew] = springEnergy(law, delta, ri, shear);
+                    ++nNew;
+                }
+            }
+            slotCount[i] = static_cast<std::uint8_t>(nNew);
+            sim.m_f[i] = f;
+            sim.m_t[i] = t;
+        }
+        blockFriction[b] = tally.friction;
+        blockDamping[b] = tally.damping;
+    }
+    for (std::int64_t b = 0; b < nb; ++b) {
+        dissFriction += blockFriction[b];
+        dissDamping += blockDamping[b];
+    }
+
+    for (auto& mod : sim.m_modules) mod->addForces(sim);
+
+    // PFC local damping: F_k -= alpha |F_k| sign(v_k) (Cundall 1987), on forces and torques.
+    const double alpha = sim.m_settings.localDamping;
+    if (alpha > 0.0) {
+#pragma omp parallel for num_threads(nt) schedule(static)
+        for (std::int64_t b = 0; b < nb; ++b) {
+            double diss = 0.0;
+            const std::int64_t iEnd = std::min(n, (b + 1) * kBlock);
+            for (std::int64_t i = b * kBlock; i < iEnd; ++i) {
+                if (sim.m_flags[i] & FlagFixed) continue;
+                for (int k = 0; k < 3; ++k) {
+                    const double df = alpha * std::abs(sim.m_f[i][k]);
+                    const double vk = sim.m_v[i][k];
+                    if (vk != 0.0) {
+                        sim.m_f[i][k] -= std::copysign(df, vk);
+                        diss += df * std::abs(vk) * dt;
+                    }
+                    const double dtq = alpha * std::abs(sim.m_t[i][k]);
+                    const double wk = sim.m_w[i][k];
+                    if (wk != 0.0) {
+                        sim.m_t[i][k] -= std::copysign(dtq, wk);
+                        diss += dtq * std::abs(wk) * dt;
+                    }
+                }
+            }
+            blockDamping[b] = diss;
+        }
+        for (std::int64_t b = 0; b < nb; ++b) dissDamping += blockDamping[b];
+    }
+}
+
+// Elastic energy stored now: normal springs (linear 1/2 kn delta^2, Hertz 8/15 E* sqrt(R*)
+// delta^2.5) and shear springs 1/2 |Fs|^2 / k_t.
+double Simulation::Impl::elasticEnergy(const Simulation& sim) const {
+    double e = 0.0;
+    if (!listsValid) return 0.0;
+    const auto n = static_cast<std::int64_t>(sim.size());
+    for (std::int64_t i = 0; i < n; ++i) {
+        for (std::int32_t k = pairStart[i]; k < pairStart[i + 1]; ++k) {
+            const std::int32_t j = pairJ[k];
+            const double rs = sim.m_r[i] + sim.m_r[j];
+            const double dist = (sim.m_x[i] - sim.m_x[j]).norm();
+            if (dist >= rs) continue;
+            e += springEnergy(compiled[pairLaw[k]], rs - dist, sim.m_r[i] * sim.m_r[j] / rs, pairShear[k]);
+        }
+    }
+    for (std::int64_t i = 0; i < n; ++i)
+        for (int a = 0; a < slotCount[i]; ++a) e += slotEnergy[i * kWallSlots + a];
+    return e;
+}
+
+}  // namespace rockslide::dem

@@ -1,0 +1,327 @@
+// Neighbour search: a cell grid over particles (Verlet half list with skin, rebuilt when a
+// particle has moved more than skin/2), a hashed grid over wall triangles, and the wall
+// topology (edges, adjacency) used to count a contact at a shared edge or vertex once.
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numeric>
+
+#include "dem/detail/SimulationImpl.hpp"
+#include "dem/detail/TriangleGeometry.hpp"
+#include "pipeline/Errors.hpp"
+
+namespace rockslide::dem {
+namespace detail {
+
+void buildTopology(const WallMesh& mesh, MeshTopology& topo) {
+    const std::size_t nt = mesh.triangles.size();
+    topo.normal.resize(nt);
+    topo.edgeId.resize(nt);
+    topo.edgeOutward.resize(nt);
+    std::map<std::pair<std::int32_t, std::int32_t>, std::int32_t> edges;
+    std::vector<std::vector<std::pair<std::int32_t, std::int32_t>>> edgeTris;  // (tri, side)
+    for (std::size_t t = 0; t < nt; ++t) {
+        const auto& tri = mesh.triangles[t];
+        const Vec3& a = mesh.vertices[tri[0]];
+        const Vec3& b = mesh.vertices[tri[1]];
+        const Vec3& c = mesh.vertices[tri[2]];
+        Vec3 n = (b - a).cross(c - a);
+        const double len = n.norm();
+        topo.normal[t] = len > 0.0 ? Vec3(n / len) : Vec3(0.0, 0.0, 1.0);
+        for (int k = 0; k < 3; ++k) {
+            const std::int32_t v0 = tri[k], v1 = tri[(k + 1) % 3];
+            const auto key = std::minmax(v0, v1);
+            auto [it, inserted] = edges.try_emplace({key.first, key.second},
+                                                    static_cast<std::int32_t>(edges.size()));
+            if (inserted) edgeTris.emplace_back();
+            edgeTris[it->second].push_back({static_cast<std::int32_t>(t), k});
+            topo.edgeId[t][k] = it->second;
+            // In-plane outward normal of edge k: perpendicular to the edge, away from the
+            // opposite vertex.
+            const Vec3& p0 = mesh.vertices[v0];
+            const Vec3& p1 = mesh.vertices[v1];
+            const Vec3& opp = mesh.vertices[tri[(k + 2) % 3]];
+            const Vec3 e = (p1 - p0).normalized();
+            Vec3 out = (p0 - opp) - (p0 - opp).dot(e) * e;
+            const double ol = out.norm();
+            topo.edgeOutward[t][k] = ol > 0.0 ? Vec3(out / ol) : Vec3::Zero();
+        }
+    }
+    topo.edgeTriStart.assign(edgeTris.size() + 1, 0);
+    topo.edgeTri.clear();
+    topo.edgeSide.clear();
+    for (std::size_t e = 0; e < edgeTris.size(); ++e) {
+        for (auto [t, k] : edgeTris[e]) {
+            topo.edgeTri.push_back(t);
+            topo.edgeSide.push_back(k);
+        }
+        topo.edgeTriStart[e + 1] = static_cast<std::int32_t>(topo.edgeTri.size());
+    }
+    // Vertex -> unit directions of its incident edges.
+    std::vector<std::vector<Vec3>> vdirs(mesh.vertices.size());
+    for (const auto& [key, id] : edges) {
+        const Vec3 d = mesh.vertices[key.second] - mesh.vertices[key.first];
+        const double l = d.norm();
+        if (l <= 0.0) continue;
+        vdirs[key.first].push_back(d / l);
+        vdirs[key.second].push_back(-d / l);
+    }
+    topo.vertexEdgeStart.assign(mesh.vertices.size() + 1, 0);
+    topo.vertexEdgeDir.clear();
+    for (std::size_t v = 0; v < vdirs.size(); ++v) {
+        for (const auto& d : vdirs[v]) topo.vertexEdgeDir.push_back(d);
+        topo.vertexEdgeStart[v + 1] = static_cast<std::int32_t>(topo.vertexEdgeDir.size());
+    }
+}
+
+namespace {
+constexpr std::int64_t kKeyOffset = 1 << 20;
+inline std::int64_t clampCell(double v) {
+    const double c = std::floor(v);
+    return static_cast<std::int64_t>(std::clamp(c, -double(kKeyOffset) + 1, double(kKeyOffset) - 2));
+}
+inline std::int64_t cellKey(std::int64_t ix, std::int64_t iy, std::int64_t iz) {
+    return ((ix + kKeyOffset) << 42) | ((iy + kKeyOffset) << 21) | (iz + kKeyOffset);
+}
+}  // namespace
+
+void buildTriangleGrid(const WallMesh& mesh, MeshTopology& topo, double cell) {
+    topo.cells.clear();
+    if (mesh.triangles.empty()) return;
+    Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity());
+    for (const auto& v : mesh.vertices) lo = lo.cwiseMin(v);
+    topo.origin = lo;
+    topo.cell = cell;
+    for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+        const auto& tri = mesh.triangles[t];
+        Vec3 a = mesh.vertices[tri[0]], b = a;
+        for (int k = 1; k < 3; ++k) {
+            a = a.cwiseMin(mesh.vertices[tri[k]]);
+            b = b.cwiseMax(mesh.vertices[tri[k]]);
+        }
+        const Vec3 ca = (a - lo) / cell, cb = (b - lo) / cell;
+        for (std::int64_t ix = clampCell(ca.x()); ix <= clampCell(cb.x()); ++ix)
+            for (std::int64_t iy = clampCell(ca.y()); iy <= clampCell(cb.y()); ++iy)
+                for (std::int64_t iz = clampCell(ca.z()); iz <= clampCell(cb.z()); ++iz)
+                    topo.cells.push_back({cellKey(ix, iy, iz), static_cast<std::int32_t>(t)});
+    }
+    std::sort(topo.cells.begin(), topo.cells.end());
+}
+
+// Triangles whose distance to the sphere (centre c, radius reach) may be below reach.
+void queryTriangles(const WallMesh& mesh, const MeshTopology& topo, const Vec3& c, double reach,
+                    std::vector<std::int32_t>& out) {
+    out.clear();
+    if (topo.cells.empty()) return;
+    const Vec3 ca = (c - Vec3::Constant(reach) - topo.origin) / topo.cell;
+    const Vec3 cb = (c + Vec3::Constant(reach) - topo.origin) / topo.cell;
+    for (std::int64_t ix = clampCell(ca.x()); ix <= clampCell(cb.x()); ++ix)
+        for (std::int64_t iy = clampCell(ca.y()); iy <= clampCell(cb.y()); ++iy)
+            for (std::int64_t iz = clampCell(ca.z()); iz <= clampCell(cb.z()); ++iz) {
+                const std::int64_t key = cellKey(ix, iy, iz);
+                auto it = std::lower_bound(topo.cells.begin(), topo.cells.end(),
+                                           std::pair<std::int64_t, std::int32_t>{key, -1});
+                for (; it != topo.cells.end() && it->first == key; ++it) out.push_back(it->second);
+            }
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    const double r2 = reach * reach;
+    std::size_t w = 0;
+    for (std::int32_t t : out) {
+        const auto& tri = mesh.triangles[t];
+        const auto cp = closestPointOnTriangle(c, mesh.vertices[tri[0]], mesh.vertices[tri[1]],
+                                               mesh.vertices[tri[2]]);
+        if ((c - cp.point).squaredNorm() < r2) out[w++] = t;
+    }
+    out.resize(w);
+}
+
+// A uniform cell grid over the particles' bounding box (cells capped at ~4 N + 4096 by
+// coarsening), counting-sorted so each cell lists its particles in ascending index order.
+struct ParticleGrid {
+    Vec3 lo;
+    double cell = 1.0;
+    std::int64_t nx = 1, ny = 1, nz = 1;
+    std::vector<std::int32_t> start, items;
+
+    void build(std::span<const Vec3> x, double cellSize) {
+        const auto n = static_cast<std::int64_t>(x.size());
+        lo = Vec3::Constant(std::numeric_limits<double>::infinity());
+        Vec3 hi = -lo;
+        for (const auto& p : x) {
+            lo = lo.cwiseMin(p);
+            hi = hi.cwiseMax(p);
+        }
+        cell = cellSize;
+        const double cap = 4.0 * static_cast<double>(n) + 4096.0;
+        for (;;) {
+            const Vec3 ext = (hi - lo) / cell;
+            const double cells = (std::floor(ext.x()) + 1) * (std::floor(ext.y()) + 1) *
+                                 (std::floor(ext.z()) + 1);
+            if (cells <= cap) break;
+            cell *= 1.26;
+        }
+        nx = static_cast<std::int64_t>(std::floor((hi.x() - lo.x()) / cell)) + 1;
+        ny = static_cast<std::int64_t>(std::floor((hi.y() - lo.y()) / cell)) + 1;
+        nz = static_cast<std::int64_t>(std::floor((hi.z() - lo.z()) / cell)) + 1;
+        start.assign(static_cast<std::size_t>(nx * ny * nz + 1), 0);
+        std::vector<std::int32_t> cellOf(static_cast<std::size_t>(n));
+        for (std::int64_t i = 0; i < n; ++i) {
+            cellOf[i] = static_cast<std::int32_t>(index(x[i]));
+            ++start[cellOf[i] + 1];
+        }
+        for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
+        items.resize(static_cast<std::size_t>(n));
+        std::vector<std::int32_t> fill(start.begin(), start.end() - 1);
+        for (std::int64_t i = 0; i < n; ++i) items[fill[cellOf[i]]++] = static_cast<std::int32_t>(i);
+    }
+    std::int64_t coord(double v, double l, std::int64_t m) const {
+        return std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor((v - l) / cell)), 0, m - 1);
+    }
+    std::int64_t index(const Vec3& p) const {
+        return (coord(p.z(), lo.z(), nz) * ny + coord(p.y(), lo.y(), ny)) * nx + coord(p.x(), lo.x(), nx);
+    }
+    // Calls f(j) for every particle in the 27 cells around p.
+    template <class F>
+    void forNeighbours(const Vec3& p, F&& f) const {
+        const std::int64_t cx = coord(p.x(), lo.x(), nx), cy = coord(p.y(), lo.y(), ny),
+                           cz = coord(p.z(), lo.z(), nz);
+        for (std::int64_t z = std::max<std::int64_t>(cz - 1, 0); z <= std::min(cz + 1, nz - 1); ++z)
+            for (std::int64_t y = std::max<std::int64_t>(cy - 1, 0); y <= std::min(cy + 1, ny - 1); ++y) {
+                const std::int64_t row = (z * ny + y) * nx;
+                const std::int64_t c0 = row + std::max<std::int64_t>(cx - 1, 0);
+                const std::int64_t c1 = row + std::min(cx + 1, nx - 1);
+                for (std::int32_t k = start[c0]; k < start[c1 + 1]; ++k) f(items[k]);
+            }
+    }
+};
+
+// Builds a CSR list (start, items) from per-particle candidate lists computed in parallel
+// (each particle's list is independent of the thread count, so is the result).
+template <class Fill>
+void buildCsr(std::int64_t n, int nt, std::vector<std::int32_t>& start,
+              std::vector<std::int32_t>& items, Fill&& fill) {
+    start.assign(static_cast<std::size_t>(n + 1), 0);
+    std::vector<std::vector<std::int32_t>> buffers(static_cast<std::size_t>(nt));
+    std::vector<std::int64_t> offset(static_cast<std::size_t>(n));
+    std::vector<int> owner(static_cast<std::size_t>(n));
+#pragma omp parallel num_threads(nt)
+    {
+        const int tid = omp_get_thread_num();
+        auto& buf = buffers[tid];
+        std::vector<std::int32_t> local;
+#pragma omp for schedule(dynamic, 256)
+        for (std::int64_t i = 0; i < n; ++i) {
+            local.clear();
+            fill(i, local);
+            offset[i] = static_cast<std::int64_t>(buf.size());
+            owner[i] = tid;
+            start[i + 1] = static_cast<std::int32_t>(local.size());
+            buf.insert(buf.end(), local.begin(), local.end());
+        }
+    }
+    for (std::int64_t i = 0; i < n; ++i) start[i + 1] += start[i];
+    items.resize(static_cast<std::size_t>(start[n]));
+#pragma omp parallel for num_threads(nt) schedule(static)
+    for (std::int64_t i = 0; i < n; ++i) {
+        const auto& buf = buffers[owner[i]];
+        std::copy(buf.begin() + offset[i], buf.begin() + offset[i] + (start[i + 1] - start[i]),
+                  items.begin() + start[i]);
+    }
+}
+
+}  // namespace detail
+
+void Simulation::Impl::ensureLists(Simulation& sim, int nt) {
+    if (listsValid) return;
+    const auto n = static_cast<std::int64_t>(sim.size());
+    double rMax = 0.0;
+    for (double r : sim.m_r) rMax = std::max(rMax, r);
+    detail::ParticleGrid grid;
+    grid.build(sim.m_x, 2.0 * rMax + skin);
+
+    // Keep the old list to carry tangential histories over.
+    std::vector<std::int32_t> oldStart = std::move(pairStart), oldJ = std::move(pairJ);
+    std::vector<Vec3> oldShear = std::move(pairShear);
+    const auto& x = sim.m_x;
+    const auto& r = sim.m_r;
+    detail::buildCsr(n, nt, pairStart, pairJ, [&](std::int64_t i, std::vector<std::int32_t>& out) {
+        const Vec3 xi = x[i];
+        const double ri = r[i] + skin;
+        grid.forNeighbours(xi, [&](std::int32_t j) {
+            if (j <= i) return;
+            const double cut = ri + r[j];
+            if ((x[j] - xi).squaredNorm() < cut * cut) out.push_back(j);
+        });
+        std::sort(out.begin(), out.end());
+    });
+    const std::size_t np = pairJ.size();
+    pairShear.assign(np, Vec3::Zero());
+    pairLaw.resize(np);
+    pairF.resize(np);
+    pairC.resize(np);
+    pairH.resize(np);
+    pairTouch.assign(np, 0);
+    const auto oldN = static_cast<std::int64_t>(oldStart.empty() ? 0 : oldStart.size() - 1);
+#pragma omp parallel for num_threads(nt) schedule(dynamic, 256)
+    for (std::int64_t i = 0; i < n; ++i) {
+        const std::int32_t mi = sim.m_material[i];
+        std::int32_t ko = i < oldN ? oldStart[i] : 0;
+        const std::int32_t koEnd = i < oldN ? oldStart[i + 1] : 0;
+        for (std::int32_t k = pairStart[i]; k < pairStart[i + 1]; ++k) {
+            const std::int32_t j = pairJ[k];
+            pairLaw[k] = static_cast<std::uint16_t>(mi * nMaterials + sim.m_material[j]);
+            while (ko < koEnd && oldJ[ko] < j) ++ko;
+            if (ko < koEnd && oldJ[ko] == j) pairShear[k] = oldShear[ko];
+        }
+    }
+    // Reverse index: for each particle, the pairs where it is j (ascending pair index).
+    revStart.assign(static_cast<std::size_t>(n + 1), 0);
+    for (std::size_t k = 0; k < np; ++k) ++revStart[pairJ[k] + 1];
+    for (std::int64_t i = 0; i < n; ++i) revStart[i + 1] += revStart[i];
+    revPair.resize(np);
+    {
+        std::vector<std::int32_t> fill(revStart.begin(), revStart.end() - 1);
+        for (std::size_t k = 0; k < np; ++k) revPair[fill[pairJ[k]]++] = static_cast<std::int32_t>(k);
+    }
+
+    // Wall candidates.
+    const WallMesh& mesh = sim.m_mesh;
+    detail::buildCsr(n, nt, wallStart, wallTri, [&](std::int64_t i, std::vector<std::int32_t>& out) {
+        detail::queryTriangles(mesh, topo, x[i], r[i] + skin, out);
+    });
+    if (slotCount.size() != static_cast<std::size_t>(n)) {
+        slotCount.resize(static_cast<std::size_t>(n), 0);
+        slotNormal.resize(static_cast<std::size_t>(n) * kWallSlots, Vec3::Zero());
+        slotShear.resize(static_cast<std::size_t>(n) * kWallSlots, Vec3::Zero());
+        slotEnergy.resize(static_cast<std::size_t>(n) * kWallSlots, 0.0);
+    }
+    xRef = sim.m_x;
+    listsValid = true;
+    ++sim.m_rebuilds;
+}
+
+std::vector<std::pair<std::int32_t, std::int32_t>> Simulation::neighbourPairs(double gap) const {
+    std::vector<std::pair<std::int32_t, std::int32_t>> pairs;
+    if (size() == 0) return pairs;
+    double rMax = 0.0;
+    for (double r : m_r) rMax = std::max(rMax, r);
+    detail::ParticleGrid grid;
+    grid.build(m_x, 2.0 * rMax + std::max(gap, 0.0) + 1e-12);
+    std::vector<std::int32_t> local;
+    for (std::int32_t i = 0; i < static_cast<std::int32_t>(size()); ++i) {
+        local.clear();
+        grid.forNeighbours(m_x[i], [&](std::int32_t j) {
+            if (j <= i) return;
+            const double d = (m_x[j] - m_x[i]).norm() - m_r[i] - m_r[j];
+            if (d <= gap) local.push_back(j);
+        });
+        std::sort(local.begin(), local.end());
+        for (auto j : local) pairs.emplace_back(i, j);
+    }
+    return pairs;
+}
+
+}  // namespace rockslide::dem

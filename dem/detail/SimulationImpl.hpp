@@ -1,0 +1,107 @@
+#pragma once
+// Private state of Simulation: neighbour lists, contact histories, wall topology, compiled
+// contact laws. Not part of the public API.
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "dem/Simulation.hpp"
+
+namespace rockslide::dem {
+
+// A contact law reduced to the coefficients the kernels use.
+//  Normal elastic force: linear  Fe = kn delta;  Hertz  Fe = kh sqrt(delta) delta,
+//  kh = 4/3 E* sqrt(R*). Damping coefficient c = cSqrt sqrt(m* k) + cMass m*, where k is kn
+//  (linear) or the tangent stiffness S_n = 2 E* sqrt(R* delta) (Hertz); likewise for shear.
+struct CompiledLaw {
+    bool hertz = false;
+    double kn = 0.0, ks = 0.0;  // linear
+    double eStar = 0.0, gStar = 0.0;
+    double mu = 0.0;
+    double cSqrtN = 0.0, cMassN = 0.0;
+    double cSqrtT = 0.0, cMassT = 0.0;
+};
+
+// Which part of a triangle is closest to a point.
+enum class TriFeature : std::uint8_t { Face, Edge0, Edge1, Edge2, Vertex0, Vertex1, Vertex2 };
+
+// Wall topology derived from the mesh once.
+struct MeshTopology {
+    std::vector<Vec3> normal;                              // per triangle, unit
+    std::vector<std::array<std::int32_t, 3>> edgeId;       // per triangle: edge k = (v_k, v_k+1)
+    std::vector<std::array<Vec3, 3>> edgeOutward;          // in-plane outward normal of edge k
+    std::vector<std::int32_t> edgeTriStart, edgeTri;       // edge -> adjacent triangles (CSR)
+    std::vector<std::int32_t> edgeSide;                    // matching local edge index k
+    std::vector<std::int32_t> vertexEdgeStart;             // vertex -> incident edge directions
+    std::vector<Vec3> vertexEdgeDir;                       // unit, from the vertex outward
+    std::vector<std::int32_t> triMaterial;                 // resolved per triangle
+    // Hashed grid over triangles: sorted (cell key, triangle).
+    double cell = 1.0;
+    Vec3 origin = Vec3::Zero();
+    std::vector<std::pair<std::int64_t, std::int32_t>> cells;
+};
+
+struct Plane {
+    Vec3 point, normal;
+    std::int32_t material;
+};
+
+constexpr int kWallSlots = 4;  // wall contacts with tangential history per particle
+
+struct Simulation::Impl {
+    // Contact laws, indexed by material pair (materials and wall materials share ids).
+    std::vector<ContactLaw> laws;
+    std::vector<std::uint8_t> lawSet;
+    std::int32_t nMaterials = 0;
+    std::vector<CompiledLaw> compiled;  // same indexing, valid after prepare()
+    std::vector<std::int32_t> surfaceMaterial;  // index = surface id, -1 unset
+    std::vector<Plane> planes;
+    MeshTopology topo;
+    bool prepared = false;
+    double dt = 0.0;
+
+    // Neighbour list (half list, i < j, j ascending per i) and per-pair state.
+    bool listsValid = false;
+    double skin = 0.0;
+    std::vector<Vec3> xRef;  // positions at the last build
+    std::vector<std::int32_t> pairStart, pairJ;
+    std::vector<std::uint16_t> pairLaw;
+    std::vector<Vec3> pairShear;  // incremental shear force (history)
+    // Per-step outputs of the pair kernel, reduced per particle in a fixed order.
+    std::vector<Vec3> pairF, pairC;  // force on i; n x Ft
+    std::vector<double> pairH;       // half overlap (lever arm r - h)
+    std::vector<std::uint8_t> pairTouch;
+    std::vector<std::int32_t> revStart, revPair;  // pairs where the particle is j
+
+    // Wall candidates (CSR per particle) and history slots.
+    std::vector<std::int32_t> wallStart, wallTri;
+    std::vector<Vec3> slotNormal, slotShear;  // N * kWallSlots
+    std::vector<double> slotEnergy;           // elastic energy of each wall contact
+    std::vector<std::uint8_t> slotCount;      // active slots per particle
+
+    // Energy tallies (sums over fixed blocks, so independent of the thread count).
+    double dissFriction = 0.0, dissDamping = 0.0;
+    std::vector<double> blockFriction, blockDamping;
+    bool forcesValid = false;
+
+    // Neighbour-pair search grid (particles), rebuilt with the lists.
+    std::vector<std::int32_t> cellStart, cellParticles;
+
+    // Rebuilds the neighbour and wall candidate lists if invalid (SimulationNeighbours.cpp).
+    void ensureLists(Simulation& sim, int nt);
+    // Zeroes forces and torques, adds gravity, contacts, walls, modules, local damping.
+    void computeForces(Simulation& sim, int nt);
+    double elasticEnergy(const Simulation& sim) const;
+};
+
+namespace detail {
+void buildTopology(const WallMesh& mesh, MeshTopology& topo);
+void buildTriangleGrid(const WallMesh& mesh, MeshTopology& topo, double cell);
+CompiledLaw compileLaw(const ContactLaw& law);
+// Restitution of a head-on Hertz impact with the Tsuji-form dashpot of coefficient
+// cSqrt (c = cSqrt sqrt(m* S_n)), and its inverse (SimulationLaws.cpp).
+double hertzRestitution(double cSqrt);
+double hertzDampingForRestitution(double e);
+}  // namespace detail
+
+}  // namespace rockslide::dem

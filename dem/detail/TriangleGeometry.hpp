@@ -1,0 +1,44 @@
+#pragma once
+// Closest point on a triangle to a point, with the feature (face, edge, vertex) it lies on.
+// Voronoi-region method of Ericson, Real-Time Collision Detection (2005), sec. 5.1.5.
+#include "dem/detail/SimulationImpl.hpp"
+
+namespace rockslide::dem::detail {
+
+struct ClosestPoint {
+    Vec3 point;
+    TriFeature feature;
+};
+
+inline ClosestPoint closestPointOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b,
+                                           const Vec3& c) {
+    const Vec3 ab = b - a, ac = c - a, ap = p - a;
+    const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+    if (d1 <= 0.0 && d2 <= 0.0) return {a, TriFeature::Vertex0};
+    const Vec3 bp = p - b;
+    const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+    if (d3 >= 0.0 && d4 <= d3) return {b, TriFeature::Vertex1};
+    const double vc = d1 * d4 - d3 * d2;
+    if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0) {
+        const double v = d1 / (d1 - d3);
+        return {a + v * ab, TriFeature::Edge0};
+    }
+    const Vec3 cp = p - c;
+    const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+    if (d6 >= 0.0 && d5 <= d6) return {c, TriFeature::Vertex2};
+    const double vb = d5 * d2 - d1 * d6;
+    if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0) {
+        const double w = d2 / (d2 - d6);
+        return {a + w * ac, TriFeature::Edge2};  // edge (c, a)
+    }
+    const double va = d3 * d6 - d5 * d4;
+    if (va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0) {
+        const double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+        return {b + w * (c - b), TriFeature::Edge1};
+    }
+    const double denom = 1.0 / (va + vb + vc);
+    const double v = vb * denom, w = vc * denom;
+    return {a + ab * v + ac * w, TriFeature::Face};
+}
+
+}  // namespace rockslide::dem::detail
