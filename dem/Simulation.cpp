@@ -165,6 +165,18 @@ std::int32_t Simulation::addPlane(const Vec3& point, const Vec3& normal, std::in
     return static_cast<std::int32_t>(m_impl->planes.size() - 1);
 }
 
+void Simulation::setPlane(std::int32_t index, const Vec3& point, const Vec3& normal) {
+    auto& planes = m_impl->planes;
+    if (index < 0 || static_cast<std::size_t>(index) >= planes.size())
+        throw ConfigError("", "walls.plane", fmt::format("no plane {}", index), "");
+    if (!(normal.norm() > 0.0) || !point.allFinite() || !normal.allFinite())
+        throw ConfigError("", "walls.plane", "a plane needs a finite point and non-zero normal", "");
+    planes[index].point = point;
+    planes[index].normal = normal.normalized();
+}
+
+std::size_t Simulation::planeCount() const { return m_impl->planes.size(); }
+
 ForceModule& Simulation::addModule(std::unique_ptr<ForceModule> module) {
     m_modules.push_back(std::move(module));
     m_impl->prepared = false;
@@ -296,7 +308,9 @@ void Simulation::prepare() {
 std::int64_t Simulation::run(std::int64_t steps, const StepCallback& callback, std::int64_t every) {
     prepare();
     Impl& s = *m_impl;
-    const int nt = threads();
+    // Small systems run on one thread: a parallel region costs more than it saves there (and
+    // on a loaded machine a barrier can wait a whole time slice). Results do not depend on it.
+    const int nt = size() < 2048 ? 1 : threads();
     if (!s.forcesValid) {
         s.ensureLists(*this, nt);
         s.computeForces(*this, nt);

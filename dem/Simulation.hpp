@@ -33,6 +33,8 @@
 #include <utility>
 #include <vector>
 
+#include <Eigen/Geometry>
+
 #include "dem/ContactLaw.hpp"
 #include "dem/ForceModule.hpp"
 #include "dem/Types.hpp"
@@ -160,6 +162,9 @@ public:
     // An infinite plane through `point` with `normal` (particles live on the normal's side; a
     // particle whose centre is behind it is pushed out along the normal). Returns its index.
     std::int32_t addPlane(const Vec3& point, const Vec3& normal, std::int32_t material);
+    // Moves plane `index` (a gate that opens, a moving wall); its contacts keep their history.
+    void setPlane(std::int32_t index, const Vec3& point, const Vec3& normal);
+    std::size_t planeCount() const;
 
     // --- modules ---------------------------------------------------------------------------
     ForceModule& addModule(std::unique_ptr<ForceModule> module);
