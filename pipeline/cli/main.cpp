@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include "dem/bench/AvalancheScenario.hpp"
 #include "pipeline/Errors.hpp"
 #include "pipeline/Provenance.hpp"
 #include "pipeline/Registry.hpp"
@@ -68,6 +69,16 @@ int main(int argc, char** argv) {
 
     app.add_subcommand("stages", "List every stage and its options with units and help");
 
+    auto* bench = app.add_subcommand("bench", "Engine benchmarks");
+    auto* avalanche = bench->add_subcommand("avalanche", "The peer scenario of the shared avalanche-bench");
+    int benchThreads = 1;
+    long benchSteps = 20000;
+    std::string benchData = rockslide::dem::bench::defaultAvalancheData().string();
+    avalanche->add_option("--threads", benchThreads, "OpenMP threads")->check(CLI::PositiveNumber);
+    avalanche->add_option("--steps", benchSteps, "Steps (the peers run 20,000)")->check(CLI::PositiveNumber);
+    avalanche->add_option("--data", benchData, "Folder with particles.txt and slope.stl");
+    bench->require_subcommand(1);
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -76,6 +87,16 @@ int main(int argc, char** argv) {
     try {
         if (app.got_subcommand("stages")) {
             printStages(registry);
+            return 0;
+        }
+        if (avalanche->parsed()) {
+            const auto r = rockslide::dem::bench::runAvalanche(benchData, benchThreads, benchSteps);
+            std::cout << fmt::format("particles={} steps={} loop_time_s={:.3f} Z={:.3f} bytes_per_particle={:.0f}\n",
+                                     r.particles, r.steps, r.loopSeconds, r.coordinationNumber, r.bytesPerParticle);
+            std::cout << fmt::format("mean_downslope_velocity_m_s={:.3f} (peers at step 20000: 31.2)\n",
+                                     r.meanDownslopeVelocity);
+            std::cout << fmt::format("avalanche-bench threads={} particle_steps_per_s={:.4g}\n", r.threads,
+                                     r.particleStepsPerSecond);
             return 0;
         }
         if (app.got_subcommand("run")) {
