@@ -1,0 +1,62 @@
+#pragma once
+// What a synthetic site generator produces (terrain.site's outputs before they are written):
+// the sliding-surface DEM, the source, the path and profile lines, and a per-cell surface class.
+#include <array>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "terrain/Polyline.hpp"
+#include "terrain/Raster.hpp"
+
+namespace rockslide {
+
+struct SourcePart {
+    int id = 0;                    // 1 = I, 2 = II, 3 = III
+    std::string name;              // "I"
+    std::vector<Point2> polygon;   // CRS coordinates, counter-clockwise, not closed
+    double polygonAreaM2 = 0.0;    // of the polygon
+    double rasterAreaM2 = 0.0;     // of the cells whose centre lies in it
+    double volumeM3 = 0.0;         // sum of source thickness over its cells
+    double releaseTimeS = 0.0;
+    std::array<double, 3> initialVelocity{};  // m/s (x east, y north, z up)
+};
+
+struct ProfileLine {
+    std::string name;  // "I-I'"
+    Point2 from, to;   // CRS coordinates
+};
+
+struct SiteData {
+    std::string kind;
+    int epsg = 0;
+    Raster dem;             // sliding surface (source removed, no deposit), m
+    Raster thickness;       // vertical thickness of the source (m), 0 outside
+    Raster parts;           // 0 outside, 1..3 part id
+    Raster surfaceClass;    // a SurfaceId value per cell
+    std::vector<Point2> path;  // thalweg polyline crown -> deposit, CRS
+    std::vector<ProfileLine> profiles;
+    std::array<double, 3> crown{};  // CRS x, y and DEM elevation at the crown
+    std::vector<SourcePart> sourceParts;
+    nlohmann::json parameters;   // the generator's parameters, as used
+    nlohmann::json constraints;  // constraints measured on the produced rasters
+};
+
+// Writes dem.tif, source_thickness.tif, source_parts.tif, source_parts.geojson,
+// surface_ids.tif and site.json into `folder`, each file atomically and stamped with
+// `metadata` (provenance). The GeoJSON is in the site's CRS with a "crs" member, as the
+// stage contract asks (QGIS and GDAL read the member).
+void writeSite(const SiteData& site, const std::filesystem::path& folder, const std::map<std::string, std::string>& metadata,
+               const nlohmann::json& provenanceJson = nlohmann::json());
+
+// The GeoJSON text of the parts (CRS coordinates, "crs" member naming EPSG:epsg).
+std::string sourcePartsGeoJson(const std::vector<SourcePart>& parts, int epsg, const nlohmann::json& provenanceJson);
+
+// Measures the constraints every site reports on its own rasters: elevation range and
+// location of the maximum, part areas and volumes, thickness range, path length and drop.
+nlohmann::json measureSiteBasics(const SiteData& site);
+
+}  // namespace rockslide
