@@ -1,0 +1,339 @@
+#include "dem/bonds/ParallelBonds.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <istream>
+#include <numbers>
+#include <ostream>
+#include <string>
+
+#include <Eigen/Geometry>
+
+#include "pipeline/Errors.hpp"
+
+namespace rockslide::dem {
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+struct Section {
+    double area, inertia, polar;  // A, I, J
+};
+
+Section section(double rBar) {
+    const double r2 = rBar * rBar;
+    return {kPi * r2, kPi * r2 * r2 / 4.0, kPi * r2 * r2 / 2.0};
+}
+
+// Turns a vector lying in the old bond plane into the new one: the smallest rotation taking
+// nOld to nNew, then the mean spin of the two particles about the new normal (PFC's update
+// of the stored shear force, Itasca PFC3D manual, "contact force update"). The result is
+// projected on the new plane so round-off cannot build a normal component.
+Vec3 turnWithPlane(const Vec3& v, const Vec3& nOld, const Vec3& nNew, double spin) {
+    Vec3 out = v;
+    const Vec3 axis = nOld.cross(nNew);
+    const double s = axis.norm();
+    if (s > 1e-14) {
+        const double c = std::clamp(nOld.dot(nNew), -1.0, 1.0);
+        const Vec3 k = axis / s;
+        out = v * c + k.cross(v) * s + k * (k.dot(v)) * (1.0 - c);
+    }
+    if (spin != 0.0) {
+        const double cs = std::cos(spin), sn = std::sin(spin);
+        out = out * cs + nNew.cross(out) * sn + nNew * (nNew.dot(out)) * (1.0 - cs);
+    }
+    return out - nNew * nNew.dot(out);
+}
+
+template <typename T>
+void put(std::ostream& out, const T& v) {
+    out.write(reinterpret_cast<const char*>(&v), sizeof(T));
+}
+template <typename T>
+void get(std::istream& in, T& v) {
+    in.read(reinterpret_cast<char*>(&v), sizeof(T));
+}
+void putVec(std::ostream& out, const Vec3& v) {
+    for (int i = 0; i < 3; ++i) put(out, v[i]);
+}
+void getVec(std::istream& in, Vec3& v) {
+    for (int i = 0; i < 3; ++i) get(in, v[i]);
+}
+
+constexpr std::uint64_t kMagic = 0x31444E4F42504252ull;  // "RBPBOND1"
+
+}  // namespace
+
+ParallelBonds::ParallelBonds(ParallelBondParams params) : m_params(params) {
+    if (!(params.radiusMultiplier > 0.0) || !(params.normalStiffness > 0.0) ||
+        !(params.shearStiffness > 0.0) || params.tensileStrength < 0.0 || params.shearStrength < 0.0)
+        throw SimulationError(0, 0.0, -1,
+                              "parallel bond parameters must have positive radius multiplier and "
+                              "stiffness and non-negative strength");
+}
+
+void ParallelBonds::add(std::int32_t a, std::int32_t b, const Vec3* position, const double* radius,
+                        std::size_t particleCount) {
+    if (a < 0 || b < 0 || static_cast<std::size_t>(a) >= particleCount ||
+        static_cast<std::size_t>(b) >= particleCount || a == b)
+        throw SimulationError(0, 0.0, a, "bond between particles " + std::to_string(a) + " and " +
+                                             std::to_string(b) + " is not a valid pair");
+    const Vec3 d = position[b] - position[a];
+    const double dist = d.norm();
+    if (!(dist > 0.0))
+        throw SimulationError(0, 0.0, a, "bond between coincident particles " + std::to_string(a) +
+                                             " and " + std::to_string(b));
+    BondState s;
+    s.a = a;
+    s.b = b;
+    s.radius = m_params.radiusMultiplier * std::min(radius[a], radius[b]);
+    s.normal = d / dist;
+    m_bonds.push_back(s);
+    m_adjValid = false;
+}
+
+double ParallelBonds::area(std::size_t k) const { return section(m_bonds[k].radius).area; }
+
+void ParallelBonds::buildAdjacency(std::size_t particleCount) {
+    m_adjStart.assign(particleCount + 1, 0);
+    for (const BondState& s : m_bonds) {
+        ++m_adjStart[s.a + 1];
+        ++m_adjStart[s.b + 1];
+    }
+    for (std::size_t i = 0; i < particleCount; ++i) m_adjStart[i + 1] += m_adjStart[i];
+    m_adj.assign(m_adjStart[particleCount], {0, false});
+    std::vector<std::int64_t> fill(m_adjStart.begin(), m_adjStart.end() - 1);
+    for (std::size_t k = 0; k < m_bonds.size(); ++k) {
+        m_adj[fill[m_bonds[k].a]++] = {static_cast<std::int32_t>(k), false};
+        m_adj[fill[m_bonds[k].b]++] = {static_cast<std::int32_t>(k), true};
+    }
+    m_forceB.assign(m_bonds.size(), Vec3::Zero());
+    m_torqueA.assign(m_bonds.size(), Vec3::Zero());
+    m_torqueB.assign(m_bonds.size(), Vec3::Zero());
+    m_brokeNow.assign(m_bonds.size(), 0);
+    m_adjParticles = particleCount;
+    m_adjValid = true;
+}
+
+void ParallelBonds::step(const BondParticleView& p, double time, double dt, int threads) {
+    if (m_bonds.empty()) return;
+    if (!m_adjValid || m_adjParticles != p.count) buildAdjacency(p.count);
+    const std::int64_t nb = static_cast<std::int64_t>(m_bonds.size());
+    const double kn = m_params.normalStiffness, ks = m_params.shearStiffness;
+    const double sigmaC = m_params.tensileStrength, cohesion = m_params.shearStrength;
+    const double tanPhi = std::tan(m_params.frictionAngleRad);
+
+#pragma omp parallel for schedule(static) num_threads(threads > 0 ? threads : 1)
+    for (std::int64_t k = 0; k < nb; ++k) {
+        BondState& s = m_bonds[k];
+        m_brokeNow[k] = 0;
+        if (s.mode != BondMode::Intact) {
+            m_forceB[k].setZero();
+            m_torqueA[k].setZero();
+            m_torqueB[k].setZero();
+            continue;
+        }
+        const Vec3& xA = p.position[s.a];
+        const Vec3& xB = p.position[s.b];
+        const double rA = p.radius[s.a], rB = p.radius[s.b];
+        const Vec3 d = xB - xA;
+        const double dist = d.norm();
+        const Vec3 n = d / dist;
+        const Vec3& wA = p.angularVelocity[s.a];
+        const Vec3& wB = p.angularVelocity[s.b];
+
+        const double spin = 0.5 * (wA + wB).dot(n) * dt;
+        s.shearForce = turnWithPlane(s.shearForce, s.normal, n, spin);
+        s.bendMoment = turnWithPlane(s.bendMoment, s.normal, n, spin);
+        s.normal = n;
+
+        // The velocities describe the motion over the step just taken, so the relative motion
+        // is measured on the mid-step geometry (positions minus half a step of velocity);
+        // with end-of-step lever arms a rigid rotation by alpha per step would stretch the
+        // bond by alpha^2 d / 2 per step.
+        const Vec3 xAm = xA - p.velocity[s.a] * (0.5 * dt);
+        const Vec3 xBm = xB - p.velocity[s.b] * (0.5 * dt);
+        const Vec3 dm = xBm - xAm;
+        const Vec3 nm = dm.normalized();
+        const Vec3 xcm = xAm + nm * (rA + 0.5 * (dm.norm() - rA - rB));
+        const Vec3 vc = (p.velocity[s.b] + wB.cross(xcm - xBm)) - (p.velocity[s.a] + wA.cross(xcm - xAm));
+        const double vn = vc.dot(nm);
+        Vec3 dUs = (vc - nm * vn) * dt;
+        dUs -= n * n.dot(dUs);
+        const double dUn = -vn * dt;
+        const Vec3 dTheta = (wB - wA) * dt;
+        const double dThetaN = dTheta.dot(n);
+        const Vec3 dThetaS = dTheta - n * dThetaN;
+        const Vec3 xc = xA + n * (rA + 0.5 * (dist - rA - rB));
+
+        const Section sec = section(s.radius);
+        s.normalForce += kn * sec.area * dUn;
+        s.shearForce -= ks * sec.area * dUs;
+        s.twistMoment -= ks * sec.polar * dThetaN;
+        s.bendMoment -= kn * sec.inertia * dThetaS;
+
+        const double sigmaMax = -s.normalForce / sec.area + s.bendMoment.norm() * s.radius / sec.inertia;
+        const double tauMax = s.shearForce.norm() / sec.area + std::abs(s.twistMoment) * s.radius / sec.polar;
+        const double tauC = cohesion + std::max(0.0, s.normalForce / sec.area) * tanPhi;
+        if (sigmaMax >= sigmaC || tauMax >= tauC) {
+            s.mode = sigmaMax >= sigmaC ? BondMode::Tension : BondMode::Shear;
+            s.breakTime = time;
+            m_brokeNow[k] = 1;
+            m_forceB[k].setZero();
+            m_torqueA[k].setZero();
+            m_torqueB[k].setZero();
+            continue;
+        }
+        const Vec3 fB = n * s.normalForce + s.shearForce;
+        const Vec3 mB = n * s.twistMoment + s.bendMoment;
+        m_forceB[k] = fB;
+        m_torqueB[k] = mB + (xc - xB).cross(fB);
+        m_torqueA[k] = -mB + (xc - xA).cross(-fB);
+    }
+
+    // Record breaks in bond order (deterministic), with their stored energy before zeroing.
+    for (std::int64_t k = 0; k < nb; ++k) {
+        if (!m_brokeNow[k]) continue;
+        BondState& s = m_bonds[k];
+        const Section sec = section(s.radius);
+        m_releasedEnergy += s.normalForce * s.normalForce / (2 * kn * sec.area) +
+                            s.shearForce.squaredNorm() / (2 * ks * sec.area) +
+                            s.twistMoment * s.twistMoment / (2 * ks * sec.polar) +
+                            s.bendMoment.squaredNorm() / (2 * kn * sec.inertia);
+        const Vec3& xA = p.position[s.a];
+        const double rA = p.radius[s.a], rB = p.radius[s.b];
+        const double dist = (p.position[s.b] - xA).norm();
+        BondBreak br;
+        br.bond = k;
+        br.time = time;
+        br.position = xA + s.normal * (rA + 0.5 * (dist - rA - rB));
+        br.mode = s.mode;
+        m_breaks.push_back(br);
+        s.normalForce = 0.0;
+        s.shearForce.setZero();
+        s.twistMoment = 0.0;
+        s.bendMoment.setZero();
+        ++m_brokenCount;
+    }
+
+    const std::int64_t np = static_cast<std::int64_t>(p.count);
+#pragma omp parallel for schedule(static) num_threads(threads > 0 ? threads : 1)
+    for (std::int64_t i = 0; i < np; ++i) {
+        const std::int64_t begin = m_adjStart[i], end = m_adjStart[i + 1];
+        if (begin == end) continue;
+        Vec3 f = Vec3::Zero(), t = Vec3::Zero();
+        for (std::int64_t e = begin; e < end; ++e) {
+            const auto [k, isB] = m_adj[e];
+            if (isB) {
+                f += m_forceB[k];
+                t += m_torqueB[k];
+            } else {
+                f -= m_forceB[k];
+                t += m_torqueA[k];
+            }
+        }
+        p.force[i] += f;
+        p.torque[i] += t;
+    }
+}
+
+double ParallelBonds::elasticEnergy() const {
+    const double kn = m_params.normalStiffness, ks = m_params.shearStiffness;
+    double e = 0.0;
+    for (const BondState& s : m_bonds) {
+        if (s.mode != BondMode::Intact) continue;
+        const Section sec = section(s.radius);
+        e += s.normalForce * s.normalForce / (2 * kn * sec.area) +
+             s.shearForce.squaredNorm() / (2 * ks * sec.area) +
+             s.twistMoment * s.twistMoment / (2 * ks * sec.polar) +
+             s.bendMoment.squaredNorm() / (2 * kn * sec.inertia);
+    }
+    return e;
+}
+
+double ParallelBonds::maxParticleStiffness(const double* radius, std::size_t particleCount) const {
+    std::vector<double> trans(particleCount, 0.0), rot(particleCount, 0.0);
+    const double kn = m_params.normalStiffness, ks = m_params.shearStiffness;
+    for (const BondState& s : m_bonds) {
+        if (s.mode != BondMode::Intact) continue;
+        const Section sec = section(s.radius);
+        const double kt = std::max(kn, ks) * sec.area;
+        trans[s.a] += kt;
+        trans[s.b] += kt;
+        for (std::int32_t i : {s.a, s.b}) {
+            const double r2 = radius[i] * radius[i];
+            rot[i] += (kn * sec.inertia + ks * sec.area * r2) / (0.4 * r2);
+        }
+    }
+    double k = 0.0;
+    for (std::size_t i = 0; i < particleCount; ++i) k = std::max({k, trans[i], rot[i]});
+    return k;
+}
+
+void ParallelBonds::save(std::ostream& out) const {
+    put(out, kMagic);
+    put(out, static_cast<std::uint64_t>(m_bonds.size()));
+    put(out, static_cast<std::uint64_t>(m_brokenCount));
+    put(out, m_releasedEnergy);
+    for (const BondState& s : m_bonds) {
+        put(out, s.a);
+        put(out, s.b);
+        put(out, s.radius);
+        put(out, s.normalForce);
+        putVec(out, s.shearForce);
+        put(out, s.twistMoment);
+        putVec(out, s.bendMoment);
+        putVec(out, s.normal);
+        put(out, static_cast<std::int32_t>(s.mode));
+        put(out, s.breakTime);
+    }
+    put(out, static_cast<std::uint64_t>(m_breaks.size()));
+    for (const BondBreak& b : m_breaks) {
+        put(out, b.bond);
+        put(out, b.time);
+        putVec(out, b.position);
+        put(out, static_cast<std::int32_t>(b.mode));
+    }
+}
+
+void ParallelBonds::load(std::istream& in) {
+    std::uint64_t magic = 0, n = 0, broken = 0;
+    get(in, magic);
+    if (!in || magic != kMagic)
+        throw SimulationError(0, 0.0, -1, "checkpoint: parallel bond block is missing or corrupt");
+    get(in, n);
+    get(in, broken);
+    get(in, m_releasedEnergy);
+    m_bonds.assign(n, BondState{});
+    for (BondState& s : m_bonds) {
+        std::int32_t mode = 0;
+        get(in, s.a);
+        get(in, s.b);
+        get(in, s.radius);
+        get(in, s.normalForce);
+        getVec(in, s.shearForce);
+        get(in, s.twistMoment);
+        getVec(in, s.bendMoment);
+        getVec(in, s.normal);
+        get(in, mode);
+        get(in, s.breakTime);
+        s.mode = static_cast<BondMode>(mode);
+    }
+    std::uint64_t nBreaks = 0;
+    get(in, nBreaks);
+    m_breaks.assign(nBreaks, BondBreak{});
+    for (BondBreak& b : m_breaks) {
+        std::int32_t mode = 0;
+        get(in, b.bond);
+        get(in, b.time);
+        getVec(in, b.position);
+        get(in, mode);
+        b.mode = static_cast<BondMode>(mode);
+    }
+    if (!in) throw SimulationError(0, 0.0, -1, "checkpoint: parallel bond block is truncated");
+    m_brokenCount = broken;
+    m_adjValid = false;
+}
+
+}  // namespace rockslide::dem
