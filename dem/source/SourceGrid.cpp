@@ -1,0 +1,99 @@
+#include "dem/source/SourceGrid.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "pipeline/Errors.hpp"
+
+namespace rockslide::dem {
+
+bool SourceGrid::cellOf(double x, double y, int& col, int& row) const {
+    const double c = std::floor((x - originX) / cellSize);
+    const double r = std::floor((originY - y) / cellSize);
+    if (!(c >= 0 && r >= 0 && c < cols && r < rows)) return false;
+    col = static_cast<int>(c);
+    row = static_cast<int>(r);
+    return true;
+}
+
+std::int32_t SourceGrid::partAt(double x, double y) const {
+    int c = 0, r = 0;
+    if (!cellOf(x, y, c, r)) return 0;
+    return thickness[index(c, r)] > 0.0 ? part[index(c, r)] : 0;
+}
+
+double SourceGrid::bilinear(const std::vector<double>& field, double x, double y) const {
+    const double fc = std::clamp((x - originX) / cellSize - 0.5, 0.0, cols - 1.0);
+    const double fr = std::clamp((originY - y) / cellSize - 0.5, 0.0, rows - 1.0);
+    const int c0 = std::min(static_cast<int>(fc), std::max(cols - 2, 0));
+    const int r0 = std::min(static_cast<int>(fr), std::max(rows - 2, 0));
+    const int c1 = std::min(c0 + 1, cols - 1), r1 = std::min(r0 + 1, rows - 1);
+    const double tx = fc - c0, ty = fr - r0;
+    const double a = field[index(c0, r0)] * (1 - tx) + field[index(c1, r0)] * tx;
+    const double b = field[index(c0, r1)] * (1 - tx) + field[index(c1, r1)] * tx;
+    return a * (1 - ty) + b * ty;
+}
+
+double SourceGrid::bottomAt(double x, double y) const { return bilinear(bottom, x, y); }
+
+double SourceGrid::topAt(double x, double y) const {
+    // Thickness interpolated over source cells only (weights renormalised), so the top surface
+    // does not taper to zero within half a cell of the part outline.
+    const double fc = std::clamp((x - originX) / cellSize - 0.5, 0.0, cols - 1.0);
+    const double fr = std::clamp((originY - y) / cellSize - 0.5, 0.0, rows - 1.0);
+    const int c0 = std::min(static_cast<int>(fc), std::max(cols - 2, 0));
+    const int r0 = std::min(static_cast<int>(fr), std::max(rows - 2, 0));
+    const double tx = fc - c0, ty = fr - r0;
+    double sum = 0.0, weight = 0.0;
+    for (int dr = 0; dr < 2; ++dr)
+        for (int dc = 0; dc < 2; ++dc) {
+            const std::size_t k = index(std::min(c0 + dc, cols - 1), std::min(r0 + dr, rows - 1));
+            if (!(part[k] > 0 && thickness[k] > 0)) continue;
+            const double w = (dc ? tx : 1 - tx) * (dr ? ty : 1 - ty) + 1e-12;
+            sum += w * thickness[k];
+            weight += w;
+        }
+    return bilinear(bottom, x, y) + (weight > 0 ? sum / weight : 0.0);
+}
+
+Vec3 SourceGrid::bottomNormal(double x, double y) const {
+    const double h = cellSize;
+    const double dzdx = (bottomAt(x + h, y) - bottomAt(x - h, y)) / (2 * h);
+    const double dzdy = (bottomAt(x, y + h) - bottomAt(x, y - h)) / (2 * h);
+    return Vec3(-dzdx, -dzdy, 1.0).normalized();
+}
+
+double SourceGrid::bulkVolume() const {
+    double v = 0.0;
+    for (std::size_t i = 0; i < thickness.size(); ++i)
+        if (part[i] > 0 && thickness[i] > 0) v += thickness[i];
+    return v * cellSize * cellSize;
+}
+
+void SourceGrid::check() const {
+    const std::size_t n = static_cast<std::size_t>(cols) * rows;
+    if (cols < 2 || rows < 2 || !(cellSize > 0) || bottom.size() != n || thickness.size() != n ||
+        part.size() != n)
+        throw SimulationError(0, 0.0, -1,
+                              "source grid: bottom, thickness and part must all be " +
+                                  std::to_string(cols) + " x " + std::to_string(rows) +
+                                  " (at least 2 x 2) with a positive cell size");
+    std::size_t inside = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        if (!std::isfinite(bottom[i]))
+            throw SimulationError(0, 0.0, -1,
+                                  "source grid: slip-surface elevation is not finite at cell " +
+                                      std::to_string(i) + " (fill DEM nodata first)");
+        if (part[i] > 0 && thickness[i] > 0) {
+            if (part[i] > 3)
+                throw SimulationError(0, 0.0, -1, "source grid: part id " + std::to_string(part[i]) +
+                                                      " at cell " + std::to_string(i) + " (expected 1..3)");
+            ++inside;
+        }
+    }
+    if (inside == 0)
+        throw SimulationError(0, 0.0, -1, "source grid: no cell has both a part id and a thickness > 0");
+}
+
+}  // namespace rockslide::dem

@@ -1,0 +1,115 @@
+// Source packing on a synthetic inclined slab split into three parts.
+#include <chrono>
+#include <cmath>
+#include <numbers>
+
+#include <gtest/gtest.h>
+
+#include "dem/source/SourcePacker.hpp"
+#include "pipeline/Errors.hpp"
+
+using namespace rockslide::dem;
+
+namespace {
+
+// A 600 m x 450 m slab, 30 m thick, on a plane dipping 32 deg towards -y; parts I/II/III are
+// bands across x (scarps at x = 200 m and 400 m).
+SourceGrid slab() {
+    SourceGrid g;
+    g.cols = 30;
+    g.rows = 24;
+    g.cellSize = 20.0;
+    g.originX = 0.0;
+    g.originY = 480.0;
+    const std::size_t n = static_cast<std::size_t>(g.cols) * g.rows;
+    g.bottom.resize(n);
+    g.thickness.assign(n, 0.0);
+    g.part.assign(n, 0);
+    const double tanDip = std::tan(32.0 * std::numbers::pi / 180.0);
+    for (int r = 0; r < g.rows; ++r)
+        for (int c = 0; c < g.cols; ++c) {
+            const double x = g.originX + (c + 0.5) * g.cellSize, y = g.originY - (r + 0.5) * g.cellSize;
+            g.bottom[g.index(c, r)] = 1000.0 + y * tanDip;
+            if (r >= 1 && r < 23) {
+                g.thickness[g.index(c, r)] = 30.0;
+                g.part[g.index(c, r)] = x < 200 ? 1 : (x < 400 ? 2 : 3);
+            }
+        }
+    return g;
+}
+
+}  // namespace
+
+TEST(SourcePacker, DensePackInsideVolumeWithBondsWithinParts) {
+    const SourceGrid g = slab();
+    PackingOptions o;
+    o.count = 1500;
+    o.monitors = {5, 6, 7};
+    const auto t0 = std::chrono::steady_clock::now();
+    const SourcePacking p = SourcePacker(o).pack(g);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    EXPECT_LT(seconds, 20.0);
+    ASSERT_EQ(p.position.size(), 1500u);
+    EXPECT_NEAR(p.bulkVolume, 600.0 * 440.0 * 30.0, 1.0);
+    // A jammed random pack between two walls only a few diameters apart: porosity well above
+    // random close packing (0.36) but far below a loose cloud.
+    EXPECT_GT(p.porosity, 0.36);
+    EXPECT_LT(p.porosity, 0.55);
+    EXPECT_GT(p.coordinationNumber, 3.0);
+    double rMin = 1e300, rMax = 0;
+    for (std::size_t i = 0; i < p.radius.size(); ++i) {
+        rMin = std::min(rMin, p.radius[i]);
+        rMax = std::max(rMax, p.radius[i]);
+        const Vec3& x = p.position[i];
+        const Vec3 nrm = g.bottomNormal(x.x(), x.y());
+        EXPECT_GE((x.z() - g.bottomAt(x.x(), x.y())) * nrm.z(), p.radius[i] * (1 - 1e-9));
+        EXPECT_GE((g.topAt(x.x(), x.y()) - x.z()) * nrm.z(), p.radius[i] * (1 - 1e-9));
+    }
+    EXPECT_LE(rMax / rMin, 1.66 + 1e-9);
+    EXPECT_GT(rMax / rMin, 1.5);
+    // No two spheres overlap.
+    for (std::size_t i = 0; i < p.position.size(); ++i)
+        for (std::size_t j = i + 1; j < p.position.size(); ++j)
+            ASSERT_GE((p.position[i] - p.position[j]).norm(), p.radius[i] + p.radius[j] - 1e-9);
+    // Parts from the polygons; bonds never across a scarp; there are neighbours across them.
+    for (std::size_t i = 0; i < p.position.size(); ++i)
+        EXPECT_EQ(p.part[i], p.position[i].x() < 200 ? 1 : (p.position[i].x() < 400 ? 2 : 3));
+    EXPECT_GT(p.bonds.size(), 1500u);
+    for (const auto& [a, b] : p.bonds) EXPECT_EQ(p.part[a], p.part[b]);
+    EXPECT_GT(p.crossPartNeighbours, 0u);
+    // Monitors: the requested count per part, near the top surface, numbered 1..18.
+    int count[3] = {0, 0, 0};
+    std::vector<int> seen(19, 0);
+    for (std::size_t i = 0; i < p.position.size(); ++i) {
+        if (!p.monitor[i]) continue;
+        ++count[p.part[i] - 1];
+        ++seen[p.monitor[i]];
+        EXPECT_LE(g.topAt(p.position[i].x(), p.position[i].y()) - p.position[i].z(), 2.0 * p.radius[i] + 1e-9);
+    }
+    EXPECT_EQ(count[0], 5);
+    EXPECT_EQ(count[1], 6);
+    EXPECT_EQ(count[2], 7);
+    for (int m = 1; m <= 18; ++m) EXPECT_EQ(seen[m], 1);
+}
+
+TEST(SourcePacker, DeterministicForSeedAndThreads) {
+    const SourceGrid g = slab();
+    PackingOptions o;
+    o.count = 400;
+    o.monitors = {2, 2, 2};
+    const SourcePacking a = SourcePacker(o).pack(g);
+    o.threads = 2;
+    const SourcePacking b = SourcePacker(o).pack(g);
+    ASSERT_EQ(a.position.size(), b.position.size());
+    for (std::size_t i = 0; i < a.position.size(); ++i) ASSERT_EQ(a.position[i], b.position[i]);
+    EXPECT_EQ(a.bonds, b.bonds);
+    o.seed = 7;
+    const SourcePacking c = SourcePacker(o).pack(g);
+    EXPECT_NE(a.position[0], c.position[0]);
+}
+
+TEST(SourcePacker, RejectsAnEmptySource) {
+    SourceGrid g = slab();
+    std::fill(g.part.begin(), g.part.end(), 0);
+    EXPECT_THROW(SourcePacker(PackingOptions{}).pack(g), rockslide::SimulationError);
+}
