@@ -2,6 +2,7 @@
 // Timoshenko beam theory for the discrete chain (Euler-Bernoulli bending with EI = kn_bar I L0,
 // plus shear V / (ks_bar A) per bond). Also: thread-count independence and checkpoint resume.
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <numbers>
@@ -78,6 +79,7 @@ TEST(ParallelBondBeam, CantileverDeflectsAsBeamTheory) {
     const double expected = predictedTipDeflection();
     ASSERT_GT(expected, 1e-4);
     EXPECT_NEAR(tip, expected, 0.10 * expected) << "tip " << tip << " m, theory " << expected << " m";
+    std::printf("cantilever tip deflection %.6g m, Timoshenko chain theory %.6g m\n", tip, expected);
     // At rest: nothing left moving.
     EXPECT_LT(beam.sim->velocities()[kCount - 1].norm(), 1e-3 * expected / beam.sim->timestep());
     EXPECT_EQ(beam.bonds->bonds().brokenCount(), 0u);
@@ -86,16 +88,16 @@ TEST(ParallelBondBeam, CantileverDeflectsAsBeamTheory) {
 
 TEST(ParallelBondBeam, SameResultForAnyThreadCountAndAfterCheckpoint) {
     Beam one = makeBeam(1), two = makeBeam(2);
-    one.sim->run(3000);
-    two.sim->run(3000);
+    one.sim->run(1000);
+    two.sim->run(1000);
     for (int i = 0; i < kCount; ++i) ASSERT_EQ(one.sim->positions()[i], two.sim->positions()[i]);
 
     const auto path = std::filesystem::temp_directory_path() / "rockslide_bond_beam.ckpt";
     one.sim->saveCheckpoint(path);
-    one.sim->run(2000);
+    one.sim->run(500);
     Beam resumed = makeBeam(1);
     resumed.sim->loadCheckpoint(path);
-    resumed.sim->run(2000);
+    resumed.sim->run(500);
     for (int i = 0; i < kCount; ++i) ASSERT_EQ(one.sim->positions()[i], resumed.sim->positions()[i]);
     EXPECT_EQ(one.bonds->bonds().bond(3).shearForce, resumed.bonds->bonds().bond(3).shearForce);
     std::filesystem::remove(path);

@@ -1,0 +1,26 @@
+#pragma once
+// `simulate`: the avalanche. Builds the engine from source.h5 (spheres, parts, bonds,
+// monitors) and terrain.mesh's mesh.h5 (walls), holds each part fixed until its release time,
+// gives it the Table 3 initial velocity (paper frame X/Y/Z, rotated into east/north/up by
+// frame_y_azimuth_deg), runs to end_time_s or until the mass has stopped, and writes
+// simulation.h5 (snapshots, 0.1 s series, bond breaks) and summary.json. Checkpoints in the
+// stage's scratch folder: a killed run resumes from the last one.
+#include "pipeline/Stage.hpp"
+
+namespace rockslide {
+
+class SimulateStage : public Stage {
+public:
+    std::string name() const override { return "simulate"; }
+    std::string summary() const override {
+        return "run the bonded-particle avalanche on the terrain mesh with staged release";
+    }
+    void declareOptions(OptionSet& options) const override;
+    std::vector<std::string> inputs(const Options& options) const override {
+        return {"source", "terrain.mesh", "terrain.site"};
+    }
+    void validate(const Options& options, Validator& v) const override;
+    void run(StageContext& ctx) const override;
+};
+
+}  // namespace rockslide

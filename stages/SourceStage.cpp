@@ -1,0 +1,148 @@
+#include "stages/SourceStage.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <nlohmann/json.hpp>
+
+#include "dem/source/SourcePacker.hpp"
+#include "pipeline/AtomicFile.hpp"
+#include "pipeline/Errors.hpp"
+#include "pipeline/Hdf5File.hpp"
+#include "pipeline/Log.hpp"
+#include "pipeline/StageContext.hpp"
+#include "terrain/RasterIo.hpp"
+
+namespace rockslide {
+
+void SourceStage::declareOptions(OptionSet& o) const {
+    o.add("particle_count", OptionType::Integer, "number of spheres in the source").defaultValue(12500).min(10);
+    o.add("radius_ratio", OptionType::Number, "Rmax / Rmin, radii uniform between").unit("1").defaultValue(1.66).min(1.0);
+    o.add("seed", OptionType::Integer, "random seed of the packing").defaultValue(20080512).min(0);
+    o.add("bond_gap_ratio", OptionType::Number,
+          "pairs with a surface gap <= this x min(Ri, Rj) are neighbours; bonded within a part")
+        .unit("1").defaultValue(0.05).min(0.0).max(1.0);
+    o.add("monitors", OptionType::NumberList, "monitoring particles in parts I, II, III (paper: 15, 16, 25)")
+        .defaultValue(nlohmann::json::array({15, 16, 25})).listSize(3, 3);
+    o.add("overlap_tolerance", OptionType::Number, "mean overlap / radius accepted after each growth step")
+        .unit("1").defaultValue(2e-3).min(1e-5).max(0.05);
+}
+
+void SourceStage::run(StageContext& ctx) const {
+    const Options& opt = ctx.options();
+    const auto siteDir = ctx.inputDir("terrain.site");
+    const auto ingestDir = ctx.inputDir("terrain.ingest");
+    const Raster dem = readRaster(ingestDir / "dem.tif");
+    const Raster thick = readRaster(siteDir / "source_thickness.tif");
+    const Raster parts = readRaster(siteDir / "source_parts.tif");
+    // The local frame's origin: the DEM's south-west corner (CONTRACTS.md).
+    const double originX = dem.minX(), originY = dem.minY();
+
+    // The source grid: the site rasters' cells with a part, cropped with a one-cell margin,
+    // slip-surface elevation sampled from the DEM.
+    int c0 = thick.cols(), c1 = -1, r0 = thick.rows(), r1 = -1;
+    for (int r = 0; r < parts.rows(); ++r)
+        for (int c = 0; c < parts.cols(); ++c) {
+            const double p = parts.at(c, r), t = thick.at(c, r);
+            if (std::isfinite(p) && p > 0 && std::isfinite(t) && t > 0) {
+                c0 = std::min(c0, c);
+                c1 = std::max(c1, c);
+                r0 = std::min(r0, r);
+                r1 = std::max(r1, r);
+            }
+        }
+    if (c1 < 0)
+        throw IoError((siteDir / "source_parts.tif").string(), "no cell has a part id and a thickness > 0",
+                      "check terrain.site's source outputs");
+    c0 = std::max(0, c0 - 1);
+    r0 = std::max(0, r0 - 1);
+    c1 = std::min(parts.cols() - 1, c1 + 1);
+    r1 = std::min(parts.rows() - 1, r1 + 1);
+    dem::SourceGrid grid;
+    grid.cols = c1 - c0 + 1;
+    grid.rows = r1 - r0 + 1;
+    grid.cellSize = parts.cellSize();
+    grid.originX = parts.originX() + c0 * parts.cellSize() - originX;
+    grid.originY = parts.originY() - r0 * parts.cellSize() - originY;
+    for (int r = r0; r <= r1; ++r)
+        for (int c = c0; c <= c1; ++c) {
+            const double x = parts.cellCenterX(c), y = parts.cellCenterY(r);
+            const double z = dem.sample(x, y);
+            if (!std::isfinite(z))
+                throw IoError((ingestDir / "dem.tif").string(), "no elevation under the source at x = " +
+                                                                    std::to_string(x) + ", y = " + std::to_string(y));
+            grid.bottom.push_back(z);
+            const double t = thick.at(c, r), p = parts.at(c, r);
+            const bool in = std::isfinite(t) && t > 0 && std::isfinite(p) && p > 0;
+            grid.thickness.push_back(in ? t : 0.0);
+            grid.part.push_back(in ? static_cast<std::int32_t>(std::lround(p)) : 0);
+        }
+
+    dem::PackingOptions po;
+    po.count = static_cast<int>(opt.integer("particle_count"));
+    po.radiusRatio = opt.number("radius_ratio");
+    po.seed = static_cast<std::uint64_t>(opt.integer("seed"));
+    po.bondGapRatio = opt.number("bond_gap_ratio");
+    const auto monitors = opt.numbers("monitors");
+    for (int k = 0; k < 3; ++k) po.monitors[k] = static_cast<int>(monitors[k]);
+    po.overlapTolerance = opt.number("overlap_tolerance");
+    po.threads = ctx.threads();
+    ctx.progress().begin("packing", 1.0, "packs");
+    const dem::SourcePacking pack = dem::SourcePacker(po).pack(grid);
+    ctx.progress().end();
+
+    const std::size_t n = pack.position.size();
+    {
+        Hdf5File h5(ctx.output("source.h5"), Hdf5File::Mode::Create);
+        std::vector<double> pos(3 * n);
+        for (std::size_t i = 0; i < n; ++i)
+            for (int d = 0; d < 3; ++d) pos[3 * i + d] = pack.position[i][d];
+        h5.write("particles/position", pos, {n, 3});
+        h5.write("particles/radius", pack.radius);
+        h5.write("particles/part", pack.part);
+        h5.write("particles/monitor", pack.monitor);
+        std::vector<std::int32_t> pairs;
+        for (const auto& [a, b] : pack.bonds) {
+            pairs.push_back(a);
+            pairs.push_back(b);
+        }
+        h5.write("bonds/pairs", pairs, {pack.bonds.size(), 2});
+        h5.setAttribute("/", "origin_x", originX);
+        h5.setAttribute("/", "origin_y", originY);
+        h5.setAttribute("/", "epsg", static_cast<std::int64_t>(dem.epsg()));
+        h5.setAttribute("/", "porosity", pack.porosity);
+        h5.setAttribute("/", "coordination_number", pack.coordinationNumber);
+        h5.setAttribute("/", "bulk_volume_m3", pack.bulkVolume);
+        h5.setAttribute("/", "solid_volume_m3", pack.solidVolume);
+        h5.stampProvenance(ctx.provenance());
+    }
+    const auto [rMin, rMax] = std::minmax_element(pack.radius.begin(), pack.radius.end());
+    nlohmann::json j = {
+        {"particles", n},
+        {"bonds", pack.bonds.size()},
+        {"porosity", pack.porosity},
+        {"coordination_number", pack.coordinationNumber},
+        {"bond_coordination_number", pack.bondCoordination},
+        {"cross_scarp_neighbours_unbonded", pack.crossPartNeighbours},
+        {"bulk_volume_m3", pack.bulkVolume},
+        {"solid_volume_m3", pack.solidVolume},
+        {"radius_min_m", *rMin},
+        {"radius_max_m", *rMax},
+        {"particles_per_part", pack.partCount},
+        {"growth_steps", pack.growthSteps},
+        {"relaxation_sweeps", pack.sweeps},
+        {"origin_x", originX},
+        {"origin_y", originY},
+        {"provenance", ctx.provenance().toJson()},
+    };
+    writeFileAtomic(ctx.output("source.json"), j.dump(2));
+    ctx.summary()["particles"] = n;
+    ctx.summary()["bonds"] = pack.bonds.size();
+    ctx.summary()["porosity"] = pack.porosity;
+    ctx.summary()["coordination_number"] = pack.coordinationNumber;
+    ctx.summary()["solid_volume_m3"] = pack.solidVolume;
+    log::info("source: {} particles, {} bonds, porosity {:.3f}, coordination {:.2f}, solid {:.3g} m3", n,
+              pack.bonds.size(), pack.porosity, pack.coordinationNumber, pack.solidVolume);
+}
+
+}  // namespace rockslide
