@@ -25,7 +25,7 @@ void SourceStage::declareOptions(OptionSet& o) const {
     o.add("monitors", OptionType::NumberList, "monitoring particles in parts I, II, III (paper: 15, 16, 25)")
         .defaultValue(nlohmann::json::array({15, 16, 25})).listSize(3, 3);
     o.add("overlap_tolerance", OptionType::Number, "mean overlap / radius accepted after each growth step")
-        .unit("1").defaultValue(2e-3).min(1e-5).max(0.05);
+        .unit("1").defaultValue(5e-2).min(1e-4).max(0.2);
 }
 
 void SourceStage::run(StageContext& ctx) const {

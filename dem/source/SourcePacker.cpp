@@ -65,6 +65,53 @@ private:
     std::vector<std::int32_t> m_items;
 };
 
+// Verlet neighbour lists (pairs closer than r_i + r_j + skin), rebuilt only when particles have
+// moved or grown by more than the skin allows, so a sweep visits ~12 candidates, not ~80.
+class NeighbourList {
+public:
+    void ensure(const std::vector<Vec3>& x, const std::vector<double>& r, double rMax, CellGrid& cells,
+                int threads) {
+        if (valid(x, r)) return;
+        m_skin = 0.3 * rMax;
+        cells.build(x, 2.0 * rMax + m_skin);
+        const std::int64_t n = static_cast<std::int64_t>(x.size());
+        std::vector<std::vector<std::int32_t>> lists(n);
+#pragma omp parallel for schedule(static) num_threads(threads)
+        for (std::int64_t i = 0; i < n; ++i) {
+            cells.forNeighbours(x[i], [&](std::int32_t j) {
+                if (j != i && (x[i] - x[j]).norm() < r[i] + r[j] + m_skin) lists[i].push_back(j);
+            });
+            std::sort(lists[i].begin(), lists[i].end());
+        }
+        m_start.assign(n + 1, 0);
+        for (std::int64_t i = 0; i < n; ++i) m_start[i + 1] = m_start[i] + static_cast<std::int64_t>(lists[i].size());
+        m_items.resize(m_start[n]);
+        for (std::int64_t i = 0; i < n; ++i) std::copy(lists[i].begin(), lists[i].end(), m_items.begin() + m_start[i]);
+        m_x = x;
+        m_r = r;
+    }
+    template <typename F>
+    void forNeighbours(std::int64_t i, F&& f) const {
+        for (std::int64_t e = m_start[i]; e < m_start[i + 1]; ++e) f(m_items[e]);
+    }
+
+private:
+    bool valid(const std::vector<Vec3>& x, const std::vector<double>& r) const {
+        if (m_x.size() != x.size()) return false;
+        double moved = 0.0, grown = 0.0;
+        for (std::size_t i = 0; i < x.size(); ++i) {
+            moved = std::max(moved, (x[i] - m_x[i]).norm());
+            grown = std::max(grown, r[i] - m_r[i]);
+        }
+        return 2.0 * (moved + grown) < m_skin;
+    }
+    double m_skin = 0.0;
+    std::vector<Vec3> m_x;
+    std::vector<double> m_r;
+    std::vector<std::int64_t> m_start;
+    std::vector<std::int32_t> m_items;
+};
+
 // Signed clearance of a sphere from the slip surface and from the top surface, along the
 // slip-surface normal (vertical distance times n_z): negative means penetration.
 struct Clearance {
@@ -84,16 +131,15 @@ struct Residual {
 
 // One Jacobi relaxation sweep; returns the overlaps before the move.
 Residual relax(const SourceGrid& g, std::vector<Vec3>& x, const std::vector<double>& r, double rMax,
-             std::vector<Vec3>& move, CellGrid& cells, int threads) {
-    cells.build(x, 2.0 * rMax);
+             std::vector<Vec3>& move, CellGrid& cells, NeighbourList& list, int threads) {
+    list.ensure(x, r, rMax, cells, threads);
     const std::int64_t n = static_cast<std::int64_t>(x.size());
     double worst = 0.0, total = 0.0;
 #pragma omp parallel for schedule(static) num_threads(threads) reduction(max : worst) reduction(+ : total)
     for (std::int64_t i = 0; i < n; ++i) {
         Vec3 d = Vec3::Zero();
         double mine = 0.0;
-        cells.forNeighbours(x[i], [&](std::int32_t j) {
-            if (j == i) return;
+        list.forNeighbours(i, [&](std::int32_t j) {
             const Vec3 dx = x[i] - x[j];
             const double dist = dx.norm();
             const double overlap = r[i] + r[j] - dist;
@@ -191,6 +237,7 @@ SourcePacking SourcePacker::pack(const SourceGrid& g) const {
 
     // Radius expansion.
     CellGrid cells;
+    NeighbourList list;
     std::vector<Vec3> move(n);
     double rMax = *std::max_element(r.begin(), r.end());
     // A growth step is accepted when the mean overlap is below the tolerance and the largest
@@ -199,7 +246,7 @@ SourcePacking SourcePacker::pack(const SourceGrid& g) const {
     auto relaxAll = [&]() {
         Residual res;
         for (int s = 0; s < o.sweepsPerGrowth; ++s) {
-            res = relax(g, x, r, rMax, move, cells, threads);
+            res = relax(g, x, r, rMax, move, cells, list, threads);
             ++out.sweeps;
             if (res.mean < o.overlapTolerance && res.worst < 10 * o.overlapTolerance) return true;
         }
@@ -210,16 +257,19 @@ SourcePacking SourcePacker::pack(const SourceGrid& g) const {
         for (double& ri : r) ri *= 0.97;
         rMax *= 0.97;
     }
-    double growth = 1.04;
+    // Adaptive growth: a relaxed step lets the next one grow a little faster, a failed one is
+    // undone and halves the growth; the pack is jammed when the growth becomes negligible.
+    double growth = 1.02;
     std::vector<Vec3> savedX = x;
     std::vector<double> savedR = r;
-    for (int step = 0; step < o.maxGrowthSteps && growth - 1.0 > 2e-4; ++step) {
+    for (int step = 0; step < o.maxGrowthSteps && growth - 1.0 > 1e-4 && out.sweeps < o.maxSweeps; ++step) {
         for (double& ri : r) ri *= growth;
         rMax *= growth;
         ++out.growthSteps;
         if (relaxAll()) {
             savedX = x;
             savedR = r;
+            growth = 1.0 + std::min(0.02, 1.25 * (growth - 1.0));
         } else {
             x = savedX;
             r = savedR;
@@ -232,7 +282,7 @@ SourcePacking SourcePacker::pack(const SourceGrid& g) const {
     // Settle the accepted pack further before removing the residual overlaps.
     for (int s = 0; s < o.finalSweeps; ++s) {
         ++out.sweeps;
-        if (relax(g, x, r, rMax, move, cells, threads).worst < 0.1 * o.overlapTolerance) break;
+        if (relax(g, x, r, rMax, move, cells, list, threads).worst < 0.1 * o.overlapTolerance) break;
     }
 
     // Shrink each radius by half its largest pair overlap (all of a surface penetration), so

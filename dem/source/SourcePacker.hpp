@@ -30,11 +30,14 @@ struct PackingOptions {
     double bondGapRatio = 0.05;
     std::array<int, 3> monitors{15, 16, 25};  // monitoring particles in parts I, II, III
     // Mean overlap / radius accepted after a growth step (the largest may be ten times it);
-    // the final sweeps and a per-particle shrink remove what is left.
-    double overlapTolerance = 2e-3;
+    // the final sweeps and a per-particle shrink remove what is left. Loose on purpose: the
+    // relaxation is diffusive, so a strict tolerance spends the sweep budget on tiny growths
+    // (measured on a 12,500-sphere, 35 m slab: 2e-3 -> porosity 0.64, 5e-2 -> 0.46).
+    double overlapTolerance = 5e-2;
     int sweepsPerGrowth = 30;
-    int finalSweeps = 400;
-    int maxGrowthSteps = 600;
+    int finalSweeps = 300;
+    int maxGrowthSteps = 2000;
+    int maxSweeps = 600;  // bounds the run time (about 1 ms per 1000 particles per sweep)
     double initialSolidFraction = 0.25;
     int threads = 1;
 };
