@@ -10,13 +10,14 @@
 int main(int argc, char** argv) {
     using namespace rockslide::dem;
     if (argc < 2 || std::string(argv[1]) != "avalanche") {
-        std::fprintf(stderr, "usage: rockslide-bench avalanche --threads T [--steps N] [--data DIR] [--skin S]\n");
+        std::fprintf(stderr, "usage: rockslide-bench avalanche --threads T [--steps N] [--data DIR] [--skin S] [--resume CKPT] [--save CKPT]\n");
         return 2;
     }
     int threads = 1;
     long steps = 20000;
     double skin = 3.0;
     std::filesystem::path data = bench::defaultAvalancheData();
+    std::filesystem::path resume, save;
     for (int a = 2; a < argc; ++a) {
         const std::string k = argv[a];
         if (a + 1 >= argc) {
@@ -28,6 +29,8 @@ int main(int argc, char** argv) {
         else if (k == "--steps") steps = std::atol(v);
         else if (k == "--data") data = v;
         else if (k == "--skin") skin = std::atof(v);
+        else if (k == "--resume") resume = v;
+        else if (k == "--save") save = v;
         else {
             std::fprintf(stderr, "unknown option %s\n", k.c_str());
             return 2;
@@ -38,7 +41,7 @@ int main(int argc, char** argv) {
         return 2;
     }
     try {
-        const auto r = bench::runAvalanche(data, threads, steps, skin);
+        const auto r = bench::runAvalanche(data, threads, steps, skin, resume, save);
         std::printf("particles=%zu steps=%lld loop_time_s=%.3f rebuilds=%lld Z=%.3f bytes_per_particle=%.0f\n",
                     r.particles, static_cast<long long>(r.steps), r.loopSeconds,
                     static_cast<long long>(r.rebuilds), r.coordinationNumber, r.bytesPerParticle);

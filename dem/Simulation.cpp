@@ -312,8 +312,9 @@ std::int64_t Simulation::run(std::int64_t steps, const StepCallback& callback, s
     // on a loaded machine a barrier can wait a whole time slice). Results do not depend on it.
     const int nt = size() < 2048 ? 1 : threads();
     if (!s.forcesValid) {
+        // Forces at the start state: no time has passed, so no shear increment, no dissipation.
         s.ensureLists(*this, nt);
-        s.computeForces(*this, nt);
+        s.computeForces(*this, nt, 0.0);
         s.forcesValid = true;
     }
     const double dt = s.dt;
@@ -334,7 +335,7 @@ std::int64_t Simulation::run(std::int64_t steps, const StepCallback& callback, s
         }
         if (!s.listsValid || maxDisp2 > 0.25 * s.skin * s.skin) s.listsValid = false;
         s.ensureLists(*this, nt);
-        s.computeForces(*this, nt);
+        s.computeForces(*this, nt, dt);
         // Second kick.
 #pragma omp parallel for num_threads(nt) schedule(static)
         for (std::int64_t i = 0; i < n; ++i) {

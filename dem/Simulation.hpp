@@ -187,6 +187,7 @@ public:
     int threads() const;  // the thread count in use
 
     // --- diagnostics -----------------------------------------------------------------------
+    // Complete once forces have been evaluated (after any run() call; run(0) is enough).
     EnergyReport energy() const;
     // Number of touching particle neighbours of each particle (walls not counted), and the
     // mean over free, non-lost particles (the coordination number Z).

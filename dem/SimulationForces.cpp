@@ -60,10 +60,12 @@ inline void contactForce(const CompiledLaw& law, const Vec3& n, double delta, do
     const double fsn2 = fs.squaredNorm();
     Vec3 ft;
     if (fsn2 > lim * lim) {
-        // Sliding: the spring energy above the Coulomb limit is dissipated by friction.
-        if (kt > 0.0) tally.friction += (fsn2 - lim * lim) / (2.0 * kt);
+        // Sliding: friction dissipates the work of the tangential force on the relative motion
+        // less what the shear spring stored: D = -Ft.vt dt - (|Fs'|^2 - |Fs|^2) / (2 kt).
         fs *= lim / std::sqrt(fsn2);
         ft = fs;
+        tally.friction -= ft.dot(vt) * dt;
+        if (kt > 0.0) tally.friction -= (lim * lim - fs2) / (2.0 * kt);
         tally.damping += cn * vn * vn * dt;
     } else {
         const double ct = law.cSqrtT * std::sqrt(meff * kt) + law.cMassT * meff;
@@ -153,9 +155,9 @@ double springEnergy(const CompiledLaw& law, double delta, double rEff, const Vec
 
 }  // namespace
 
-void Simulation::Impl::computeForces(Simulation& sim, int nt) {
+void Simulation::Impl::computeForces(Simulation& sim, int nt, double stepDt) {
     const auto n = static_cast<std::int64_t>(sim.size());
-    const double dt = this->dt;
+    const double dt = stepDt;
     const std::int64_t nb = (n + kBlock - 1) / kBlock;
     blockFriction.assign(static_cast<std::size_t>(nb), 0.0);
     blockDamping.assign(static_cast<std::size_t>(nb), 0.0);
@@ -359,8 +361,19 @@ void Simulation::Impl::computeForces(Simulation& sim, int nt) {
 // delta^2.5) and shear springs 1/2 |Fs|^2 / k_t.
 double Simulation::Impl::elasticEnergy(const Simulation& sim) const {
     double e = 0.0;
-    if (!listsValid) return 0.0;
     const auto n = static_cast<std::int64_t>(sim.size());
+    if (!listsValid) {
+        // Before the first force evaluation: particle springs from the geometry (no shear yet);
+        // wall springs are known after the first run() call (run(0) is enough).
+        for (const auto& [i, j] : sim.neighbourPairs(0.0)) {
+            const ContactLaw* law = sim.contactLaw(sim.m_material[i], sim.m_material[j]);
+            if (!law) continue;
+            const double rs = sim.m_r[i] + sim.m_r[j];
+            const double dist = (sim.m_x[i] - sim.m_x[j]).norm();
+            e += springEnergy(detail::compileLaw(*law), rs - dist, sim.m_r[i] * sim.m_r[j] / rs, Vec3::Zero());
+        }
+        return e;
+    }
     for (std::int64_t i = 0; i < n; ++i) {
         for (std::int32_t k = pairStart[i]; k < pairStart[i + 1]; ++k) {
             const std::int32_t j = pairJ[k];

@@ -74,8 +74,10 @@ std::unique_ptr<Simulation> makeAvalanche(const std::filesystem::path& dataDir, 
     return sim;
 }
 
-AvalancheResult runAvalanche(const std::filesystem::path& dataDir, int threads, std::int64_t steps, double skin) {
+AvalancheResult runAvalanche(const std::filesystem::path& dataDir, int threads, std::int64_t steps, double skin,
+                             const std::filesystem::path& resumeFrom, const std::filesystem::path& saveTo) {
     auto sim = makeAvalanche(dataDir, threads, skin);
+    if (!resumeFrom.empty()) sim->loadCheckpoint(resumeFrom);
     AvalancheResult res;
     res.threads = sim->threads();
     res.particles = sim->size();
@@ -83,6 +85,7 @@ AvalancheResult runAvalanche(const std::filesystem::path& dataDir, int threads, 
     res.steps = sim->run(steps);
     const auto t1 = std::chrono::steady_clock::now();
     res.loopSeconds = std::chrono::duration<double>(t1 - t0).count();
+    if (!saveTo.empty()) sim->saveCheckpoint(saveTo);
     res.particleStepsPerSecond = static_cast<double>(res.particles) * static_cast<double>(res.steps) / res.loopSeconds;
     double mv = 0.0, m = 0.0;
     for (std::size_t i = 0; i < sim->size(); ++i) {

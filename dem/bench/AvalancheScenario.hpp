@@ -32,8 +32,10 @@ struct AvalancheResult {
 };
 
 // Runs `steps` steps and times the loop only (set-up excluded, as the peers' "Loop time").
+// Optionally resumes from / saves a checkpoint (for profiling the dense phase alone).
 AvalancheResult runAvalanche(const std::filesystem::path& dataDir, int threads, std::int64_t steps,
-                             double skin = 3.0);
+                             double skin = 3.0, const std::filesystem::path& resumeFrom = {},
+                             const std::filesystem::path& saveTo = {});
 
 // Where the shared peer scenario lives by default (/work/shared/bench/common, or the
 // ROCKSLIDE_BENCH_DATA environment variable).

@@ -90,7 +90,8 @@ struct Simulation::Impl {
     // Rebuilds the neighbour and wall candidate lists if invalid (SimulationNeighbours.cpp).
     void ensureLists(Simulation& sim, int nt);
     // Zeroes forces and torques, adds gravity, contacts, walls, modules, local damping.
-    void computeForces(Simulation& sim, int nt);
+    // stepDt: the time since the last evaluation (shear increments, dissipation); 0 at start.
+    void computeForces(Simulation& sim, int nt, double stepDt);
     double elasticEnergy(const Simulation& sim) const;
 };
 
