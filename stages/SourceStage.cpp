@@ -11,7 +11,12 @@
 #include "pipeline/Hdf5File.hpp"
 #include "pipeline/Log.hpp"
 #include "pipeline/StageContext.hpp"
+// terrain/RasterIo.hpp (readRaster) comes from the terrain branch; until it is merged the
+// stage compiles and reports what is missing when run.
+#if __has_include("terrain/RasterIo.hpp")
 #include "terrain/RasterIo.hpp"
+#define ROCKSLIDE_HAVE_RASTER_IO 1
+#endif
 
 namespace rockslide {
 
@@ -29,6 +34,9 @@ void SourceStage::declareOptions(OptionSet& o) const {
 }
 
 void SourceStage::run(StageContext& ctx) const {
+#ifndef ROCKSLIDE_HAVE_RASTER_IO
+    throw Error("source: this build lacks terrain/RasterIo.hpp (merge the terrain branch)");
+#else
     const Options& opt = ctx.options();
     const auto siteDir = ctx.inputDir("terrain.site");
     const auto ingestDir = ctx.inputDir("terrain.ingest");
@@ -143,6 +151,7 @@ void SourceStage::run(StageContext& ctx) const {
     ctx.summary()["solid_volume_m3"] = pack.solidVolume;
     log::info("source: {} particles, {} bonds, porosity {:.3f}, coordination {:.2f}, solid {:.3g} m3", n,
               pack.bonds.size(), pack.porosity, pack.coordinationNumber, pack.solidVolume);
+#endif
 }
 
 }  // namespace rockslide
