@@ -1,0 +1,177 @@
+#include "stages/analyse/RunoutMetrics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <string>
+
+#include "pipeline/Errors.hpp"
+
+namespace rockslide {
+
+namespace {
+nlohmann::json num(double v) {
+    return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
+}  // namespace
+
+double projectOntoPath(const std::vector<std::pair<double, double>>& path, double x, double y) {
+    if (path.size() < 2) throw Error("projectOntoPath: the path needs at least 2 vertices");
+    double best = std::numeric_limits<double>::infinity(), bestS = 0, s0 = 0;
+    for (std::size_t k = 0; k + 1 < path.size(); ++k) {
+        const double ax = path[k].first, ay = path[k].second;
+        const double dx = path[k + 1].first - ax, dy = path[k + 1].second - ay;
+        const double len2 = dx * dx + dy * dy, len = std::sqrt(len2);
+        const double t = len2 > 0 ? std::clamp(((x - ax) * dx + (y - ay) * dy) / len2, 0.0, 1.0) : 0.0;
+        const double px = ax + t * dx - x, py = ay + t * dy - y;
+        const double d2 = px * px + py * py;
+        if (d2 < best) {
+            best = d2;
+            bestS = s0 + t * len;
+        }
+        s0 += len;
+    }
+    return bestS;
+}
+
+RunoutMetrics computeRunout(const Raster& thickness, const Raster& ground, double crownX,
+                            double crownY, double crownZ,
+                            const std::vector<std::pair<double, double>>& path,
+                            const RunoutOptions& o) {
+    if (thickness.cols() != ground.cols() || thickness.rows() != ground.rows() ||
+        std::abs(thickness.originX() - ground.originX()) > 1e-6 * ground.cellSize() ||
+        std::abs(thickness.originY() - ground.originY()) > 1e-6 * ground.cellSize())
+        throw Error("computeRunout: the thickness raster is not on the DEM grid");
+    const int nc = thickness.cols(), nr = thickness.rows();
+    const double cellArea = thickness.cellSize() * thickness.cellSize();
+    RunoutMetrics m;
+    m.crownX = crownX;
+    m.crownY = crownY;
+    m.crownZ = crownZ;
+
+    double totalVolume = 0, areaCells = 0;
+    for (double t : thickness.data())
+        if (std::isfinite(t)) {
+            totalVolume += t * cellArea;
+            if (t >= o.areaThickness) areaCells += 1;
+        }
+    m.depositVolume = totalVolume;
+    m.depositArea = areaCells * cellArea;
+
+    // 8-connected patches of cells at or above the toe thickness.
+    std::vector<int> label(static_cast<std::size_t>(nc) * nr, -1);
+    std::vector<double> patchVolume;
+    std::vector<int> stack;
+    auto isDeposit = [&](int c, int r) {
+        const double t = thickness.at(c, r);
+        return std::isfinite(t) && t >= o.toeThickness;
+    };
+    for (int r = 0; r < nr; ++r)
+        for (int c = 0; c < nc; ++c) {
+            const int idx = r * nc + c;
+            if (label[idx] >= 0 || !isDeposit(c, r)) continue;
+            const int id = static_cast<int>(patchVolume.size());
+            patchVolume.push_back(0);
+            label[idx] = id;
+            stack.push_back(idx);
+            while (!stack.empty()) {
+                const int k = stack.back();
+                stack.pop_back();
+                const int kc = k % nc, kr = k / nc;
+                patchVolume[id] += thickness.at(kc, kr) * cellArea;
+                for (int dr = -1; dr <= 1; ++dr)
+                    for (int dc = -1; dc <= 1; ++dc) {
+                        const int c2 = kc + dc, r2 = kr + dr;
+                        if (c2 < 0 || r2 < 0 || c2 >= nc || r2 >= nr) continue;
+                        const int k2 = r2 * nc + c2;
+                        if (label[k2] >= 0 || !isDeposit(c2, r2)) continue;
+                        label[k2] = id;
+                        stack.push_back(k2);
+                    }
+            }
+        }
+    m.patches = static_cast<int>(patchVolume.size());
+    if (patchVolume.empty())
+        throw Error("computeRunout: no deposit cell reaches " + std::to_string(o.toeThickness) +
+                    " m (analyse.toe_thickness_m); the deposit is empty or thinner everywhere");
+    double depositPatchVolume = 0;
+    for (double v : patchVolume) depositPatchVolume += v;
+    std::vector<bool> keep(patchVolume.size());
+    for (std::size_t k = 0; k < patchVolume.size(); ++k) {
+        keep[k] = patchVolume[k] >= o.minPatchVolumeFraction * depositPatchVolume;
+        m.keptPatches += keep[k] ? 1 : 0;
+    }
+
+    double far = -1;
+    for (int r = 0; r < nr; ++r)
+        for (int c = 0; c < nc; ++c) {
+            const int id = label[r * nc + c];
+            if (id < 0 || !keep[id]) continue;
+            const double dx = thickness.cellCenterX(c) - crownX, dy = thickness.cellCenterY(r) - crownY;
+            const double d = std::hypot(dx, dy);
+            if (d > far) {
+                far = d;
+                m.toeX = thickness.cellCenterX(c);
+                m.toeY = thickness.cellCenterY(r);
+                m.toeGroundZ = ground.at(c, r);
+                m.toeThickness = thickness.at(c, r);
+            }
+        }
+    m.runout = far;
+    m.fallHeight = crownZ - m.toeGroundZ;
+    m.hOverL = m.runout > 0 ? m.fallHeight / m.runout : std::numeric_limits<double>::quiet_NaN();
+    m.fahrboeschungDeg = std::atan2(m.fallHeight, m.runout) * 180.0 / std::numbers::pi;
+
+    if (path.size() >= 2) {
+        for (std::size_t k = 0; k + 1 < path.size(); ++k)
+            m.pathLength += std::hypot(path[k + 1].first - path[k].first, path[k + 1].second - path[k].second);
+        m.pathRunout = projectOntoPath(path, m.toeX, m.toeY) - projectOntoPath(path, crownX, crownY);
+    } else {
+        m.pathRunout = std::numeric_limits<double>::quiet_NaN();
+    }
+
+    // Mass quantiles of horizontal distance from the crown, volume-weighted over all cells.
+    std::vector<std::pair<double, double>> dv;
+    for (int r = 0; r < nr; ++r)
+        for (int c = 0; c < nc; ++c) {
+            const double t = thickness.at(c, r);
+            if (!std::isfinite(t) || t <= 0) continue;
+            dv.emplace_back(std::hypot(thickness.cellCenterX(c) - crownX, thickness.cellCenterY(r) - crownY),
+                            t * cellArea);
+        }
+    std::sort(dv.begin(), dv.end());
+    for (double q : o.quantiles) {
+        double acc = 0, d = dv.empty() ? 0 : dv.back().first;
+        for (const auto& [dist, vol] : dv) {
+            acc += vol;
+            if (acc >= q * totalVolume) {
+                d = dist;
+                break;
+            }
+        }
+        m.quantileRunout.emplace_back(q, d);
+    }
+    return m;
+}
+
+nlohmann::json RunoutMetrics::toJson() const {
+    nlohmann::json q = nlohmann::json::object();
+    for (const auto& [frac, d] : quantileRunout) q[std::to_string(frac).substr(0, 4)] = d;
+    return {{"crown", {crownX, crownY, crownZ}},
+            {"toe", {toeX, toeY, toeGroundZ}},
+            {"toe_thickness_m", toeThickness},
+            {"runout_m", runout},
+            {"fall_height_m", fallHeight},
+            {"h_over_l", num(hOverL)},
+            {"fahrboeschung_deg", fahrboeschungDeg},
+            {"path_runout_m", num(pathRunout)},
+            {"path_length_m", pathLength},
+            {"runout_mass_quantiles_m", q},
+            {"deposit_area_m2", depositArea},
+            {"deposit_volume_m3", depositVolume},
+            {"deposit_patches", patches},
+            {"deposit_patches_kept_for_toe", keptPatches}};
+}
+
+}  // namespace rockslide
