@@ -109,4 +109,15 @@ struct BackAnalysisResult {
 
 BackAnalysisResult backAnalyse(const BackAnalysisOptions& options, const MetricFunction& metrics);
 
+// `rockslide sweep SWEEP_FILE`: loads every variant's config first (a bad key fails before any
+// simulation runs), runs them, writes table4.{csv,md,json} into `outDir` (empty: the base
+// config's <output_dir>/<run_prefix>/) and returns the result.
+SweepResult runTable4(const std::filesystem::path& sweepFile, const Registry& registry, int threads = 0,
+                      std::filesystem::path outDir = {});
+// `rockslide backanalyse CONFIG --target-runout M`: checks both bracket configs load, runs the
+// search, writes backanalysis.{json,md} into `outDir` (empty: <output_dir>/<run_prefix>/).
+BackAnalysisResult runBackAnalysis(const std::filesystem::path& config, const Registry& registry,
+                                   const BackAnalysisOptions& options, int threads = 0,
+                                   std::filesystem::path outDir = {});
+
 }  // namespace rockslide

@@ -3,6 +3,8 @@
 #include <chrono>
 #include <cmath>
 
+#include <fmt/format.h>
+
 #include "pipeline/AtomicFile.hpp"
 #include "pipeline/Config.hpp"
 #include "pipeline/Errors.hpp"
@@ -11,6 +13,8 @@
 #include "stages/analyse/Sweep.hpp"
 
 namespace rockslide {
+
+namespace fs = std::filesystem;
 
 namespace {
 nlohmann::json num(double v) {
@@ -27,13 +31,13 @@ MetricFunction pipelineMetricFunction(const Registry& registry, const std::files
     return [&registry, baseConfig, threads](const std::vector<std::string>& overrides,
                                             const std::string& runName) {
         const auto t0 = std::chrono::steady_clock::now();
-        ResolvedConfig config = loadConfig(baseConfig, registry, overrides);
         // Each variant gets its own outputs/<run>/ links; the keyed stage folders are shared.
-        config.runName = runName;
-        config.resolved["run"] = runName;
+        std::vector<std::string> all = overrides;
+        all.push_back("run=" + runName);
+        const ResolvedConfig config = loadConfig(baseConfig, registry, all);
         RunRequest request;
         request.configFile = baseConfig;
-        request.overrides = overrides;
+        request.overrides = all;
         request.threads = threads;
         const RunReport report = Runner(registry).run(config, request);
         std::filesystem::path analyseDir;
@@ -65,6 +69,42 @@ void writeSweep(const SweepResult& r, const std::filesystem::path& dir) {
         j["trends"].push_back({{"parameter", t.parameter}, {"expected", t.expected}, {"holds", t.holds},
                                {"runouts", t.detail}});
     writeFileAtomic(dir / "table4.json", j.dump(2) + "\n");
+}
+
+namespace {
+
+std::vector<std::string> variantOverrides(const std::vector<std::string>& base, const std::vector<std::string>& keys,
+                                          double value) {
+    std::vector<std::string> o = base;
+    for (const auto& k : keys) o.push_back(fmt::format("{}={:.17g}", k, value));
+    return o;
+}
+
+}  // namespace
+
+SweepResult runTable4(const fs::path& sweepFile, const Registry& registry, int threads, fs::path outDir) {
+    const SweepSpec spec = loadSweepSpec(sweepFile);
+    // Validate every variant before the first (hours-long) run.
+    ResolvedConfig base = loadConfig(spec.baseConfig, registry, spec.baseOverrides);
+    for (const auto& g : spec.groups)
+        for (const auto& v : g.variants) loadConfig(spec.baseConfig, registry, variantOverrides(spec.baseOverrides, g.keys, v.value));
+    if (outDir.empty()) outDir = base.outputDir / spec.runPrefix;
+    const SweepResult result = runSweep(spec, pipelineMetricFunction(registry, spec.baseConfig, threads));
+    writeSweep(result, outDir);
+    return result;
+}
+
+BackAnalysisResult runBackAnalysis(const fs::path& config, const Registry& registry, const BackAnalysisOptions& o,
+                                   int threads, fs::path outDir) {
+    ResolvedConfig base = loadConfig(config, registry, o.baseOverrides);
+    loadConfig(config, registry, variantOverrides(o.baseOverrides, o.keys, o.lower));
+    loadConfig(config, registry, variantOverrides(o.baseOverrides, o.keys, o.upper));
+    if (outDir.empty()) outDir = base.outputDir / o.runPrefix;
+    const BackAnalysisResult r = backAnalyse(o, pipelineMetricFunction(registry, config, threads));
+    fs::create_directories(outDir);
+    writeFileAtomic(outDir / "backanalysis.json", r.toJson().dump(2) + "\n");
+    writeFileAtomic(outDir / "backanalysis.md", r.markdown());
+    return r;
 }
 
 }  // namespace rockslide

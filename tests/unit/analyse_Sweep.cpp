@@ -127,3 +127,16 @@ TEST(BackAnalysis, FindsTheFrictionOfTheTargetRunout) {
     o.targetRunout = 9000;
     EXPECT_THROW(backAnalyse(o, fake), std::exception);
 }
+
+TEST(Sweep, TheShippedTable4FileParsesWithThePapersNumbers) {
+    const SweepSpec s = loadSweepSpec(std::filesystem::path(ROCKSLIDE_SOURCE_DIR) / "configs/sweep-table4.yaml");
+    ASSERT_EQ(s.groups.size(), 3u);
+    EXPECT_EQ(s.groups[0].variants.size(), 4u);
+    EXPECT_EQ(s.groups[1].variants.size(), 3u);
+    EXPECT_EQ(s.groups[2].variants.size(), 3u);
+    EXPECT_DOUBLE_EQ(s.groups[0].variants[1].paperRunout, 4175);
+    EXPECT_DOUBLE_EQ(s.groups[2].variants[1].value * s.groups[2].displayScale, 2e8);  // kN/m
+    EXPECT_DOUBLE_EQ(s.fieldRunout, 4170);
+    EXPECT_EQ(s.groups[0].trend, "decreasing");
+    EXPECT_EQ(s.groups[2].trend, "increasing");
+}
