@@ -30,13 +30,17 @@ AnalysisProducts analyseDeposit(const AnalysisInputs& in, const AnalysisOptions&
     const std::size_t N = in.radii.size();
     const std::size_t S = in.snapshotTime.size();
     if (N == 0) throw Error("simulation.h5: /particles/radius is empty");
-    if (S == 0) throw Error("simulation.h5: /snapshots/time is empty (no snapshot to take the deposit from)");
+    if (S == 0)
+        throw Error(
+            "simulation.h5: /snapshots/time is empty (no snapshot to take the deposit from)");
     if (in.snapshotPosition.size() != S * N * 3)
-        throw Error(fmt::format("simulation.h5: /snapshots/position has {} values, expected S x N x 3 = {}",
-                                in.snapshotPosition.size(), S * N * 3));
+        throw Error(
+            fmt::format("simulation.h5: /snapshots/position has {} values, expected S x N x 3 = {}",
+                        in.snapshotPosition.size(), S * N * 3));
     if (in.snapshotVelocity.size() != S * N * 3)
-        throw Error(fmt::format("simulation.h5: /snapshots/velocity has {} values, expected S x N x 3 = {}",
-                                in.snapshotVelocity.size(), S * N * 3));
+        throw Error(
+            fmt::format("simulation.h5: /snapshots/velocity has {} values, expected S x N x 3 = {}",
+                        in.snapshotVelocity.size(), S * N * 3));
     const bool hasSource = in.sourceThickness.cols() > 0;
     if (hasSource && !sameGrid(in.dem, in.sourceThickness))
         throw Error("source_thickness.tif is not on the grid of dem.tif");
@@ -48,8 +52,10 @@ AnalysisProducts analyseDeposit(const AnalysisInputs& in, const AnalysisOptions&
     p.particleSpeed.resize(S * N);
     std::vector<double> pos(N * 3), vel(N * 3);
     for (std::size_t s = 0; s < S; ++s) {
-        std::copy_n(in.snapshotPosition.begin() + static_cast<std::ptrdiff_t>(s * N * 3), N * 3, pos.begin());
-        std::copy_n(in.snapshotVelocity.begin() + static_cast<std::ptrdiff_t>(s * N * 3), N * 3, vel.begin());
+        std::copy_n(in.snapshotPosition.begin() + static_cast<std::ptrdiff_t>(s * N * 3), N * 3,
+                    pos.begin());
+        std::copy_n(in.snapshotVelocity.begin() + static_cast<std::ptrdiff_t>(s * N * 3), N * 3,
+                    vel.begin());
         DepositBudget budget;
         Raster thick = rasterizer.thickness(pos, in.radii, &budget);
         Raster speed = rasterizer.meanSpeed(pos, in.radii, vel);
@@ -58,8 +64,9 @@ AnalysisProducts analyseDeposit(const AnalysisInputs& in, const AnalysisOptions&
             p.maxVelocity.data()[k] = std::max(p.maxVelocity.data()[k], speed.data()[k]);
         }
         for (std::size_t i = 0; i < N; ++i)
-            p.particleSpeed[s * N + i] = std::sqrt(vel[3 * i] * vel[3 * i] + vel[3 * i + 1] * vel[3 * i + 1] +
-                                                   vel[3 * i + 2] * vel[3 * i + 2]);
+            p.particleSpeed[s * N + i] =
+                std::sqrt(vel[3 * i] * vel[3 * i] + vel[3 * i + 1] * vel[3 * i + 1] +
+                          vel[3 * i + 2] * vel[3 * i + 2]);
         p.speedFields.push_back(std::move(speed));
         if (s + 1 == S) {
             p.depositThickness = std::move(thick);
@@ -81,7 +88,9 @@ AnalysisProducts analyseDeposit(const AnalysisInputs& in, const AnalysisOptions&
     p.crownFromSite = in.hasCrown;
     if (!in.hasCrown) {
         if (!hasSource)
-            throw Error("no crown: site.json has no \"crown\" and there is no source_thickness.tif to find it from");
+            throw Error(
+                "no crown: site.json has no \"crown\" and there is no source_thickness.tif to find "
+                "it from");
         double best = -std::numeric_limits<double>::infinity();
         for (int r = 0; r < in.dem.rows(); ++r)
             for (int c = 0; c < in.dem.cols(); ++c)
@@ -106,7 +115,9 @@ nlohmann::json AnalysisProducts::metrics(const AnalysisOptions& o) const {
     const double cellArea = depositThickness.cellSize() * depositThickness.cellSize();
     double sourceBulk = 0;
     for (std::size_t k = 0; k < preEventSurface.data().size(); ++k)
-        sourceBulk += (preEventSurface.data()[k] - (postEventDem.data()[k] - depositThickness.data()[k])) * cellArea;
+        sourceBulk +=
+            (preEventSurface.data()[k] - (postEventDem.data()[k] - depositThickness.data()[k])) *
+            cellArea;
     m["crown_from"] = crownFromSite ? "site.json crown" : "highest source cell";
     m["deposit_solid_volume_m3"] = budget.solidVolumeOnGrid;
     m["particles_solid_volume_m3"] = budget.solidVolumeTotal;
@@ -123,21 +134,29 @@ nlohmann::json AnalysisProducts::metrics(const AnalysisOptions& o) const {
                     {"stop_speed_m_s", o.stopSpeed}};
     m["definitions"] = {
         {"deposit_thickness",
-         "bulk thickness: the final particles' sphere volumes spread over the cells under their footprint "
-         "(weight = vertical chord) and divided by (1 - porosity of the source packing) and the cell area"},
+         "bulk thickness: the final particles' sphere volumes spread over the cells under their "
+         "footprint "
+         "(weight = vertical chord) and divided by (1 - porosity of the source packing) and the "
+         "cell area"},
         {"toe",
          "the deposit cell (thickness >= toe_thickness_m, in an 8-connected patch holding >= "
          "min_patch_volume_fraction of the deposit volume) farthest horizontally from the crown"},
         {"runout_m", "horizontal distance from the crown to the toe"},
-        {"fall_height_m", "crown elevation minus the ground (sliding-surface DEM) elevation at the toe"},
+        {"fall_height_m",
+         "crown elevation minus the ground (sliding-surface DEM) elevation at the toe"},
         {"h_over_l", "fall_height_m / runout_m"},
         {"fahrboeschung_deg", "atan(H / L) in degrees"},
-        {"path_runout_m", "arc length along site.json's path from the crown's projection to the toe's"},
-        {"runout_mass_quantiles_m", "horizontal distance from the crown within which the given fraction of the deposit volume lies"},
+        {"path_runout_m",
+         "arc length along site.json's path from the crown's projection to the toe's"},
+        {"runout_mass_quantiles_m",
+         "horizontal distance from the crown within which the given fraction of the deposit volume "
+         "lies"},
         {"deposit_area_m2", "cells with thickness >= area_thickness_m times the cell area"},
         {"deposit_volume_m3", "sum of bulk thickness times cell area"},
         {"duration_s", "time after which the mean particle speed stays below stop_speed_m_s"},
-        {"part_stop_time_s", "time after which the mean speed of the part's monitoring points stays below stop_speed_m_s"},
+        {"part_stop_time_s",
+         "time after which the mean speed of the part's monitoring points stays below "
+         "stop_speed_m_s"},
         {"peak_speed_m_s", "maximum of /series/max_speed"}};
     return m;
 }

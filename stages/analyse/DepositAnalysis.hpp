@@ -22,15 +22,15 @@ struct AnalysisInputs {
     Raster sourceThickness;  // same grid; empty (0 x 0) = no source raster (pre-event = dem)
     double originX = 0, originY = 0;  // local-frame origin (CRS coordinates of local (0, 0))
     int epsg = 0;
-    double porosity = 0;     // of the source packing (source.h5)
+    double porosity = 0;  // of the source packing (source.h5)
     std::vector<double> radii;
-    std::vector<std::int32_t> part;          // N, 1..3
-    std::vector<double> snapshotTime;        // S
-    std::vector<double> snapshotPosition;    // S x N x 3, local frame
-    std::vector<double> snapshotVelocity;    // S x N x 3
+    std::vector<std::int32_t> part;        // N, 1..3
+    std::vector<double> snapshotTime;      // S
+    std::vector<double> snapshotPosition;  // S x N x 3, local frame
+    std::vector<double> snapshotVelocity;  // S x N x 3
     SimulationSeries series;
     bool hasCrown = false;
-    double crownX = 0, crownY = 0, crownZ = 0;  // CRS, m
+    double crownX = 0, crownY = 0, crownZ = 0;    // CRS, m
     std::vector<std::pair<double, double>> path;  // thalweg, CRS
     std::vector<ProfileLine> profiles;
 };
@@ -49,7 +49,7 @@ struct AnalysisProducts {
     RunoutMetrics runout;
     MotionMetrics motion;
     std::vector<Profile> profiles;
-    std::vector<Raster> speedFields;  // one per snapshot
+    std::vector<Raster> speedFields;    // one per snapshot
     std::vector<double> particleSpeed;  // S x N
     bool crownFromSite = false;
     nlohmann::json metrics(const AnalysisOptions& options) const;  // metrics.json content

@@ -11,13 +11,14 @@ namespace rockslide {
 
 DepositRasterizer::DepositRasterizer(const Raster& grid, double localOriginX, double localOriginY,
                                      double porosity)
-    : m_grid(grid.likeThis(0.0)), m_localOriginX(localOriginX), m_localOriginY(localOriginY),
+    : m_grid(grid.likeThis(0.0)),
+      m_localOriginX(localOriginX),
+      m_localOriginY(localOriginY),
       m_porosity(porosity) {
     if (!(porosity >= 0.0 && porosity < 1.0))
         throw Error("DepositRasterizer: porosity " + std::to_string(porosity) +
                     " is outside [0, 1) (source.h5 root attribute 'porosity')");
-    if (grid.cols() <= 0 || grid.rows() <= 0)
-        throw Error("DepositRasterizer: empty grid");
+    if (grid.cols() <= 0 || grid.rows() <= 0) throw Error("DepositRasterizer: empty grid");
 }
 
 template <typename Fn>
@@ -41,9 +42,12 @@ void DepositRasterizer::forFootprint(double xCrs, double yCrs, double radius, Fn
             const double w = std::sqrt(radius * radius - r2);
             const double x = xCrs + dx, y = yCrs + dy;
             long idx = -1;
-            if (x >= m_grid.minX() && x < m_grid.maxX() && y > m_grid.minY() && y <= m_grid.maxY()) {
-                const int col = std::min(static_cast<int>((x - m_grid.originX()) / cell), m_grid.cols() - 1);
-                const int row = std::min(static_cast<int>((m_grid.originY() - y) / cell), m_grid.rows() - 1);
+            if (x >= m_grid.minX() && x < m_grid.maxX() && y > m_grid.minY() &&
+                y <= m_grid.maxY()) {
+                const int col =
+                    std::min(static_cast<int>((x - m_grid.originX()) / cell), m_grid.cols() - 1);
+                const int row =
+                    std::min(static_cast<int>((m_grid.originY() - y) / cell), m_grid.rows() - 1);
                 idx = static_cast<long>(row) * m_grid.cols() + col;
             }
             samples.emplace_back(idx, w);
@@ -54,8 +58,10 @@ void DepositRasterizer::forFootprint(double xCrs, double yCrs, double radius, Fn
         const double x = xCrs, y = yCrs;
         long idx = -1;
         if (x >= m_grid.minX() && x < m_grid.maxX() && y > m_grid.minY() && y <= m_grid.maxY()) {
-            const int col = std::min(static_cast<int>((x - m_grid.originX()) / cell), m_grid.cols() - 1);
-            const int row = std::min(static_cast<int>((m_grid.originY() - y) / cell), m_grid.rows() - 1);
+            const int col =
+                std::min(static_cast<int>((x - m_grid.originX()) / cell), m_grid.cols() - 1);
+            const int row =
+                std::min(static_cast<int>((m_grid.originY() - y) / cell), m_grid.rows() - 1);
             idx = static_cast<long>(row) * m_grid.cols() + col;
         }
         fn(idx, 1.0);
@@ -75,7 +81,8 @@ Raster DepositRasterizer::thickness(const std::vector<double>& positions,
     const double bulk = 1.0 / (1.0 - m_porosity);
     DepositBudget b;
     for (std::size_t i = 0; i < radii.size(); ++i) {
-        const double x = positions[3 * i] + m_localOriginX, y = positions[3 * i + 1] + m_localOriginY;
+        const double x = positions[3 * i] + m_localOriginX,
+                     y = positions[3 * i + 1] + m_localOriginY;
         if (!std::isfinite(x) || !std::isfinite(y)) {
             ++b.particlesOffGrid;
             continue;
@@ -98,10 +105,12 @@ Raster DepositRasterizer::meanSpeed(const std::vector<double>& positions,
                                     const std::vector<double>& radii,
                                     const std::vector<double>& velocities) const {
     if (positions.size() != 3 * radii.size() || velocities.size() != positions.size())
-        throw Error("DepositRasterizer::meanSpeed: positions, velocities must be N x 3 for N radii");
+        throw Error(
+            "DepositRasterizer::meanSpeed: positions, velocities must be N x 3 for N radii");
     std::vector<double> weight(m_grid.data().size(), 0.0), sum(m_grid.data().size(), 0.0);
     for (std::size_t i = 0; i < radii.size(); ++i) {
-        const double x = positions[3 * i] + m_localOriginX, y = positions[3 * i + 1] + m_localOriginY;
+        const double x = positions[3 * i] + m_localOriginX,
+                     y = positions[3 * i + 1] + m_localOriginY;
         if (!std::isfinite(x) || !std::isfinite(y)) continue;
         const double vx = velocities[3 * i], vy = velocities[3 * i + 1], vz = velocities[3 * i + 2];
         const double speed = std::sqrt(vx * vx + vy * vy + vz * vz);

@@ -18,17 +18,18 @@ namespace rockslide {
 
 // Where the spread volume went: on the grid, or outside it (particles that left the DEM).
 struct DepositBudget {
-    double solidVolumeTotal = 0;    // m^3, sum of sphere volumes
-    double solidVolumeOnGrid = 0;   // m^3
-    double bulkVolumeOnGrid = 0;    // m^3 = solidVolumeOnGrid / (1 - n)
+    double solidVolumeTotal = 0;       // m^3, sum of sphere volumes
+    double solidVolumeOnGrid = 0;      // m^3
+    double bulkVolumeOnGrid = 0;       // m^3 = solidVolumeOnGrid / (1 - n)
     std::size_t particlesOffGrid = 0;  // centre outside the grid
 };
 
 class DepositRasterizer {
-public:
+  public:
     // `grid` gives the cells (its values are ignored). Particle positions are in the LOCAL frame:
     // x_crs = x_local + localOriginX (see CONTRACTS.md). Porosity in [0, 1).
-    DepositRasterizer(const Raster& grid, double localOriginX, double localOriginY, double porosity);
+    DepositRasterizer(const Raster& grid, double localOriginX, double localOriginY,
+                      double porosity);
 
     // positions: N x 3 row-major (local frame); radii: N.
     Raster thickness(const std::vector<double>& positions, const std::vector<double>& radii,
@@ -40,7 +41,7 @@ public:
 
     double porosity() const { return m_porosity; }
 
-private:
+  private:
     // Calls fn(cellIndex, weight) for the footprint of one sphere; weights sum to 1 over all
     // sample points (those off the grid are reported with cellIndex = -1).
     template <typename Fn>

@@ -15,15 +15,20 @@ nlohmann::json num(double v) {
 }
 const char* partName(int id) {
     switch (id) {
-        case 1: return "I";
-        case 2: return "II";
-        case 3: return "III";
-        default: return "?";
+        case 1:
+            return "I";
+        case 2:
+            return "II";
+        case 3:
+            return "III";
+        default:
+            return "?";
     }
 }
 }  // namespace
 
-double settleTime(const std::vector<double>& time, const std::vector<double>& values, double threshold) {
+double settleTime(const std::vector<double>& time, const std::vector<double>& values,
+                  double threshold) {
     if (time.empty() || values.size() != time.size())
         throw Error("settleTime: time and values must have the same non-zero length");
     if (!(values.back() < threshold)) return std::numeric_limits<double>::quiet_NaN();
@@ -36,11 +41,13 @@ MotionMetrics computeMotion(const SimulationSeries& s, double stopSpeed) {
     const std::size_t T = s.time.size();
     if (T == 0) throw Error("simulation.h5: /series/time is empty");
     if (s.maxSpeed.size() != T || s.meanSpeed.size() != T)
-        throw Error("simulation.h5: /series/max_speed and /series/mean_speed must have the length of /series/time");
+        throw Error(
+            "simulation.h5: /series/max_speed and /series/mean_speed must have the length of "
+            "/series/time");
     const std::size_t M = s.monitorPart.size();
     if (s.monitorVelocity.size() != T * M * 3)
-        throw Error("simulation.h5: /series/monitor_velocity must be T x M x 3 (T = " + std::to_string(T) +
-                    ", M = " + std::to_string(M) + ")");
+        throw Error("simulation.h5: /series/monitor_velocity must be T x M x 3 (T = " +
+                    std::to_string(T) + ", M = " + std::to_string(M) + ")");
     MotionMetrics m;
     m.endTime = s.time.back();
     const auto peak = std::max_element(s.maxSpeed.begin(), s.maxSpeed.end());

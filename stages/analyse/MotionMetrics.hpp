@@ -17,8 +17,8 @@ namespace rockslide {
 
 struct SimulationSeries {
     std::vector<double> time, maxSpeed, meanSpeed, frontPosition;  // T each (front may be empty)
-    std::vector<double> monitorVelocity;                            // T x M x 3
-    std::vector<std::int32_t> monitorPart;                          // M
+    std::vector<double> monitorVelocity;                           // T x M x 3
+    std::vector<std::int32_t> monitorPart;                         // M
 };
 
 struct PartMotion {
@@ -30,7 +30,7 @@ struct PartMotion {
 struct MotionMetrics {
     double peakSpeed = 0, peakSpeedTime = 0, duration = 0, endTime = 0;
     double maxFrontPosition = 0, maxFrontPositionTime = 0;  // NaN without a front series
-    std::map<int, PartMotion> parts;  // by part id 1..3
+    std::map<int, PartMotion> parts;                        // by part id 1..3
     nlohmann::json toJson() const;
 };
 
@@ -39,6 +39,7 @@ MotionMetrics computeMotion(const SimulationSeries& series, double stopSpeed);
 
 // The time after which `values` stays below `threshold` (the first sample of the final run of
 // samples below it); NaN if the last sample is not below it.
-double settleTime(const std::vector<double>& time, const std::vector<double>& values, double threshold);
+double settleTime(const std::vector<double>& time, const std::vector<double>& values,
+                  double threshold);
 
 }  // namespace rockslide

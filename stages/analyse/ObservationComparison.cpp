@@ -21,7 +21,8 @@ Raster resampleOnto(const Raster& source, const Raster& grid) {
     return out;
 }
 
-ComparisonResult compareWithThickness(const Raster& sim, const Raster& observed, const ComparisonOptions& o) {
+ComparisonResult compareWithThickness(const Raster& sim, const Raster& observed,
+                                      const ComparisonOptions& o) {
     ComparisonResult res;
     const Raster obs = resampleOnto(observed, sim);
     res.scores = scoresFromCounts(
@@ -53,7 +54,8 @@ ComparisonResult compareWithOutline(const Raster& sim, const std::vector<Polygon
                                     const ComparisonOptions& o) {
     ComparisonResult res;
     const Raster mask = rasterize(outline, sim);
-    res.scores = scoresFromCounts(confusion(sim, o.simulatedThreshold, mask, 0.5, o.domain, o.domainMultiple));
+    res.scores = scoresFromCounts(
+        confusion(sim, o.simulatedThreshold, mask, 0.5, o.domain, o.domainMultiple));
     res.scores.cellArea = sim.cellSize() * sim.cellSize();
     return res;
 }
@@ -61,7 +63,8 @@ ComparisonResult compareWithOutline(const Raster& sim, const std::vector<Polygon
 nlohmann::json ComparisonResult::toJson(const ComparisonOptions& o) const {
     nlohmann::json j = scores.toJson();
     j["negative_domain"] = o.domain == NegativeDomain::Grid ? "grid" : "multiple_of_observed";
-    if (o.domain == NegativeDomain::MultipleOfObserved) j["negative_domain_multiple"] = o.domainMultiple;
+    if (o.domain == NegativeDomain::MultipleOfObserved)
+        j["negative_domain_multiple"] = o.domainMultiple;
     j["simulated_threshold_m"] = o.simulatedThreshold;
     if (hasResidual) {
         j["observed_threshold_m"] = o.observedThreshold;
@@ -71,13 +74,16 @@ nlohmann::json ComparisonResult::toJson(const ComparisonOptions& o) const {
         j["observed_volume_m3"] = observedVolume;
         j["simulated_volume_m3"] = simulatedVolume;
     }
-    j["definitions"] = {
-        {"csi", "TP / (TP + FP + FN)"},
-        {"hss", "2 (TP TN - FP FN) / ((TP + FN)(FN + TN) + (TP + FP)(FP + TN))"},
-        {"d2pc", "sqrt((1 - TP/(TP+FN))^2 + (FP/(FP+TN))^2)"},
-        {"foc", "(TP + FP) / (TP + FN)"},
-        {"spi", "(CSI + (1 - D2PC) + (1 - min(1, |1 - FoC|))) / 3 (our reading of r.avaflow's combined score)"},
-        {"negative_domain", "grid: TN = grid cells outside both areas; multiple_of_observed: TN = k (TP + FN) - TP - FP - FN"}};
+    j["definitions"] = {{"csi", "TP / (TP + FP + FN)"},
+                        {"hss", "2 (TP TN - FP FN) / ((TP + FN)(FN + TN) + (TP + FP)(FP + TN))"},
+                        {"d2pc", "sqrt((1 - TP/(TP+FN))^2 + (FP/(FP+TN))^2)"},
+                        {"foc", "(TP + FP) / (TP + FN)"},
+                        {"spi",
+                         "(CSI + (1 - D2PC) + (1 - min(1, |1 - FoC|))) / 3 (our reading of "
+                         "r.avaflow's combined score)"},
+                        {"negative_domain",
+                         "grid: TN = grid cells outside both areas; multiple_of_observed: TN = k "
+                         "(TP + FN) - TP - FP - FN"}};
     return j;
 }
 

@@ -17,22 +17,24 @@ struct ComparisonOptions {
     double simulatedThreshold = 0.5;  // m: a cell is "simulated deposit" at or above this
     double observedThreshold = 0.5;   // m (ignored for an outline)
     NegativeDomain domain = NegativeDomain::Grid;
-    double domainMultiple = 5.0;      // for NegativeDomain::MultipleOfObserved
+    double domainMultiple = 5.0;  // for NegativeDomain::MultipleOfObserved
 };
 
 struct ComparisonResult {
     ValidationScores scores;
     bool hasResidual = false;
     Raster residual;  // simulated - observed, NaN where the observation has no data
-    double residualMean = 0, residualRms = 0, residualMaxAbs = 0;  // over the union of both deposits
-    double observedVolume = 0, simulatedVolume = 0;                // m^3 (thickness observation only)
+    double residualMean = 0, residualRms = 0,
+           residualMaxAbs = 0;                       // over the union of both deposits
+    double observedVolume = 0, simulatedVolume = 0;  // m^3 (thickness observation only)
     nlohmann::json toJson(const ComparisonOptions& options) const;
 };
 
 // Bilinear resampling of `source` at `grid`'s cell centres; NaN outside `source`.
 Raster resampleOnto(const Raster& source, const Raster& grid);
 
-ComparisonResult compareWithThickness(const Raster& simulated, const Raster& observed, const ComparisonOptions& o);
+ComparisonResult compareWithThickness(const Raster& simulated, const Raster& observed,
+                                      const ComparisonOptions& o);
 ComparisonResult compareWithOutline(const Raster& simulated, const std::vector<Polygon>& outline,
                                     const ComparisonOptions& o);
 

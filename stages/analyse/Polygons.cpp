@@ -144,7 +144,8 @@ std::vector<Polygon> traceOutline(const Raster& values, double threshold) {
         // a hole cell: strictly inside the enclosing outer ring and on no other ring.
         const double cx = 0.5 * (h[0].first + h[1].first), cy = 0.5 * (h[0].second + h[1].second);
         for (auto& p : polys)
-            if (contains(p.exterior, cx, cy) && std::abs(signedArea(p.exterior)) > std::abs(signedArea(h))) {
+            if (contains(p.exterior, cx, cy) &&
+                std::abs(signedArea(p.exterior)) > std::abs(signedArea(h))) {
                 p.holes.push_back(std::move(h));
                 break;
             }
@@ -153,7 +154,8 @@ std::vector<Polygon> traceOutline(const Raster& values, double threshold) {
     return polys;
 }
 
-nlohmann::json toGeoJson(const std::vector<Polygon>& polygons, int epsg, const nlohmann::json& properties) {
+nlohmann::json toGeoJson(const std::vector<Polygon>& polygons, int epsg,
+                         const nlohmann::json& properties) {
     nlohmann::json fc = {{"type", "FeatureCollection"}, {"features", nlohmann::json::array()}};
     if (epsg > 0)
         fc["crs"] = {{"type", "name"},
@@ -193,11 +195,11 @@ Ring ringFromJson(const nlohmann::json& a, const std::string& source) {
 }
 
 Polygon polygonFromJson(const nlohmann::json& coords, const std::string& source) {
-    if (!coords.is_array() || coords.empty())
-        throw IoError(source, "GeoJSON Polygon has no rings");
+    if (!coords.is_array() || coords.empty()) throw IoError(source, "GeoJSON Polygon has no rings");
     Polygon p;
     p.exterior = ringFromJson(coords[0], source);
-    for (std::size_t k = 1; k < coords.size(); ++k) p.holes.push_back(ringFromJson(coords[k], source));
+    for (std::size_t k = 1; k < coords.size(); ++k)
+        p.holes.push_back(ringFromJson(coords[k], source));
     return p;
 }
 
@@ -213,7 +215,8 @@ void collect(const nlohmann::json& j, const std::string& source, std::vector<Pol
     } else if (type == "MultiPolygon") {
         for (const auto& c : j.at("coordinates")) out.push_back(polygonFromJson(c, source));
     } else if (type == "GeometryCollection") {
-        for (const auto& g : j.value("geometries", nlohmann::json::array())) collect(g, source, out);
+        for (const auto& g : j.value("geometries", nlohmann::json::array()))
+            collect(g, source, out);
     }
 }
 
@@ -240,9 +243,11 @@ Raster rasterize(const std::vector<Polygon>& polygons, const Raster& grid) {
         }
         const double cell = grid.cellSize();
         const int c0 = std::max(0, static_cast<int>(std::floor((minX - grid.originX()) / cell)));
-        const int c1 = std::min(grid.cols() - 1, static_cast<int>(std::floor((maxX - grid.originX()) / cell)));
+        const int c1 =
+            std::min(grid.cols() - 1, static_cast<int>(std::floor((maxX - grid.originX()) / cell)));
         const int r0 = std::max(0, static_cast<int>(std::floor((grid.originY() - maxY) / cell)));
-        const int r1 = std::min(grid.rows() - 1, static_cast<int>(std::floor((grid.originY() - minY) / cell)));
+        const int r1 =
+            std::min(grid.rows() - 1, static_cast<int>(std::floor((grid.originY() - minY) / cell)));
         for (int r = r0; r <= r1; ++r)
             for (int c = c0; c <= c1; ++c)
                 if (contains(p, grid.cellCenterX(c), grid.cellCenterY(r))) out.at(c, r) = 1.0;

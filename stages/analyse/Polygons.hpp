@@ -21,7 +21,7 @@ struct Polygon {
 
 // Signed area of a ring (shoelace formula), positive when counter-clockwise.
 double signedArea(const Ring& ring);
-double area(const Polygon& polygon);  // exterior minus holes, m^2
+double area(const Polygon& polygon);                  // exterior minus holes, m^2
 bool contains(const Ring& ring, double x, double y);  // even-odd crossing rule
 bool contains(const Polygon& polygon, double x, double y);
 

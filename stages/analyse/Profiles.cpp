@@ -9,7 +9,8 @@
 
 namespace rockslide {
 
-std::vector<ProfileLine> profileLinesFromJson(const nlohmann::json& lines, const std::string& source) {
+std::vector<ProfileLine> profileLinesFromJson(const nlohmann::json& lines,
+                                              const std::string& source) {
     if (!lines.is_array())
         throw ConfigError(source, "profiles", "must be a list of {name, from: [x, y], to: [x, y]}");
     std::vector<ProfileLine> out;
@@ -17,14 +18,15 @@ std::vector<ProfileLine> profileLinesFromJson(const nlohmann::json& lines, const
         const auto& l = lines[k];
         const std::string key = fmt::format("profiles[{}]", k);
         auto point = [&](const char* field) {
-            if (!l.is_object() || !l.contains(field) || !l[field].is_array() || l[field].size() < 2 ||
-                !l[field][0].is_number() || !l[field][1].is_number())
+            if (!l.is_object() || !l.contains(field) || !l[field].is_array() ||
+                l[field].size() < 2 || !l[field][0].is_number() || !l[field][1].is_number())
                 throw ConfigError(source, key + "." + field, "must be [x, y] in the DEM's CRS");
             return std::pair<double, double>(l[field][0].get<double>(), l[field][1].get<double>());
         };
         ProfileLine p;
-        p.name = l.is_object() && l.contains("name") && l["name"].is_string() ? l["name"].get<std::string>()
-                                                                            : fmt::format("P{}", k + 1);
+        p.name = l.is_object() && l.contains("name") && l["name"].is_string()
+                     ? l["name"].get<std::string>()
+                     : fmt::format("P{}", k + 1);
         std::tie(p.fromX, p.fromY) = point("from");
         std::tie(p.toX, p.toY) = point("to");
         if (p.fromX == p.toX && p.fromY == p.toY)
@@ -34,7 +36,8 @@ std::vector<ProfileLine> profileLinesFromJson(const nlohmann::json& lines, const
     return out;
 }
 
-Profile sampleProfile(const ProfileLine& line, const Raster& pre, const Raster& post, double spacing) {
+Profile sampleProfile(const ProfileLine& line, const Raster& pre, const Raster& post,
+                      double spacing) {
     if (!(spacing > 0)) throw Error("sampleProfile: spacing must be > 0");
     Profile p;
     p.line = line;
@@ -43,7 +46,8 @@ Profile sampleProfile(const ProfileLine& line, const Raster& pre, const Raster& 
     for (int k = 0; k <= n; ++k) {
         const double s = std::min(k * spacing, len);
         const double t = len > 0 ? s / len : 0;
-        const double x = line.fromX + t * (line.toX - line.fromX), y = line.fromY + t * (line.toY - line.fromY);
+        const double x = line.fromX + t * (line.toX - line.fromX),
+                     y = line.fromY + t * (line.toY - line.fromY);
         p.distance.push_back(s);
         p.x.push_back(x);
         p.y.push_back(y);
@@ -59,8 +63,9 @@ std::string profilesCsv(const std::vector<Profile>& profiles) {
     auto v = [](double d) { return std::isfinite(d) ? fmt::format("{:.3f}", d) : std::string(); };
     for (const auto& p : profiles)
         for (std::size_t k = 0; k < p.distance.size(); ++k)
-            out += fmt::format("\"{}\",{},{},{},{},{},{}\n", p.line.name, v(p.distance[k]), v(p.x[k]),
-                               v(p.y[k]), v(p.pre[k]), v(p.post[k]), v(p.post[k] - p.pre[k]));
+            out +=
+                fmt::format("\"{}\",{},{},{},{},{},{}\n", p.line.name, v(p.distance[k]), v(p.x[k]),
+                            v(p.y[k]), v(p.pre[k]), v(p.post[k]), v(p.post[k] - p.pre[k]));
     return out;
 }
 

@@ -23,7 +23,8 @@ struct Profile {
 
 // Lines from a JSON array [{"name", "from": [x, y], "to": [x, y]}, ...] (site.json's "profiles"
 // or the analyse.profiles option). Throws ConfigError naming `source` on a malformed entry.
-std::vector<ProfileLine> profileLinesFromJson(const nlohmann::json& lines, const std::string& source);
+std::vector<ProfileLine> profileLinesFromJson(const nlohmann::json& lines,
+                                              const std::string& source);
 
 // Samples every `spacing` m from `from` to `to` inclusive (the last step may be shorter).
 Profile sampleProfile(const ProfileLine& line, const Raster& preSurface, const Raster& postSurface,

@@ -10,7 +10,8 @@ namespace rockslide {
 
 RootResult illinoisRoot(const std::function<double(double)>& f, double a, double b, double xTol,
                         double fTol, int maxEvaluations) {
-    if (!(maxEvaluations >= 2)) throw Error("illinoisRoot: needs at least 2 evaluations for the bracket");
+    if (!(maxEvaluations >= 2))
+        throw Error("illinoisRoot: needs at least 2 evaluations for the bracket");
     RootResult r;
     auto eval = [&](double x) {
         const double v = f(x);
@@ -27,9 +28,10 @@ RootResult illinoisRoot(const std::function<double(double)>& f, double a, double
         return r;
     }
     if ((fa > 0) == (fb > 0))
-        throw Error(fmt::format("no bracket: f({}) = {} and f({}) = {} have the same sign; widen the "
-                                "search interval so the target lies between the two ends",
-                                a, fa, b, fb));
+        throw Error(
+            fmt::format("no bracket: f({}) = {} and f({}) = {} have the same sign; widen the "
+                        "search interval so the target lies between the two ends",
+                        a, fa, b, fb));
     int side = 0;  // which end was kept last: -1 = a, +1 = b
     while (r.evaluations < maxEvaluations) {
         if (std::abs(b - a) <= xTol) {

@@ -21,7 +21,7 @@ struct RootResult {
 // Stops when |f(c)| <= fTolerance or the bracket is narrower than xTolerance (returning the
 // end with the smaller |f|), or after maxEvaluations (converged = false, best point returned).
 // Throws rockslide::Error when f(a) and f(b) have the same sign (no bracket), naming both values.
-RootResult illinoisRoot(const std::function<double(double)>& f, double a, double b, double xTolerance,
-                        double fTolerance, int maxEvaluations);
+RootResult illinoisRoot(const std::function<double(double)>& f, double a, double b,
+                        double xTolerance, double fTolerance, int maxEvaluations);
 
 }  // namespace rockslide

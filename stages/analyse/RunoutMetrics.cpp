@@ -23,7 +23,8 @@ double projectOntoPath(const std::vector<std::pair<double, double>>& path, doubl
         const double ax = path[k].first, ay = path[k].second;
         const double dx = path[k + 1].first - ax, dy = path[k + 1].second - ay;
         const double len2 = dx * dx + dy * dy, len = std::sqrt(len2);
-        const double t = len2 > 0 ? std::clamp(((x - ax) * dx + (y - ay) * dy) / len2, 0.0, 1.0) : 0.0;
+        const double t =
+            len2 > 0 ? std::clamp(((x - ax) * dx + (y - ay) * dy) / len2, 0.0, 1.0) : 0.0;
         const double px = ax + t * dx - x, py = ay + t * dy - y;
         const double d2 = px * px + py * py;
         if (d2 < best) {
@@ -108,7 +109,8 @@ RunoutMetrics computeRunout(const Raster& thickness, const Raster& ground, doubl
         for (int c = 0; c < nc; ++c) {
             const int id = label[r * nc + c];
             if (id < 0 || !keep[id]) continue;
-            const double dx = thickness.cellCenterX(c) - crownX, dy = thickness.cellCenterY(r) - crownY;
+            const double dx = thickness.cellCenterX(c) - crownX,
+                         dy = thickness.cellCenterY(r) - crownY;
             const double d = std::hypot(dx, dy);
             if (d > far) {
                 far = d;
@@ -125,8 +127,10 @@ RunoutMetrics computeRunout(const Raster& thickness, const Raster& ground, doubl
 
     if (path.size() >= 2) {
         for (std::size_t k = 0; k + 1 < path.size(); ++k)
-            m.pathLength += std::hypot(path[k + 1].first - path[k].first, path[k + 1].second - path[k].second);
-        m.pathRunout = projectOntoPath(path, m.toeX, m.toeY) - projectOntoPath(path, crownX, crownY);
+            m.pathLength +=
+                std::hypot(path[k + 1].first - path[k].first, path[k + 1].second - path[k].second);
+        m.pathRunout =
+            projectOntoPath(path, m.toeX, m.toeY) - projectOntoPath(path, crownX, crownY);
     } else {
         m.pathRunout = std::numeric_limits<double>::quiet_NaN();
     }
@@ -137,8 +141,9 @@ RunoutMetrics computeRunout(const Raster& thickness, const Raster& ground, doubl
         for (int c = 0; c < nc; ++c) {
             const double t = thickness.at(c, r);
             if (!std::isfinite(t) || t <= 0) continue;
-            dv.emplace_back(std::hypot(thickness.cellCenterX(c) - crownX, thickness.cellCenterY(r) - crownY),
-                            t * cellArea);
+            dv.emplace_back(
+                std::hypot(thickness.cellCenterX(c) - crownX, thickness.cellCenterY(r) - crownY),
+                t * cellArea);
         }
     std::sort(dv.begin(), dv.end());
     for (double q : o.quantiles) {

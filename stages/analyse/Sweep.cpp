@@ -23,11 +23,15 @@ std::string fmtNumber(double v) {
 // A run name that is safe as a folder name: letters, digits, '-', '_', '.'.
 std::string safeName(const std::string& s) {
     std::string out;
-    for (char c : s) out += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '.' || c == '+') ? c : '_';
+    for (char c : s)
+        out += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '.' || c == '+')
+                   ? c
+                   : '_';
     return out;
 }
 
-double numberField(const nlohmann::json& metrics, const std::string& field, const std::string& run) {
+double numberField(const nlohmann::json& metrics, const std::string& field,
+                   const std::string& run) {
     if (!metrics.contains(field) || !metrics[field].is_number())
         throw Error(fmt::format("run '{}': metrics.json has no number '{}'", run, field));
     return metrics[field].get<double>();
@@ -56,10 +60,12 @@ SweepSpec parseSweepSpec(const std::string& text, const std::filesystem::path& f
         if (sweep["run_prefix"]) spec.runPrefix = sweep["run_prefix"].as<std::string>();
         if (sweep["runout_field"]) spec.runoutField = sweep["runout_field"].as<std::string>();
         if (sweep["field_runout_m"]) spec.fieldRunout = sweep["field_runout_m"].as<double>();
-        if (sweep["field_fall_height_m"]) spec.fieldFallHeight = sweep["field_fall_height_m"].as<double>();
+        if (sweep["field_fall_height_m"])
+            spec.fieldFallHeight = sweep["field_fall_height_m"].as<double>();
         if (sweep["set"])
             for (const auto& kv : sweep["set"])
-                spec.baseOverrides.push_back(kv.first.as<std::string>() + "=" + YAML::Dump(kv.second));
+                spec.baseOverrides.push_back(kv.first.as<std::string>() + "=" +
+                                             YAML::Dump(kv.second));
         const YAML::Node groups = need(sweep, "groups");
         if (!groups.IsSequence() || groups.size() == 0)
             throw ConfigError(f, "sweep.groups", "must be a non-empty list");
@@ -73,22 +79,28 @@ SweepSpec parseSweepSpec(const std::string& text, const std::filesystem::path& f
             if (n["keys"])
                 for (const auto& k : n["keys"]) group.keys.push_back(k.as<std::string>());
             if (group.keys.empty())
-                throw ConfigError(f, at + ".key", "is missing", "name the config key(s) the value is set to");
+                throw ConfigError(f, at + ".key", "is missing",
+                                  "name the config key(s) the value is set to");
             group.unit = n["unit"] ? n["unit"].as<std::string>() : "";
-            group.displayUnit = n["display_unit"] ? n["display_unit"].as<std::string>() : group.unit;
+            group.displayUnit =
+                n["display_unit"] ? n["display_unit"].as<std::string>() : group.unit;
             group.displayScale = n["display_scale"] ? n["display_scale"].as<double>() : 1.0;
             group.trend = n["trend"] ? n["trend"].as<std::string>() : "";
             if (!group.trend.empty() && group.trend != "decreasing" && group.trend != "increasing")
                 throw ConfigError(f, at + ".trend", "must be 'decreasing' or 'increasing'");
             if (!n["variants"] || !n["variants"].IsSequence() || n["variants"].size() == 0)
-                throw ConfigError(f, at + ".variants", "must be a non-empty list of {value, paper_runout_m, paper_fall_height_m}");
+                throw ConfigError(
+                    f, at + ".variants",
+                    "must be a non-empty list of {value, paper_runout_m, paper_fall_height_m}");
             for (std::size_t v = 0; v < n["variants"].size(); ++v) {
                 const YAML::Node vn = n["variants"][v];
                 SweepVariant var;
-                if (!vn["value"]) throw ConfigError(f, fmt::format("{}.variants[{}].value", at, v), "is missing");
+                if (!vn["value"])
+                    throw ConfigError(f, fmt::format("{}.variants[{}].value", at, v), "is missing");
                 var.value = vn["value"].as<double>();
                 var.paperRunout = vn["paper_runout_m"] ? vn["paper_runout_m"].as<double>() : kNaN;
-                var.paperFallHeight = vn["paper_fall_height_m"] ? vn["paper_fall_height_m"].as<double>() : kNaN;
+                var.paperFallHeight =
+                    vn["paper_fall_height_m"] ? vn["paper_fall_height_m"].as<double>() : kNaN;
                 group.variants.push_back(var);
             }
             spec.groups.push_back(std::move(group));
@@ -113,13 +125,17 @@ SweepResult runSweep(const SweepSpec& spec, const MetricFunction& metrics) {
             row.displayValue = v.value * group.displayScale;
             row.paperRunout = v.paperRunout;
             row.paperFallHeight = v.paperFallHeight;
-            row.runName = safeName(fmt::format("{}-{}-{}", spec.runPrefix, group.parameter, fmtNumber(row.displayValue)));
+            row.runName = safeName(fmt::format("{}-{}-{}", spec.runPrefix, group.parameter,
+                                               fmtNumber(row.displayValue)));
             std::vector<std::string> overrides = spec.baseOverrides;
-            for (const auto& key : group.keys) overrides.push_back(fmt::format("{}={:.17g}", key, v.value));
+            for (const auto& key : group.keys)
+                overrides.push_back(fmt::format("{}={:.17g}", key, v.value));
             const nlohmann::json m = metrics(overrides, row.runName);
             row.runout = numberField(m, spec.runoutField, row.runName);
             row.fallHeight = numberField(m, "fall_height_m", row.runName);
-            row.wallTime = m.contains("wall_time_s") && m["wall_time_s"].is_number() ? m["wall_time_s"].get<double>() : kNaN;
+            row.wallTime = m.contains("wall_time_s") && m["wall_time_s"].is_number()
+                               ? m["wall_time_s"].get<double>()
+                               : kNaN;
             runouts.push_back(row.runout);
             result.rows.push_back(row);
         }
@@ -129,7 +145,8 @@ SweepResult runSweep(const SweepSpec& spec, const MetricFunction& metrics) {
         t.expected = group.trend;
         t.holds = true;
         for (std::size_t k = 0; k + 1 < runouts.size(); ++k) {
-            const bool ok = group.trend == "decreasing" ? runouts[k + 1] < runouts[k] : runouts[k + 1] > runouts[k];
+            const bool ok = group.trend == "decreasing" ? runouts[k + 1] < runouts[k]
+                                                        : runouts[k + 1] > runouts[k];
             t.holds = t.holds && ok;
         }
         for (std::size_t k = 0; k < runouts.size(); ++k)
@@ -143,24 +160,27 @@ SweepResult runSweep(const SweepSpec& spec, const MetricFunction& metrics) {
 std::string table4Csv(const SweepResult& r) {
     std::string out = "parameter,value,runout_m,fall_height_m,paper_runout_m,paper_fall_height_m\n";
     for (const auto& row : r.rows)
-        out += fmt::format("\"{}\",{},{:.1f},{:.1f},{},{}\n", row.parameter, fmtNumber(row.value), row.runout,
-                           row.fallHeight, fmtNumber(row.paperRunout), fmtNumber(row.paperFallHeight));
+        out += fmt::format("\"{}\",{},{:.1f},{:.1f},{},{}\n", row.parameter, fmtNumber(row.value),
+                           row.runout, row.fallHeight, fmtNumber(row.paperRunout),
+                           fmtNumber(row.paperFallHeight));
     return out;
 }
 
 std::string table4Markdown(const SweepResult& r) {
     std::string out =
         "# Table 4 reproduction: run-out distance and fall height\n\n"
-        "| parameter | value | run-out (m) | fall height (m) | paper run-out (m) | paper fall height (m) | "
+        "| parameter | value | run-out (m) | fall height (m) | paper run-out (m) | paper fall "
+        "height (m) | "
         "run-out difference (m) | wall time (s) |\n|---|---|---|---|---|---|---|---|\n";
     std::string last;
     for (const auto& row : r.rows) {
         const std::string name = row.parameter == last ? "" : row.parameter;
         last = row.parameter;
         const double diff = row.runout - row.paperRunout;
-        out += fmt::format("| {} | {} {} | {:.0f} | {:.0f} | {} | {} | {} | {} |\n", name, fmtNumber(row.displayValue),
-                           row.displayUnit, row.runout, row.fallHeight, fmtNumber(row.paperRunout),
-                           fmtNumber(row.paperFallHeight), std::isfinite(diff) ? fmt::format("{:+.0f}", diff) : "",
+        out += fmt::format("| {} | {} {} | {:.0f} | {:.0f} | {} | {} | {} | {} |\n", name,
+                           fmtNumber(row.displayValue), row.displayUnit, row.runout, row.fallHeight,
+                           fmtNumber(row.paperRunout), fmtNumber(row.paperFallHeight),
+                           std::isfinite(diff) ? fmt::format("{:+.0f}", diff) : "",
                            std::isfinite(row.wallTime) ? fmt::format("{:.0f}", row.wallTime) : "");
     }
     out += fmt::format("| field (Huang 2010) | | | | {} | {} | | |\n\n", fmtNumber(r.fieldRunout),
@@ -175,8 +195,9 @@ std::string table4Markdown(const SweepResult& r) {
 
 BackAnalysisResult backAnalyse(const BackAnalysisOptions& o, const MetricFunction& metrics) {
     if (!(o.lower < o.upper) || o.lower < 0)
-        throw Error(fmt::format("backanalyse: the friction bracket [{}, {}] must satisfy 0 <= lower < upper",
-                                o.lower, o.upper));
+        throw Error(fmt::format(
+            "backanalyse: the friction bracket [{}, {}] must satisfy 0 <= lower < upper", o.lower,
+            o.upper));
     BackAnalysisResult result;
     result.targetRunout = o.targetRunout;
     auto f = [&](double mu) {
@@ -188,7 +209,8 @@ BackAnalysisResult backAnalyse(const BackAnalysisOptions& o, const MetricFunctio
         result.runs.emplace_back(mu, runout);
         return runout - o.targetRunout;
     };
-    result.root = illinoisRoot(f, o.lower, o.upper, o.frictionTolerance, o.runoutTolerance, o.maxRuns);
+    result.root =
+        illinoisRoot(f, o.lower, o.upper, o.frictionTolerance, o.runoutTolerance, o.maxRuns);
     result.friction = result.root.x;
     result.error = result.root.fx;
     result.runout = o.targetRunout + result.root.fx;
@@ -200,15 +222,18 @@ nlohmann::json BackAnalysisResult::toJson() const {
     nlohmann::json runsJson = nlohmann::json::array();
     for (const auto& [mu, l] : runs) runsJson.push_back({{"wall_friction", mu}, {"runout_m", l}});
     return {{"target_runout_m", targetRunout}, {"wall_friction", friction}, {"runout_m", runout},
-            {"runout_error_m", error}, {"converged", converged}, {"runs", runsJson}};
+            {"runout_error_m", error},         {"converged", converged},    {"runs", runsJson}};
 }
 
 std::string BackAnalysisResult::markdown() const {
     std::string out = fmt::format(
-        "# Back-analysis of the wall friction\n\nTarget run-out {:.0f} m. Found wall friction {:.4f}, "
-        "run-out {:.0f} m (error {:+.0f} m), {} after {} pipeline runs.\n\n| run | wall friction | run-out (m) |\n"
+        "# Back-analysis of the wall friction\n\nTarget run-out {:.0f} m. Found wall friction "
+        "{:.4f}, "
+        "run-out {:.0f} m (error {:+.0f} m), {} after {} pipeline runs.\n\n| run | wall friction | "
+        "run-out (m) |\n"
         "|---|---|---|\n",
-        targetRunout, friction, runout, error, converged ? "converged" : "NOT converged", runs.size());
+        targetRunout, friction, runout, error, converged ? "converged" : "NOT converged",
+        runs.size());
     for (std::size_t k = 0; k < runs.size(); ++k)
         out += fmt::format("| {} | {:.4f} | {:.0f} |\n", k + 1, runs[k].first, runs[k].second);
     return out;

@@ -20,27 +20,27 @@ namespace rockslide {
 class Registry;
 
 struct SweepVariant {
-    double value = 0;           // SI, as set in the config
-    double paperRunout = 0;     // m (NaN if the paper gives none)
-    double paperFallHeight = 0; // m
+    double value = 0;            // SI, as set in the config
+    double paperRunout = 0;      // m (NaN if the paper gives none)
+    double paperFallHeight = 0;  // m
 };
 
 struct SweepGroup {
-    std::string parameter;              // "wall friction"
-    std::vector<std::string> keys;      // config keys set to the value ("simulate.wall_friction")
-    std::string unit;                   // SI unit of `value`
-    std::string displayUnit;            // unit in the table ("MPa")
-    double displayScale = 1;            // table value = value * displayScale
-    std::string trend;                  // expected run-out trend with value: "decreasing", "increasing", ""
+    std::string parameter;          // "wall friction"
+    std::vector<std::string> keys;  // config keys set to the value ("simulate.wall_friction")
+    std::string unit;               // SI unit of `value`
+    std::string displayUnit;        // unit in the table ("MPa")
+    double displayScale = 1;        // table value = value * displayScale
+    std::string trend;  // expected run-out trend with value: "decreasing", "increasing", ""
     std::vector<SweepVariant> variants;
 };
 
 struct SweepSpec {
-    std::filesystem::path file;          // the sweep file (absolute)
-    std::filesystem::path baseConfig;    // absolute
+    std::filesystem::path file;        // the sweep file (absolute)
+    std::filesystem::path baseConfig;  // absolute
     std::vector<std::string> baseOverrides;
     std::string runPrefix = "table4";
-    std::string runoutField = "runout_m";  // metrics.json field used as run-out
+    std::string runoutField = "runout_m";               // metrics.json field used as run-out
     double fieldRunout = 4170, fieldFallHeight = 1360;  // Huang (2010)
     std::vector<SweepGroup> groups;
 };
@@ -51,12 +51,12 @@ SweepSpec parseSweepSpec(const std::string& yamlText, const std::filesystem::pat
 
 // One pipeline run: the overrides and a run name in, that run's metrics.json (plus "wall_time_s")
 // out. The real one runs the pipeline; tests pass a double.
-using MetricFunction =
-    std::function<nlohmann::json(const std::vector<std::string>& overrides, const std::string& runName)>;
+using MetricFunction = std::function<nlohmann::json(const std::vector<std::string>& overrides,
+                                                    const std::string& runName)>;
 
 // Runs the base config with overrides through rockslide::Runner and reads analyse/metrics.json.
-MetricFunction pipelineMetricFunction(const Registry& registry, const std::filesystem::path& baseConfig,
-                                      int threads = 0);
+MetricFunction pipelineMetricFunction(const Registry& registry,
+                                      const std::filesystem::path& baseConfig, int threads = 0);
 
 struct SweepRow {
     std::string parameter, displayUnit, runName;
@@ -87,10 +87,10 @@ void writeSweep(const SweepResult& result, const std::filesystem::path& dir);
 // Back-analysis: the wall friction whose run-out matches a field value.
 struct BackAnalysisOptions {
     std::vector<std::string> keys = {"simulate.wall_friction"};
-    double lower = 0.1, upper = 0.4;   // friction bracket
-    double targetRunout = 4170;        // m
-    double runoutTolerance = 10;       // m: stop when |run-out - target| <= this
-    double frictionTolerance = 1e-3;   // stop when the bracket is this narrow
+    double lower = 0.1, upper = 0.4;  // friction bracket
+    double targetRunout = 4170;       // m
+    double runoutTolerance = 10;      // m: stop when |run-out - target| <= this
+    double frictionTolerance = 1e-3;  // stop when the bracket is this narrow
     int maxRuns = 8;
     std::string runoutField = "runout_m";
     std::string runPrefix = "backanalysis";
@@ -112,8 +112,8 @@ BackAnalysisResult backAnalyse(const BackAnalysisOptions& options, const MetricF
 // `rockslide sweep SWEEP_FILE`: loads every variant's config first (a bad key fails before any
 // simulation runs), runs them, writes table4.{csv,md,json} into `outDir` (empty: the base
 // config's <output_dir>/<run_prefix>/) and returns the result.
-SweepResult runTable4(const std::filesystem::path& sweepFile, const Registry& registry, int threads = 0,
-                      std::filesystem::path outDir = {});
+SweepResult runTable4(const std::filesystem::path& sweepFile, const Registry& registry,
+                      int threads = 0, std::filesystem::path outDir = {});
 // `rockslide backanalyse CONFIG --target-runout M`: checks both bracket configs load, runs the
 // search, writes backanalysis.{json,md} into `outDir` (empty: <output_dir>/<run_prefix>/).
 BackAnalysisResult runBackAnalysis(const std::filesystem::path& config, const Registry& registry,

@@ -37,8 +37,9 @@ ConfusionMatrix confusion(const Raster& sim, double simThreshold, const Raster& 
         std::abs(sim.originX() - obs.originX()) > 1e-6 * sim.cellSize() ||
         std::abs(sim.originY() - obs.originY()) > 1e-6 * sim.cellSize() ||
         std::abs(sim.cellSize() - obs.cellSize()) > 1e-9 * sim.cellSize())
-        throw Error("confusion: the simulated and observed rasters are on different grids "
-                    "(resample the observation onto the DEM grid first)");
+        throw Error(
+            "confusion: the simulated and observed rasters are on different grids "
+            "(resample the observation onto the DEM grid first)");
     if (domain == NegativeDomain::MultipleOfObserved && !(domainMultiple >= 1.0))
         throw Error("confusion: the negative-domain multiple must be >= 1");
     ConfusionMatrix m;
@@ -46,10 +47,14 @@ ConfusionMatrix confusion(const Raster& sim, double simThreshold, const Raster& 
         const double s = sim.data()[k], o = obs.data()[k];
         if (!std::isfinite(s) || !std::isfinite(o)) continue;
         const bool ps = s >= simThreshold, po = o >= obsThreshold;
-        if (ps && po) m.tp += 1;
-        else if (ps) m.fp += 1;
-        else if (po) m.fn += 1;
-        else m.tn += 1;
+        if (ps && po)
+            m.tp += 1;
+        else if (ps)
+            m.fp += 1;
+        else if (po)
+            m.fn += 1;
+        else
+            m.tn += 1;
     }
     if (domain == NegativeDomain::MultipleOfObserved)
         m.tn = std::max(0.0, domainMultiple * (m.tp + m.fn) - m.tp - m.fp - m.fn);

@@ -34,8 +34,10 @@ AnalysisInputs synthetic() {
         for (int j = 0; j < 10; ++j)
             for (int i = 0; i < 10; ++i) {
                 const double x0 = s == 0 ? 90.0 : 900.0;  // x_local of the lattice's west edge
-                in.snapshotPosition.insert(in.snapshotPosition.end(), {x0 + 3 + 6 * i, 270.0 + 3 + 6 * j, 1800.0});
-                in.snapshotVelocity.insert(in.snapshotVelocity.end(), {s == 0 ? 30.0 : 0.0, 40.0 * (s == 0), 0.0});
+                in.snapshotPosition.insert(in.snapshotPosition.end(),
+                                           {x0 + 3 + 6 * i, 270.0 + 3 + 6 * j, 1800.0});
+                in.snapshotVelocity.insert(in.snapshotVelocity.end(),
+                                           {s == 0 ? 30.0 : 0.0, 40.0 * (s == 0), 0.0});
             }
     for (int k = 0; k <= 100; ++k) {
         const double t = 0.1 * k;
@@ -132,8 +134,10 @@ TEST(ObservationComparison, ThicknessOnAnotherGridAndOutline) {
     EXPECT_NEAR(c.observedVolume, 4.0 * 3600, 1e-6);
     // The same as an outline polygon, with r.avaflow's 5x observed-area domain.
     o.domain = NegativeDomain::MultipleOfObserved;
-    const Polygon square{{{in.originX + 930, in.originY + 270}, {in.originX + 990, in.originY + 270},
-                          {in.originX + 990, in.originY + 330}, {in.originX + 930, in.originY + 330}},
+    const Polygon square{{{in.originX + 930, in.originY + 270},
+                          {in.originX + 990, in.originY + 270},
+                          {in.originX + 990, in.originY + 330},
+                          {in.originX + 930, in.originY + 330}},
                          {}};
     const ComparisonResult f = compareWithOutline(p.depositThickness, {square}, o);
     EXPECT_EQ(f.scores.counts.tp, 2);

@@ -9,7 +9,9 @@
 using namespace rockslide;
 
 namespace {
-double sphereVolume(double r) { return 4.0 / 3.0 * std::numbers::pi * r * r * r; }
+double sphereVolume(double r) {
+    return 4.0 / 3.0 * std::numbers::pi * r * r * r;
+}
 double sum(const Raster& r) {
     double s = 0;
     for (double v : r.data()) s += v;
@@ -23,7 +25,10 @@ TEST(DepositRasterizer, ConservesBulkVolumeOfScatteredParticles) {
     const double ox = grid.minX(), oy = grid.minY(), porosity = 0.38;
     std::vector<double> pos, rad;
     std::uint64_t s = 12345;
-    auto next = [&] { s = s * 6364136223846793005ULL + 1442695040888963407ULL; return (s >> 11) * (1.0 / 9007199254740992.0); };
+    auto next = [&] {
+        s = s * 6364136223846793005ULL + 1442695040888963407ULL;
+        return (s >> 11) * (1.0 / 9007199254740992.0);
+    };
     double volume = 0;
     for (int i = 0; i < 500; ++i) {
         const double r = 2.0 + 10.0 * next();
@@ -71,6 +76,21 @@ TEST(DepositRasterizer, SplitsASphereOnACornerIntoFourEqualParts) {
     const Raster t = d.thickness({30.0, 30.0, 0.0}, {6.0});
     const double quarter = sphereVolume(6.0) / 4.0 / 900.0;
     for (double v : t.data()) EXPECT_NEAR(v, quarter, 1e-12);
+}
+
+TEST(DepositRasterizer, SpheresLargerThanACellAreSpreadAndConserved) {
+    // R = 40 m on 30 m cells: the footprint covers ~9 cells; the centre cell gets the most.
+    Raster grid(9, 9, 0.0, 270.0, 30.0);
+    DepositRasterizer d(grid, 0.0, 0.0, 0.2);
+    const Raster t = d.thickness({135.0, 135.0, 0.0}, {40.0});
+    EXPECT_NEAR(sum(t) * 900.0, sphereVolume(40.0) / 0.8, 1e-9 * sphereVolume(40.0));
+    int covered = 0;
+    for (double v : t.data()) covered += v > 0;
+    EXPECT_GE(covered, 9);
+    for (double v : t.data()) EXPECT_LE(v, t.at(4, 4));
+    // Symmetric about the centre cell.
+    EXPECT_NEAR(t.at(3, 4), t.at(5, 4), 1e-9);
+    EXPECT_NEAR(t.at(4, 3), t.at(4, 5), 1e-9);
 }
 
 TEST(DepositRasterizer, CountsParticlesOffTheGridAndExcludesTheirVolume) {

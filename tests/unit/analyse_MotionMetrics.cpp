@@ -9,7 +9,8 @@ using namespace rockslide;
 TEST(MotionMetrics, PeaksDurationAndPartStops) {
     SimulationSeries s;
     // 0..20 s every 0.1 s. Max speed a triangle peaking at 8 s (100 m/s); mean speed half of it,
-    // with a bump above 1 m/s at 17 s (after it first fell below), so it settles for good at 17.1 s.
+    // with a bump above 1 m/s at 17 s (after it first fell below), so it settles for good at 17.1
+    // s.
     const int T = 201;
     s.monitorPart = {1, 1, 2};
     for (int k = 0; k < T; ++k) {
@@ -21,7 +22,8 @@ TEST(MotionMetrics, PeaksDurationAndPartStops) {
         s.frontPosition.push_back(std::min(t, 12.0) * 10.0);
         // Part 1 monitors: (v, 0, 0) and (0, -v/2, +v/4); part 2: (0, 0, -v) stopping at 5 s.
         const double v2 = t < 5 ? 20.0 : 0.0;
-        for (double x : {v, 0.0, 0.0, 0.0, -v / 2, v / 4, 0.0, 0.0, -v2}) s.monitorVelocity.push_back(x);
+        for (double x : {v, 0.0, 0.0, 0.0, -v / 2, v / 4, 0.0, 0.0, -v2})
+            s.monitorVelocity.push_back(x);
     }
     const MotionMetrics m = computeMotion(s, 1.0);
     EXPECT_DOUBLE_EQ(m.peakSpeed, 100.0);

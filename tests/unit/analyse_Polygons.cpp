@@ -48,7 +48,8 @@ TEST(Polygons, RasterizingTheOutlineGivesBackTheMask) {
     const auto polys = traceOutline(m, 1.0);
     const Raster back = rasterize(polys, m);
     for (int j = 0; j < m.rows(); ++j)
-        for (int i = 0; i < m.cols(); ++i) EXPECT_EQ(back.at(i, j) > 0.5, m.at(i, j) > 1.0) << i << "," << j;
+        for (int i = 0; i < m.cols(); ++i)
+            EXPECT_EQ(back.at(i, j) > 0.5, m.at(i, j) > 1.0) << i << "," << j;
 }
 
 TEST(Polygons, GeoJsonRoundTrip) {

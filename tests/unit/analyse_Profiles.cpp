@@ -25,16 +25,20 @@ TEST(Profiles, SamplesPreAndPostSurfacesAlongALine) {
         EXPECT_NEAR(p.post[k] - p.pre[k], 7.0, 1e-9);
     }
     const std::string csv = profilesCsv({p});
-    EXPECT_EQ(csv.substr(0, csv.find('\n')), "profile,distance_m,x,y,pre_event_m,post_event_m,elevation_change_m");
+    EXPECT_EQ(csv.substr(0, csv.find('\n')),
+              "profile,distance_m,x,y,pre_event_m,post_event_m,elevation_change_m");
     EXPECT_NE(csv.find("\"I-I'\",0.000,1020.000,2900.000,"), std::string::npos);
 }
 
 TEST(Profiles, LinesFromJsonAndErrors) {
     const auto lines = profileLinesFromJson(
-        nlohmann::json::parse(R"([{"name":"I-I'","from":[1,2],"to":[3,4]},{"from":[0,0],"to":[5,0]}])"), "site.json");
+        nlohmann::json::parse(
+            R"([{"name":"I-I'","from":[1,2],"to":[3,4]},{"from":[0,0],"to":[5,0]}])"),
+        "site.json");
     ASSERT_EQ(lines.size(), 2u);
     EXPECT_EQ(lines[0].name, "I-I'");
     EXPECT_EQ(lines[1].name, "P2");
     EXPECT_DOUBLE_EQ(lines[0].toY, 4.0);
-    EXPECT_THROW(profileLinesFromJson(nlohmann::json::parse(R"([{"from":[0,0]}])"), "site.json"), std::exception);
+    EXPECT_THROW(profileLinesFromJson(nlohmann::json::parse(R"([{"from":[0,0]}])"), "site.json"),
+                 std::exception);
 }

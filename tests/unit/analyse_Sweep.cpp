@@ -39,7 +39,8 @@ sweep:
 // Parses "key=value" overrides into a map.
 std::map<std::string, double> parse(const std::vector<std::string>& overrides) {
     std::map<std::string, double> m;
-    for (const auto& o : overrides) m[o.substr(0, o.find('='))] = std::stod(o.substr(o.find('=') + 1));
+    for (const auto& o : overrides)
+        m[o.substr(0, o.find('='))] = std::stod(o.substr(o.find('=') + 1));
     return m;
 }
 
@@ -55,26 +56,31 @@ TEST(Sweep, ParsesTheSpec) {
     ASSERT_EQ(s.baseOverrides.size(), 1u);
     EXPECT_EQ(s.baseOverrides[0], "simulate.duration_s=120");
     EXPECT_THROW(parseSweepSpec("sweep: {groups: []}", "x.yaml"), std::exception);
-    EXPECT_THROW(parseSweepSpec("sweep: {base_config: a.yaml, groups: [{parameter: p, variants: [{value: 1}]}]}",
-                                "x.yaml"),
-                 std::exception);
+    EXPECT_THROW(
+        parseSweepSpec(
+            "sweep: {base_config: a.yaml, groups: [{parameter: p, variants: [{value: 1}]}]}",
+            "x.yaml"),
+        std::exception);
 }
 
 TEST(Sweep, BookkeepingWithAFakeMetricFunction) {
     const SweepSpec s = parseSweepSpec(kSpec, "/cfg/sweep-table4.yaml");
     std::vector<std::string> runs;
     // Fake pipeline: run-out falls with friction; stiffness makes it non-monotone (fails trend).
-    const MetricFunction fake = [&](const std::vector<std::string>& overrides, const std::string& run) {
+    const MetricFunction fake = [&](const std::vector<std::string>& overrides,
+                                    const std::string& run) {
         runs.push_back(run);
         const auto o = parse(overrides);
         EXPECT_EQ(o.at("simulate.duration_s"), 120.0);
         const double mu = o.count("simulate.wall_friction") ? o.at("simulate.wall_friction") : 0.2;
         double runout = 4800 - 3000 * mu;
         if (o.count("simulate.normal_stiffness_n_per_m")) {
-            EXPECT_EQ(o.at("simulate.normal_stiffness_n_per_m"), o.at("simulate.shear_stiffness_n_per_m"));
+            EXPECT_EQ(o.at("simulate.normal_stiffness_n_per_m"),
+                      o.at("simulate.shear_stiffness_n_per_m"));
             runout += o.at("simulate.normal_stiffness_n_per_m") == 2e11 ? 50 : 0;
         }
-        return nlohmann::json{{"runout_m", runout}, {"fall_height_m", 1300 + 100 * mu}, {"wall_time_s", 2.0}};
+        return nlohmann::json{
+            {"runout_m", runout}, {"fall_height_m", 1300 + 100 * mu}, {"wall_time_s", 2.0}};
     };
     const SweepResult r = runSweep(s, fake);
     ASSERT_EQ(r.rows.size(), 6u);
@@ -94,7 +100,8 @@ TEST(Sweep, BookkeepingWithAFakeMetricFunction) {
     EXPECT_NE(csv.find("\"contact stiffness\",2e+10,4200.0,1320.0,4125,\n"), std::string::npos);
     const std::string md = table4Markdown(r);
     EXPECT_NE(md.find("wall friction: expected decreasing, **holds**"), std::string::npos);
-    EXPECT_NE(md.find("contact stiffness: expected increasing, **does not hold**"), std::string::npos);
+    EXPECT_NE(md.find("contact stiffness: expected increasing, **does not hold**"),
+              std::string::npos);
 }
 
 TEST(Sweep, MissingMetricIsAnError) {
@@ -129,7 +136,8 @@ TEST(BackAnalysis, FindsTheFrictionOfTheTargetRunout) {
 }
 
 TEST(Sweep, TheShippedTable4FileParsesWithThePapersNumbers) {
-    const SweepSpec s = loadSweepSpec(std::filesystem::path(ROCKSLIDE_SOURCE_DIR) / "configs/sweep-table4.yaml");
+    const SweepSpec s =
+        loadSweepSpec(std::filesystem::path(ROCKSLIDE_SOURCE_DIR) / "configs/sweep-table4.yaml");
     ASSERT_EQ(s.groups.size(), 3u);
     EXPECT_EQ(s.groups[0].variants.size(), 4u);
     EXPECT_EQ(s.groups[1].variants.size(), 3u);

@@ -51,7 +51,8 @@ TEST(ValidationScores, ConfusionFromRastersWithBothNegativeDomains) {
     EXPECT_EQ(g.fn, 2);
     EXPECT_EQ(g.tn, 9);
     // r.avaflow's domain: 5 x observed area = 20 cells, TN = 20 - 6 = 14.
-    const ConfusionMatrix f = confusion(sim, 1.0, obs, 1.0, NegativeDomain::MultipleOfObserved, 5.0);
+    const ConfusionMatrix f =
+        confusion(sim, 1.0, obs, 1.0, NegativeDomain::MultipleOfObserved, 5.0);
     EXPECT_EQ(f.tn, 14);
     // Threshold above the simulated value: no positives.
     EXPECT_EQ(confusion(sim, 2.5, obs, 1.0, NegativeDomain::Grid).tp, 0);
