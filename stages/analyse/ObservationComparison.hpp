@@ -18,6 +18,10 @@ struct ComparisonOptions {
     double observedThreshold = 0.5;   // m (ignored for an outline)
     NegativeDomain domain = NegativeDomain::Grid;
     double domainMultiple = 5.0;  // for NegativeDomain::MultipleOfObserved
+    // The crown (CRS): with it, the travel distances L_sim, L_obs (horizontal distance from the
+    // crown to the farthest simulated / observed deposit cell) give SPI's excess travel ratio.
+    bool hasCrown = false;
+    double crownX = 0, crownY = 0;
 };
 
 struct ComparisonResult {
@@ -27,6 +31,7 @@ struct ComparisonResult {
     double residualMean = 0, residualRms = 0,
            residualMaxAbs = 0;                       // over the union of both deposits
     double observedVolume = 0, simulatedVolume = 0;  // m^3 (thickness observation only)
+    double simulatedReach = 0, observedReach = 0;    // m from the crown (NaN without a crown)
     nlohmann::json toJson(const ComparisonOptions& options) const;
 };
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 #include "pipeline/Errors.hpp"
 
@@ -17,7 +18,7 @@ nlohmann::json num(double v) {
 }
 }  // namespace
 
-ValidationScores scoresFromCounts(const ConfusionMatrix& m) {
+ValidationScores scoresFromCounts(const ConfusionMatrix& m, double lratio) {
     ValidationScores s;
     s.counts = m;
     const double tp = m.tp, fp = m.fp, fn = m.fn, tn = m.tn;
@@ -27,7 +28,15 @@ ValidationScores scoresFromCounts(const ConfusionMatrix& m) {
     s.rFP = ratio(fp, fp + tn);
     s.d2pc = std::sqrt((1.0 - s.rTP) * (1.0 - s.rTP) + s.rFP * s.rFP);
     s.foc = ratio(tp + fp, tp + fn);
-    s.spi = (s.csi + (1.0 - s.d2pc) + (1.0 - std::min(1.0, std::abs(1.0 - s.foc)))) / 3.0;
+    s.lratio = lratio;
+    // Each term in [0, 0.2]; NaN (undefined) contributes 0.
+    auto term = [](double v) { return std::isfinite(v) ? std::clamp(0.2 * v, 0.0, 0.2) : 0.0; };
+    auto closeness = [](double r) {  // 1 at r = 1, falling off on both sides (r > 0)
+        return r > 0 ? std::pow(std::sin(0.5 * std::numbers::pi * std::min(r, 1.0 / r)), 5) : 0.0;
+    };
+    s.spi = term(s.csi) + term(s.hss) + term(1.0 - s.d2pc) +
+            term(std::isfinite(lratio) ? closeness(lratio + 1.0) : 0.0) +
+            term(std::isfinite(s.foc) ? closeness(s.foc) : 0.0);
     return s;
 }
 
@@ -57,7 +66,7 @@ ConfusionMatrix confusion(const Raster& sim, double simThreshold, const Raster& 
             m.tn += 1;
     }
     if (domain == NegativeDomain::MultipleOfObserved)
-        m.tn = std::max(0.0, domainMultiple * (m.tp + m.fn) - m.tp - m.fp - m.fn);
+        m.tn = std::max(0.0, domainMultiple * (m.tp + m.fn) - m.fp);
     return m;
 }
 
@@ -73,6 +82,7 @@ nlohmann::json ValidationScores::toJson() const {
             {"d2pc", num(d2pc)},
             {"foc", num(foc)},
             {"spi", num(spi)},
+            {"excess_travel_distance_ratio", num(lratio)},
             {"true_positive_rate", num(rTP)},
             {"false_positive_rate", num(rFP)}};
 }

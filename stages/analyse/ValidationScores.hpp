@@ -10,16 +10,22 @@
 //   FoC  = (TP + FP) / (TP + FN)                             factor of conservativeness: simulated
 //                                                            over observed area, 1 = neither
 //                                                            over- nor under-estimated
-//   SPI  = (CSI + (1 - D2PC) + (1 - min(1, |1 - FoC|))) / 3 combined index, 1 = perfect.
-// SPI is our reading of r.avaflow's combined score: each of CSI, D2PC and FoC mapped to [0, 1]
-// with 1 = perfect and averaged with equal weight (its exact published form could not be
-// checked here; the three inputs are always reported beside it).
+//   Lratio = (L_sim - L_obs) / L_obs                        excess travel distance ratio
+//   SPI  = sum of five terms, each clipped to [0, 0.2]:      synthetic performance index, 1 =
+//   perfect
+//          0.2 CSI + 0.2 HSS + 0.2 (1 - D2PC)
+//          + 0.2 sin(pi/2 min(Lratio + 1, 1/(Lratio + 1)))^5 + 0.2 sin(pi/2 min(FoC, 1/FoC))^5
+// SPI and the negative domain follow r.avaflow's own code (r.avaflow.py, validation block): without
+// a travel-distance ratio its term is 0 (r.avaflow's -9999 placeholder gives 0 too), so SPI <= 0.8.
+// r.avaflow's code writes HSS as (2 (TP TN) - FP FN) / ..., a misplaced parenthesis; we use the
+// Heidke formula above.
 //
 // TN depends on the domain over which the comparison is made (a large empty grid makes TN, and
 // with it HSS and rFP, arbitrarily good). Two choices:
-//   Grid:              TN = cells of the grid (with valid data) outside both areas;
-//   MultipleOfObserved: the domain is k times the observed area (r.avaflow uses k = 5), so
-//                       TN = max(0, k (TP + FN) - TP - FP - FN).
+//   Grid:               TN = cells of the grid (with valid data) outside both areas;
+//   MultipleOfObserved: the observed-negative domain (TN + FP) is k times the observed area
+//                       (r.avaflow: k = 5), so TN = max(0, k (TP + FN) - FP).
+#include <cmath>
 #include <cstdint>
 #include <string>
 
@@ -39,11 +45,13 @@ struct ValidationScores {
     ConfusionMatrix counts;
     double cellArea = 1;  // m^2
     double csi = 0, hss = 0, d2pc = 0, foc = 0, spi = 0, rTP = 0, rFP = 0;
+    double lratio = 0;  // NaN when no travel distances were given
     nlohmann::json toJson() const;
 };
 
-// Scores from a confusion matrix. Undefined ratios (a zero denominator) are NaN.
-ValidationScores scoresFromCounts(const ConfusionMatrix& m);
+// Scores from a confusion matrix and, optionally, the excess travel distance ratio (NaN: none).
+// Undefined ratios (a zero denominator) are NaN; an undefined score adds 0 to SPI.
+ValidationScores scoresFromCounts(const ConfusionMatrix& m, double lratio = std::nan(""));
 
 // Confusion matrix of simulated >= simThreshold against observed >= obsThreshold on one grid.
 // Cells where either raster is NaN are left out. Rasters must share the grid (throws otherwise).

@@ -141,6 +141,6 @@ TEST(ObservationComparison, ThicknessOnAnotherGridAndOutline) {
                          {}};
     const ComparisonResult f = compareWithOutline(p.depositThickness, {square}, o);
     EXPECT_EQ(f.scores.counts.tp, 2);
-    EXPECT_EQ(f.scores.counts.tn, 5 * 4 - 6);
+    EXPECT_EQ(f.scores.counts.tn, 5 * 4 - 2);
     EXPECT_FALSE(f.hasResidual);
 }

@@ -17,7 +17,12 @@ TEST(ValidationScores, HandComputedConfusionMatrix) {
     EXPECT_NEAR(s.rFP, 10.0 / 940.0, 1e-12);
     EXPECT_NEAR(s.d2pc, std::sqrt(1.0 / 9.0 + 1.0 / (94.0 * 94.0)), 1e-12);
     EXPECT_NEAR(s.foc, 50.0 / 60.0, 1e-12);
-    EXPECT_NEAR(s.spi, (s.csi + 1 - s.d2pc + 1 - 1.0 / 6.0) / 3.0, 1e-12);
+    // r.avaflow's SPI without a travel ratio: 0.2 (CSI + HSS + 1 - D2PC + sin(pi/2 * 5/6)^5), by
+    // hand 0.2 (0.5714286 + 0.7115385 + 0.6664973 + 0.8408467) = 0.55806.
+    EXPECT_NEAR(s.spi, 0.5580629367274725, 1e-12);
+    EXPECT_TRUE(std::isnan(s.lratio));
+    // With L_sim 10 % beyond L_obs: + 0.2 sin(pi/2 / 1.1)^5.
+    EXPECT_NEAR(scoresFromCounts({40, 10, 20, 930}, 0.1).spi, 0.7480894863516747, 1e-12);
 }
 
 TEST(ValidationScores, PerfectAndNoSkill) {
@@ -26,15 +31,20 @@ TEST(ValidationScores, PerfectAndNoSkill) {
     EXPECT_DOUBLE_EQ(p.hss, 1.0);
     EXPECT_DOUBLE_EQ(p.d2pc, 0.0);
     EXPECT_DOUBLE_EQ(p.foc, 1.0);
-    EXPECT_DOUBLE_EQ(p.spi, 1.0);
+    EXPECT_DOUBLE_EQ(p.spi, 0.8);  // no travel ratio: its 0.2 is missing
+    EXPECT_DOUBLE_EQ(scoresFromCounts({25, 0, 0, 75}, 0.0).spi, 1.0);
     // A prediction independent of the observation (same rates in both columns): HSS = 0.
     // Observed 20 of 100; predicted 50 of 100 at random: TP 10, FN 10, FP 40, TN 40.
     const ValidationScores r = scoresFromCounts({10, 40, 10, 40});
     EXPECT_NEAR(r.hss, 0.0, 1e-12);
-    // Overestimation by a factor 3: FoC 3, SPI's FoC term clipped at 0.
+    // Overestimation by a factor 3: FoC 3, its SPI term 0.2 sin(pi/6)^5 = 0.2 / 32.
     const ValidationScores o = scoresFromCounts({10, 20, 0, 70});
     EXPECT_DOUBLE_EQ(o.foc, 3.0);
-    EXPECT_NEAR(o.spi, (o.csi + 1 - o.d2pc + 0.0) / 3.0, 1e-12);
+    EXPECT_NEAR(o.spi, 0.2 * (o.csi + o.hss + 1 - o.d2pc) + 0.2 / 32.0, 1e-12);
+    // Heidke's 2 (TP TN - FP FN), not the (2 TP TN - FP FN) of a misplaced parenthesis.
+    const ValidationScores h = scoresFromCounts({5, 3, 2, 10});
+    EXPECT_NEAR(h.hss, 2.0 * (50 - 6) / (7.0 * 12 + 8.0 * 13), 1e-12);
+    EXPECT_GT(std::abs(h.hss - (2.0 * 50 - 6) / (7.0 * 12 + 8.0 * 13)), 0.01);
 }
 
 TEST(ValidationScores, ConfusionFromRastersWithBothNegativeDomains) {
@@ -50,10 +60,10 @@ TEST(ValidationScores, ConfusionFromRastersWithBothNegativeDomains) {
     EXPECT_EQ(g.fp, 2);
     EXPECT_EQ(g.fn, 2);
     EXPECT_EQ(g.tn, 9);
-    // r.avaflow's domain: 5 x observed area = 20 cells, TN = 20 - 6 = 14.
+    // r.avaflow's domain: observed negatives = 5 x observed area = 20 cells, TN = 20 - FP = 18.
     const ConfusionMatrix f =
         confusion(sim, 1.0, obs, 1.0, NegativeDomain::MultipleOfObserved, 5.0);
-    EXPECT_EQ(f.tn, 14);
+    EXPECT_EQ(f.tn, 18);
     // Threshold above the simulated value: no positives.
     EXPECT_EQ(confusion(sim, 2.5, obs, 1.0, NegativeDomain::Grid).tp, 0);
     Raster other(3, 3, 0, 40, 10);
