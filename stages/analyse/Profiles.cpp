@@ -21,16 +21,15 @@ std::vector<ProfileLine> profileLinesFromJson(const nlohmann::json& lines,
             if (!l.is_object() || !l.contains(field) || !l[field].is_array() ||
                 l[field].size() < 2 || !l[field][0].is_number() || !l[field][1].is_number())
                 throw ConfigError(source, key + "." + field, "must be [x, y] in the DEM's CRS");
-            return std::pair<double, double>(l[field][0].get<double>(), l[field][1].get<double>());
+            return Point2{l[field][0].get<double>(), l[field][1].get<double>()};
         };
         ProfileLine p;
         p.name = l.is_object() && l.contains("name") && l["name"].is_string()
                      ? l["name"].get<std::string>()
                      : fmt::format("P{}", k + 1);
-        std::tie(p.fromX, p.fromY) = point("from");
-        std::tie(p.toX, p.toY) = point("to");
-        if (p.fromX == p.toX && p.fromY == p.toY)
-            throw ConfigError(source, key, "from and to are the same point");
+        p.from = point("from");
+        p.to = point("to");
+        if (p.from == p.to) throw ConfigError(source, key, "from and to are the same point");
         out.push_back(p);
     }
     return out;
@@ -41,13 +40,13 @@ Profile sampleProfile(const ProfileLine& line, const Raster& pre, const Raster& 
     if (!(spacing > 0)) throw Error("sampleProfile: spacing must be > 0");
     Profile p;
     p.line = line;
-    const double len = std::hypot(line.toX - line.fromX, line.toY - line.fromY);
+    const double len = std::hypot(line.to[0] - line.from[0], line.to[1] - line.from[1]);
     const int n = static_cast<int>(std::ceil(len / spacing));
     for (int k = 0; k <= n; ++k) {
         const double s = std::min(k * spacing, len);
         const double t = len > 0 ? s / len : 0;
-        const double x = line.fromX + t * (line.toX - line.fromX),
-                     y = line.fromY + t * (line.toY - line.fromY);
+        const double x = line.from[0] + t * (line.to[0] - line.from[0]),
+                     y = line.from[1] + t * (line.to[1] - line.from[1]);
         p.distance.push_back(s);
         p.x.push_back(x);
         p.y.push_back(y);

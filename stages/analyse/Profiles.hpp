@@ -8,13 +8,9 @@
 #include <nlohmann/json.hpp>
 
 #include "terrain/Raster.hpp"
+#include "terrain/SiteData.hpp"  // ProfileLine (name, from, to), as site.json holds it
 
 namespace rockslide {
-
-struct ProfileLine {
-    std::string name;
-    double fromX = 0, fromY = 0, toX = 0, toY = 0;
-};
 
 struct Profile {
     ProfileLine line;

@@ -50,7 +50,7 @@ AnalysisInputs synthetic() {
     in.crownY = south + 300;
     in.crownZ = 1990.0;
     in.path = {{west + 60, south + 300}, {west + 1190, south + 300}};
-    in.profiles = {{"I-I'", west + 945, south + 10, west + 945, south + 590}};
+    in.profiles = {{"I-I'", {west + 945, south + 10}, {west + 945, south + 590}}};
     return in;
 }
 

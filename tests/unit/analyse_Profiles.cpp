@@ -15,7 +15,7 @@ TEST(Profiles, SamplesPreAndPostSurfacesAlongALine) {
             pre.at(c, r) = 500 + 0.2 * pre.cellCenterX(c) + 0.1 * pre.cellCenterY(r);
             post.at(c, r) = pre.at(c, r) + 7.0;
         }
-    const ProfileLine line{"I-I'", 1020.0, 2900.0, 1150.0, 2980.0};
+    const ProfileLine line{"I-I'", {1020.0, 2900.0}, {1150.0, 2980.0}};
     const Profile p = sampleProfile(line, pre, post, 10.0);
     const double len = std::hypot(130.0, 80.0);
     ASSERT_EQ(p.distance.size(), static_cast<std::size_t>(std::ceil(len / 10.0)) + 1);
@@ -38,7 +38,7 @@ TEST(Profiles, LinesFromJsonAndErrors) {
     ASSERT_EQ(lines.size(), 2u);
     EXPECT_EQ(lines[0].name, "I-I'");
     EXPECT_EQ(lines[1].name, "P2");
-    EXPECT_DOUBLE_EQ(lines[0].toY, 4.0);
+    EXPECT_DOUBLE_EQ(lines[0].to[1], 4.0);
     EXPECT_THROW(profileLinesFromJson(nlohmann::json::parse(R"([{"from":[0,0]}])"), "site.json"),
                  std::exception);
 }

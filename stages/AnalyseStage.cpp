@@ -1,0 +1,361 @@
+#include "stages/AnalyseStage.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "pipeline/AtomicFile.hpp"
+#include "pipeline/Errors.hpp"
+#include "pipeline/Hdf5File.hpp"
+#include "pipeline/Log.hpp"
+#include "pipeline/StageContext.hpp"
+#include "stages/analyse/DepositAnalysis.hpp"
+#include "stages/analyse/ObservationComparison.hpp"
+#include "terrain/RasterIo.hpp"
+
+namespace rockslide {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+bool isVectorFile(const fs::path& p) {
+    std::string ext = p.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return std::tolower(c); });
+    return ext == ".geojson" || ext == ".json";
+}
+
+nlohmann::json readJson(const fs::path& file) {
+    try {
+        return nlohmann::json::parse(readFile(file));
+    } catch (const nlohmann::json::exception& e) {
+        throw IoError(file.string(), std::string("not valid JSON: ") + e.what());
+    }
+}
+
+std::pair<double, double> xy(const nlohmann::json& a, const std::string& file,
+                             const std::string& key) {
+    if (!a.is_array() || a.size() < 2 || !a[0].is_number() || !a[1].is_number())
+        throw IoError(file, key + " must be [x, y] (CRS coordinates)");
+    return {a[0].get<double>(), a[1].get<double>()};
+}
+
+void writeTif(const Raster& r, const fs::path& path, const StageContext& ctx,
+              const std::string& description, const std::string& unit) {
+    GeoTiffOptions o;
+    o.type = RasterType::Float32;
+    o.metadata = ctx.provenance().attributes();
+    o.bandDescription = description;
+    o.unit = unit;
+    writeGeoTiff(r, path, o);
+}
+
+std::vector<float> asFloats(const std::vector<double>& v) {
+    return {v.begin(), v.end()};
+}
+
+}  // namespace
+
+std::string AnalyseStage::summary() const {
+    return "deposit thickness, post-event DEM, outline, max velocity/thickness, run-out metrics, "
+           "profiles, "
+           "velocity fields, comparison with an observation";
+}
+
+void AnalyseStage::declareOptions(OptionSet& o) const {
+    o.add("toe_thickness_m", OptionType::Number,
+          "a deposit cell counts for the toe (farthest deposit point) from this bulk thickness")
+        .unit("m")
+        .defaultValue(1.0)
+        .min(0, true);
+    o.add("min_patch_volume_fraction", OptionType::Number,
+          "deposit patches (8-connected) holding less than this fraction of the deposit volume are "
+          "ignored for "
+          "the toe (stray particles)")
+        .unit("1")
+        .defaultValue(0.01)
+        .min(0)
+        .max(1);
+    o.add("area_thickness_m", OptionType::Number,
+          "cells at least this thick count for the deposit area")
+        .unit("m")
+        .defaultValue(0.5)
+        .min(0, true);
+    o.add("outline_thickness_m", OptionType::Number,
+          "the deposit outline encloses cells at least this thick")
+        .unit("m")
+        .defaultValue(0.5)
+        .min(0, true);
+    o.add("runout_quantiles", OptionType::NumberList,
+          "mass fractions for the mass-quantile run-outs reported beside the toe run-out")
+        .unit("1")
+        .defaultValue(nlohmann::json::array({0.5, 0.9, 0.95, 0.99}));
+    o.add("stop_speed_m_s", OptionType::Number,
+          "motion has stopped once the mean speed stays below this")
+        .unit("m/s")
+        .defaultValue(1.0)
+        .min(0, true);
+    o.add("profile_spacing_m", OptionType::Number,
+          "sampling step along the profiles (0: half a cell)")
+        .unit("m")
+        .defaultValue(0.0)
+        .min(0);
+    o.add("profiles", OptionType::Json,
+          "cross-section lines [{name, from: [x, y], to: [x, y]}] in the DEM's CRS; null: "
+          "site.json's profiles")
+        .nullable()
+        .defaultValue(nullptr)
+        .check([](const nlohmann::json& j) -> std::string {
+            if (j.is_null()) return "";
+            try {
+                profileLinesFromJson(j, "analyse.profiles");
+            } catch (const std::exception& e) {
+                return e.what();
+            }
+            return "";
+        });
+    o.add("particle_speeds", OptionType::Bool,
+          "also write every particle's speed per snapshot to velocity_fields.h5")
+        .defaultValue(true);
+    o.add("observation", OptionType::Path,
+          "observed deposit: a thickness raster (GeoTIFF, any grid in the DEM's CRS) or an outline "
+          "(GeoJSON "
+          "polygons); null: no comparison")
+        .nullable()
+        .defaultValue(nullptr)
+        .mustExist();
+    o.add("observation_threshold_m", OptionType::Number,
+          "observed cells count as deposit from this thickness")
+        .unit("m")
+        .defaultValue(0.5)
+        .min(0, true);
+    o.add("comparison_threshold_m", OptionType::Number,
+          "simulated cells count as deposit from this thickness")
+        .unit("m")
+        .defaultValue(0.5)
+        .min(0, true);
+    o.add("negative_domain", OptionType::String,
+          "domain for true negatives: the whole grid, or a multiple of the observed area "
+          "(r.avaflow: 5x)")
+        .defaultValue("grid")
+        .choices({"grid", "multiple_of_observed"});
+    o.add("negative_domain_multiple", OptionType::Number,
+          "k for negative_domain = multiple_of_observed")
+        .unit("1")
+        .defaultValue(5.0)
+        .min(1);
+}
+
+std::vector<std::string> AnalyseStage::inputs(const Options&) const {
+    return {"simulate", "source", "terrain.ingest", "terrain.site"};
+}
+
+void AnalyseStage::validate(const Options& o, Validator& v) const {
+    for (double q : o.numbers("runout_quantiles"))
+        if (!(q > 0 && q <= 1))
+            v.fail("runout_quantiles", fmt::format("{} is not in (0, 1]", q), "e.g. [0.5, 0.95]");
+    if (o.number("outline_thickness_m") > o.number("toe_thickness_m") * 100)
+        v.fail("outline_thickness_m", "is far above toe_thickness_m", "use similar thresholds");
+}
+
+std::vector<fs::path> AnalyseStage::externalFiles(const Options& o) const {
+    if (o.isNull("observation")) return {};
+    return {o.path("observation")};
+}
+
+void AnalyseStage::run(StageContext& ctx) const {
+    const Options& opt = ctx.options();
+    const fs::path simFile = ctx.inputDir("simulate") / "simulation.h5";
+    const fs::path sourceFile = ctx.inputDir("source") / "source.h5";
+    const fs::path demFile = ctx.inputDir("terrain.ingest") / "dem.tif";
+    const fs::path siteDir = ctx.inputDir("terrain.site");
+    const fs::path siteFile = siteDir / "site.json";
+
+    AnalysisInputs in;
+    ctx.progress().begin("analyse", 6, "steps");
+    in.dem = readRaster(demFile);
+    if (fs::exists(siteDir / "source_thickness.tif"))
+        in.sourceThickness = resampleOnto(readRaster(siteDir / "source_thickness.tif"), in.dem);
+    ctx.progress().update(1);
+    {
+        const Hdf5File src(sourceFile, Hdf5File::Mode::ReadOnly);
+        if (!src.hasAttribute("/", "porosity"))
+            throw IoError(sourceFile.string(), "has no root attribute 'porosity'",
+                          "re-run the source stage");
+        in.porosity = src.numberAttribute("/", "porosity");
+    }
+    ctx.progress().update(2);
+    {
+        const Hdf5File sim(simFile, Hdf5File::Mode::ReadOnly);
+        for (const char* a : {"origin_x", "origin_y"})
+            if (!sim.hasAttribute("/", a))
+                throw IoError(simFile.string(), fmt::format("has no root attribute '{}'", a),
+                              "re-run simulate");
+        in.originX = sim.numberAttribute("/", "origin_x");
+        in.originY = sim.numberAttribute("/", "origin_y");
+        in.epsg = sim.hasAttribute("/", "epsg") ? static_cast<int>(sim.numberAttribute("/", "epsg"))
+                                                : in.dem.epsg();
+        in.radii = sim.readDoubles("/particles/radius");
+        in.part = sim.readInts("/particles/part");
+        in.snapshotTime = sim.readDoubles("/snapshots/time");
+        in.snapshotPosition = sim.readDoubles("/snapshots/position");
+        in.snapshotVelocity = sim.readDoubles("/snapshots/velocity");
+        in.series.time = sim.readDoubles("/series/time");
+        in.series.maxSpeed = sim.readDoubles("/series/max_speed");
+        in.series.meanSpeed = sim.readDoubles("/series/mean_speed");
+        if (sim.exists("/series/front_position"))
+            in.series.frontPosition = sim.readDoubles("/series/front_position");
+        in.series.monitorPart = sim.readInts("/monitors/part");
+        in.series.monitorVelocity = sim.readDoubles("/series/monitor_velocity");
+    }
+    ctx.progress().update(3);
+    const nlohmann::json site = readJson(siteFile);
+    if (site.contains("crown") && site["crown"].is_array() && site["crown"].size() >= 3) {
+        in.hasCrown = true;
+        std::tie(in.crownX, in.crownY) = xy(site["crown"], siteFile.string(), "crown");
+        in.crownZ = site["crown"][2].get<double>();
+    }
+    if (site.contains("path") && site["path"].is_array())
+        for (std::size_t k = 0; k < site["path"].size(); ++k)
+            in.path.push_back(xy(site["path"][k], siteFile.string(), fmt::format("path[{}]", k)));
+    if (!opt.isNull("profiles"))
+        in.profiles = profileLinesFromJson(opt.raw("profiles"), "analyse.profiles");
+    else if (site.contains("profiles"))
+        in.profiles = profileLinesFromJson(site["profiles"], siteFile.string());
+    ctx.progress().update(4);
+
+    AnalysisOptions ao;
+    ao.runout.toeThickness = opt.number("toe_thickness_m");
+    ao.runout.minPatchVolumeFraction = opt.number("min_patch_volume_fraction");
+    ao.runout.areaThickness = opt.number("area_thickness_m");
+    ao.runout.quantiles = opt.numbers("runout_quantiles");
+    ao.outlineThickness = opt.number("outline_thickness_m");
+    ao.stopSpeed = opt.number("stop_speed_m_s");
+    ao.profileSpacing = opt.number("profile_spacing_m");
+    const AnalysisProducts p = analyseDeposit(in, ao);
+    ctx.progress().update(5, "deposit and metrics computed");
+    if (p.budget.particlesOffGrid > 0)
+        log::warn(
+            "[analyse] {} particles ended outside the DEM; their volume is not in the deposit",
+            p.budget.particlesOffGrid);
+
+    // Rasters.
+    writeTif(p.depositThickness, ctx.output("deposit_thickness.tif"), ctx,
+             "deposit bulk thickness (m)", "m");
+    writeTif(p.postEventDem, ctx.output("post_event_dem.tif"), ctx,
+             "post-event surface elevation (m)", "m");
+    writeTif(p.preEventSurface, ctx.output("pre_event_surface.tif"), ctx,
+             "pre-event surface elevation (m)", "m");
+    writeTif(p.maxThickness, ctx.output("max_thickness.tif"), ctx,
+             "maximum flow thickness over the run (m)", "m");
+    writeTif(p.maxVelocity, ctx.output("max_velocity.tif"), ctx,
+             "maximum flow speed over the run (m/s)", "m/s");
+
+    nlohmann::json outline = toGeoJson(p.outline, in.epsg, {{"threshold_m", ao.outlineThickness}});
+    outline["provenance"] = ctx.provenance().toJson();
+    writeFileAtomic(ctx.output("deposit_outline.geojson"), outline.dump() + "\n");
+
+    nlohmann::json metrics = p.metrics(ao);
+    metrics["provenance"] = ctx.provenance().toJson();
+
+    // Comparison with an observation.
+    if (!opt.isNull("observation")) {
+        const fs::path obsFile = opt.path("observation");
+        ComparisonOptions co;
+        co.simulatedThreshold = opt.number("comparison_threshold_m");
+        co.observedThreshold = opt.number("observation_threshold_m");
+        co.domain = opt.string("negative_domain") == "grid" ? NegativeDomain::Grid
+                                                            : NegativeDomain::MultipleOfObserved;
+        co.domainMultiple = opt.number("negative_domain_multiple");
+        co.hasCrown = true;
+        co.crownX = p.runout.crownX;
+        co.crownY = p.runout.crownY;
+        ComparisonResult c;
+        if (isVectorFile(obsFile)) {
+            c = compareWithOutline(p.depositThickness,
+                                   polygonsFromGeoJson(readJson(obsFile), obsFile.string()), co);
+        } else {
+            c = compareWithThickness(p.depositThickness, readRaster(obsFile), co);
+            writeTif(c.residual, ctx.output("residual_thickness.tif"), ctx,
+                     "simulated minus observed deposit thickness (m)", "m");
+        }
+        nlohmann::json cj = c.toJson(co);
+        cj["observation"] = obsFile.string();
+        cj["provenance"] = ctx.provenance().toJson();
+        writeFileAtomic(ctx.output("comparison.json"), cj.dump(2) + "\n");
+        metrics["comparison"] = {{"csi", cj["csi"]},
+                                 {"hss", cj["hss"]},
+                                 {"d2pc", cj["d2pc"]},
+                                 {"foc", cj["foc"]},
+                                 {"spi", cj["spi"]}};
+        ctx.summary()["csi"] = cj["csi"];
+        ctx.summary()["spi"] = cj["spi"];
+    }
+    writeFileAtomic(ctx.output("metrics.json"), metrics.dump(2) + "\n");
+
+    // Profiles: CSV and HDF5.
+    writeFileAtomic(ctx.output("profiles.csv"), profilesCsv(p.profiles));
+    {
+        Hdf5File h(ctx.output("profiles.h5"), Hdf5File::Mode::Create);
+        h.stampProvenance(ctx.provenance());
+        h.setAttribute("/", "epsg", static_cast<std::int64_t>(in.epsg));
+        h.setAttribute("/", "count", static_cast<std::int64_t>(p.profiles.size()));
+        h.createGroup("/profiles");
+        for (std::size_t k = 0; k < p.profiles.size(); ++k) {
+            const Profile& pr = p.profiles[k];
+            const std::string g = fmt::format("/profiles/{:02d}", k + 1);
+            h.createGroup(g);
+            h.setAttribute(g, "name", pr.line.name);
+            h.setAttribute(g, "from_x", pr.line.from[0]);
+            h.setAttribute(g, "from_y", pr.line.from[1]);
+            h.setAttribute(g, "to_x", pr.line.to[0]);
+            h.setAttribute(g, "to_y", pr.line.to[1]);
+            h.write(g + "/distance", pr.distance);
+            h.write(g + "/x", pr.x);
+            h.write(g + "/y", pr.y);
+            h.write(g + "/pre_event", pr.pre);
+            h.write(g + "/post_event", pr.post);
+            h.setAttribute(g + "/pre_event", "units", std::string("m"));
+            h.setAttribute(g + "/post_event", "units", std::string("m"));
+        }
+    }
+    // Velocity fields: gridded volume-weighted speed per snapshot (rows x cols, row 0 north, the
+    // DEM grid) and, optionally, every particle's speed.
+    {
+        Hdf5File h(ctx.output("velocity_fields.h5"), Hdf5File::Mode::Create);
+        h.stampProvenance(ctx.provenance());
+        h.setAttribute("/", "origin_x", in.originX);
+        h.setAttribute("/", "origin_y", in.originY);
+        h.setAttribute("/", "epsg", static_cast<std::int64_t>(in.epsg));
+        h.setAttribute("/", "grid_west", in.dem.originX());
+        h.setAttribute("/", "grid_north", in.dem.originY());
+        h.setAttribute("/", "cell_size", in.dem.cellSize());
+        h.write("/time", in.snapshotTime);
+        std::vector<float> grid;
+        grid.reserve(p.speedFields.size() * in.dem.data().size());
+        for (const auto& f : p.speedFields)
+            grid.insert(grid.end(), f.data().begin(), f.data().end());
+        h.write("/grid/speed", grid,
+                {p.speedFields.size(), static_cast<std::uint64_t>(in.dem.rows()),
+                 static_cast<std::uint64_t>(in.dem.cols())});
+        h.setAttribute("/grid/speed", "units", std::string("m/s"));
+        if (opt.flag("particle_speeds")) {
+            h.write("/particles/speed", asFloats(p.particleSpeed),
+                    {in.snapshotTime.size(), static_cast<std::uint64_t>(in.radii.size())});
+            h.setAttribute("/particles/speed", "units", std::string("m/s"));
+            h.write("/particles/part", in.part);
+        }
+    }
+
+    ctx.summary()["runout_m"] = p.runout.runout;
+    ctx.summary()["fall_height_m"] = p.runout.fallHeight;
+    ctx.summary()["path_runout_m"] = metrics["path_runout_m"];
+    ctx.summary()["deposit_area_m2"] = p.runout.depositArea;
+    ctx.summary()["deposit_volume_m3"] = p.runout.depositVolume;
+    ctx.summary()["peak_speed_m_s"] = p.motion.peakSpeed;
+    ctx.progress().end();
+}
+
+}  // namespace rockslide

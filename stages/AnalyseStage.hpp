@@ -1,0 +1,22 @@
+#pragma once
+// The `analyse` stage: deposit, post-event DEM, outline, maxima rasters, metrics.json,
+// cross-section profiles, velocity fields, and the comparison with an observation when one is
+// given. A thin adapter: the computation is in stages/analyse/ (DepositAnalysis,
+// ObservationComparison), the file formats in terrain/RasterIo and pipeline/Hdf5File.
+#include "pipeline/Stage.hpp"
+
+namespace rockslide {
+
+class AnalyseStage : public Stage {
+  public:
+    std::string name() const override { return "analyse"; }
+    std::string summary() const override;
+    void declareOptions(OptionSet& options) const override;
+    std::vector<std::string> inputs(const Options& options) const override;
+    void validate(const Options& options, Validator& v) const override;
+    std::vector<std::filesystem::path> externalFiles(const Options& options) const override;
+    int version() const override { return 1; }
+    void run(StageContext& ctx) const override;
+};
+
+}  // namespace rockslide

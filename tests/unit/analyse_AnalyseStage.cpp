@@ -1,0 +1,207 @@
+// The analyse stage on tiny upstream outputs written here (a tilted-plane DEM, a square source,
+// 100 spheres that move from the source to a known deposit): the files of CONTRACTS.md come out,
+// read back with the right numbers, and a given observation yields comparison.json.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+
+#include "pipeline/AtomicFile.hpp"
+#include "pipeline/Hdf5File.hpp"
+#include "pipeline/StageContext.hpp"
+#include "stages/AnalyseStage.hpp"
+#include "terrain/RasterIo.hpp"
+
+using namespace rockslide;
+namespace fs = std::filesystem;
+
+namespace {
+
+const double kWest = 400000, kSouth = 3490000, kCell = 30;
+
+class AnalyseStageTest : public ::testing::Test {
+  protected:
+    void SetUp() override {
+        m_root = fs::temp_directory_path() / ("rockslide_analyse_" + std::to_string(::getpid()));
+        fs::remove_all(m_root);
+        for (const char* d :
+             {"terrain.ingest", "terrain.site", "source", "simulate", "out", "scratch"})
+            fs::create_directories(m_root / d);
+        Raster dem(40, 20, kWest, kSouth + 20 * kCell, kCell);
+        dem.setEpsg(32648);
+        dem.setCrsWkt(wktFromEpsg(32648));
+        for (int r = 0; r < 20; ++r)
+            for (int c = 0; c < 40; ++c) dem.at(c, r) = 2000 - 0.3 * (dem.cellCenterX(c) - kWest);
+        writeGeoTiff(dem, m_root / "terrain.ingest/dem.tif");
+        Raster src = dem.likeThis(0.0);
+        for (int r = 8; r <= 11; ++r)
+            for (int c = 2; c <= 5; ++c) src.at(c, r) = 10.0;
+        writeGeoTiff(src, m_root / "terrain.site/source_thickness.tif");
+        const nlohmann::json site = {
+            {"kind", "test"},
+            {"epsg", 32648},
+            {"crown", {kWest + 60, kSouth + 300, 1990.0}},
+            {"path", {{kWest + 60, kSouth + 300}, {kWest + 1190, kSouth + 300}}},
+            {"profiles",
+             {{{"name", "I-I'"},
+               {"from", {kWest + 945, kSouth + 10}},
+               {"to", {kWest + 945, kSouth + 590}}},
+              {{"name", "II-II'"},
+               {"from", {kWest + 100, kSouth + 10}},
+               {"to", {kWest + 100, kSouth + 590}}}}}};
+        writeFileAtomic(m_root / "terrain.site/site.json", site.dump());
+        {
+            Hdf5File h(m_root / "source/source.h5", Hdf5File::Mode::Create);
+            h.setAttribute("/", "porosity", 1 - std::numbers::pi / 6);
+        }
+        Hdf5File h(m_root / "simulate/simulation.h5", Hdf5File::Mode::Create);
+        h.setAttribute("/", "origin_x", kWest);
+        h.setAttribute("/", "origin_y", kSouth);
+        h.setAttribute("/", "epsg", std::int64_t{32648});
+        const int n = 100;
+        h.write("/particles/radius", std::vector<double>(n, 3.0));
+        h.write("/particles/part", std::vector<std::int32_t>(n, 1));
+        std::vector<double> pos, vel;
+        for (int s = 0; s < 2; ++s)
+            for (int j = 0; j < 10; ++j)
+                for (int i = 0; i < 10; ++i) {
+                    const double x0 = s == 0 ? 90.0 : 900.0;
+                    pos.insert(pos.end(), {x0 + 3 + 6 * i, 270.0 + 3 + 6 * j, 1800.0});
+                    vel.insert(vel.end(), {s == 0 ? 30.0 : 0.0, s == 0 ? 40.0 : 0.0, 0.0});
+                }
+        h.write("/snapshots/time", std::vector<double>{0.0, 10.0});
+        h.write("/snapshots/position", pos, {2, n, 3});
+        h.write("/snapshots/velocity", vel, {2, n, 3});
+        std::vector<double> t, maxS, meanS, front, mv;
+        for (int k = 0; k <= 100; ++k) {
+            t.push_back(0.1 * k);
+            maxS.push_back(k < 50 ? 50.0 : 0.0);
+            meanS.push_back(k < 50 ? 40.0 : 0.0);
+            front.push_back(9.0 * k);
+            mv.insert(mv.end(), {k < 50 ? 30.0 : 0.0, k < 50 ? 40.0 : 0.0, 0.0});
+        }
+        h.write("/series/time", t);
+        h.write("/series/max_speed", maxS);
+        h.write("/series/mean_speed", meanS);
+        h.write("/series/front_position", front);
+        h.write("/series/monitor_velocity", mv, {101, 1, 3});
+        h.write("/monitors/ids", std::vector<std::int32_t>{0});
+        h.write("/monitors/part", std::vector<std::int32_t>{1});
+    }
+    void TearDown() override { fs::remove_all(m_root); }
+
+    Options options(const nlohmann::json& overrides = nlohmann::json::object()) const {
+        OptionSet set;
+        AnalyseStage().declareOptions(set);
+        nlohmann::json v = nlohmann::json::object();
+        for (const auto& s : set.specs())
+            v[s.key()] = s.defaultJson() ? *s.defaultJson() : nlohmann::json(nullptr);
+        for (auto it = overrides.begin(); it != overrides.end(); ++it) v[it.key()] = it.value();
+        return Options("analyse", v);
+    }
+
+    void run(const Options& o) {
+        Provenance prov;
+        prov.stage = "analyse";
+        prov.stageKey = "test";
+        StageContext ctx(o, m_root / "out",
+                         {{"simulate", m_root / "simulate"},
+                          {"source", m_root / "source"},
+                          {"terrain.ingest", m_root / "terrain.ingest"},
+                          {"terrain.site", m_root / "terrain.site"}},
+                         m_root / "scratch", prov, 1);
+        AnalyseStage().run(ctx);
+        m_summary = ctx.summary();
+    }
+
+    fs::path m_root;
+    nlohmann::json m_summary;
+};
+
+}  // namespace
+
+TEST_F(AnalyseStageTest, WritesTheContractFilesWithTheRightNumbers) {
+    run(options());
+    const fs::path out = m_root / "out";
+    for (const char* f :
+         {"deposit_thickness.tif", "post_event_dem.tif", "max_velocity.tif", "max_thickness.tif",
+          "deposit_outline.geojson", "metrics.json", "profiles.csv", "profiles.h5",
+          "velocity_fields.h5", "pre_event_surface.tif"})
+        EXPECT_TRUE(fs::exists(out / f)) << f;
+    EXPECT_FALSE(fs::exists(out / "comparison.json"));
+
+    const Raster t = readRaster(out / "deposit_thickness.tif");
+    double volume = 0;
+    for (double v : t.data()) volume += v * kCell * kCell;
+    EXPECT_NEAR(volume, 6.0 * 60 * 60, 1e-2);  // Float32 on disk
+    EXPECT_EQ(t.epsg(), 32648);
+    const Raster post = readRaster(out / "post_event_dem.tif");
+    EXPECT_NEAR(post.at(30, 9), 2000 - 0.3 * 915 + 6.0, 1e-3);
+    EXPECT_NEAR(readRaster(out / "max_velocity.tif").at(3, 9), 50.0, 1e-4);
+
+    const nlohmann::json m = nlohmann::json::parse(readFile(out / "metrics.json"));
+    EXPECT_NEAR(m["runout_m"].get<double>(), std::hypot(945.0 - 60.0, 15.0), 1e-6);
+    EXPECT_NEAR(m["fall_height_m"].get<double>(), 1990.0 - (2000 - 0.3 * 945.0), 1e-3);
+    EXPECT_NEAR(m["path_runout_m"].get<double>(), 885.0, 1e-6);
+    EXPECT_NEAR(m["duration_s"].get<double>(), 5.0, 1e-9);
+    EXPECT_NEAR(m["motion"]["parts"]["I"]["stop_time_s"].get<double>(), 5.0, 1e-9);
+    EXPECT_NEAR(m["motion"]["max_front_position_m"].get<double>(), 900.0, 1e-9);
+    EXPECT_TRUE(m.contains("provenance"));
+    EXPECT_NEAR(m_summary["runout_m"].get<double>(), m["runout_m"].get<double>(), 1e-9);
+
+    const nlohmann::json outline = nlohmann::json::parse(readFile(out / "deposit_outline.geojson"));
+    ASSERT_EQ(outline["features"].size(), 1u);
+    EXPECT_NEAR(outline["features"][0]["properties"]["area_m2"].get<double>(), 3600.0, 1e-6);
+
+    const Hdf5File prof(out / "profiles.h5", Hdf5File::Mode::ReadOnly);
+    EXPECT_EQ(prof.stringAttribute("/profiles/01", "name"), "I-I'");
+    EXPECT_EQ(prof.stringAttribute("/profiles/02", "name"), "II-II'");
+    const Hdf5File vf(out / "velocity_fields.h5", Hdf5File::Mode::ReadOnly);
+    EXPECT_EQ(vf.dims("/grid/speed"), (std::vector<std::uint64_t>{2, 20, 40}));
+    EXPECT_EQ(vf.dims("/particles/speed"), (std::vector<std::uint64_t>{2, 100}));
+}
+
+TEST_F(AnalyseStageTest, ComparesWithAnObservedRasterAndOutline) {
+    // The observation is the simulated deposit itself: a perfect score, zero residual.
+    const Raster dep = [&] {
+        run(options());
+        return readRaster(m_root / "out/deposit_thickness.tif");
+    }();
+    writeGeoTiff(dep, m_root / "observed.tif");
+    fs::remove_all(m_root / "out");
+    fs::create_directories(m_root / "out");
+    run(options({{"observation", (m_root / "observed.tif").string()}}));
+    const nlohmann::json c = nlohmann::json::parse(readFile(m_root / "out/comparison.json"));
+
+    EXPECT_DOUBLE_EQ(c["csi"].get<double>(), 1.0);
+    EXPECT_DOUBLE_EQ(c["hss"].get<double>(), 1.0);
+    EXPECT_DOUBLE_EQ(c["excess_travel_distance_ratio"].get<double>(), 0.0);
+    EXPECT_DOUBLE_EQ(c["spi"].get<double>(), 1.0);
+    EXPECT_NEAR(c["residual_rms_m"].get<double>(), 0.0, 1e-6);
+    EXPECT_TRUE(fs::exists(m_root / "out/residual_thickness.tif"));
+
+    // An outline one cell east of the deposit, with r.avaflow's 5x observed-area domain.
+    const nlohmann::json gj = {{"type", "Polygon"},
+                               {"coordinates",
+                                {{{kWest + 930, kSouth + 270},
+                                  {kWest + 990, kSouth + 270},
+                                  {kWest + 990, kSouth + 330},
+                                  {kWest + 930, kSouth + 330},
+                                  {kWest + 930, kSouth + 270}}}}};
+    writeFileAtomic(m_root / "observed.geojson", gj.dump());
+    fs::remove_all(m_root / "out");
+    fs::create_directories(m_root / "out");
+    run(options({{"observation", (m_root / "observed.geojson").string()},
+                 {"negative_domain", "multiple_of_observed"}}));
+    const nlohmann::json o = nlohmann::json::parse(readFile(m_root / "out/comparison.json"));
+
+    EXPECT_EQ(o["true_positive_cells"].get<double>(), 2);
+    EXPECT_EQ(o["true_negative_cells"].get<double>(), 18);
+    EXPECT_NEAR(o["csi"].get<double>(), 2.0 / 6.0, 1e-12);
+    // Farthest observed cell centre x_local 975, simulated 945 (crown at x 60, y 300; rows at y
+    // 285/315).
+    EXPECT_NEAR(o["excess_travel_distance_ratio"].get<double>(),
+                std::hypot(885.0, 15.0) / std::hypot(915.0, 15.0) - 1.0, 1e-12);
+    EXPECT_FALSE(fs::exists(m_root / "out/residual_thickness.tif"));
+}
