@@ -9,7 +9,12 @@
 sweep:
   base_config: wenjiagou.yaml
   run_prefix: table4
-  runout_field: runout_m          # metrics.json field used as run-out (or path_runout_m)
+  # metrics.json fields used as run-out and fall height. Our Wenjiagou reconstruction lays the
+  # thalweg out 4170 m long with a 1360 m drop (the field values read as travel along the bent
+  # valley), so the along-path toe is what compares with the paper; runout_m / fall_height_m
+  # (straight line crown -> farthest cell) are in every metrics.json as well.
+  runout_field: path_runout_m
+  fall_height_field: path_fall_height_m
   field_runout_m: 4170            # Huang (2010)
   field_fall_height_m: 1360
   groups:

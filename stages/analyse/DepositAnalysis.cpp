@@ -147,7 +147,12 @@ nlohmann::json AnalysisProducts::metrics(const AnalysisOptions& o) const {
         {"h_over_l", "fall_height_m / runout_m"},
         {"fahrboeschung_deg", "atan(H / L) in degrees"},
         {"path_runout_m",
-         "arc length along site.json's path from the crown's projection to the toe's"},
+         "travel along site.json's path: the largest arc-length projection of a deposit cell kept "
+         "for the toe "
+         "(the path toe) minus the crown's; compare with the paper's run-out on our "
+         "reconstruction, whose path "
+         "is the field run-out long"},
+        {"path_fall_height_m", "crown elevation minus the ground elevation at the path toe"},
         {"runout_mass_quantiles_m",
          "horizontal distance from the crown within which the given fraction of the deposit volume "
          "lies"},

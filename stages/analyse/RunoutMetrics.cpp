@@ -125,14 +125,31 @@ RunoutMetrics computeRunout(const Raster& thickness, const Raster& ground, doubl
     m.hOverL = m.runout > 0 ? m.fallHeight / m.runout : std::numeric_limits<double>::quiet_NaN();
     m.fahrboeschungDeg = std::atan2(m.fallHeight, m.runout) * 180.0 / std::numbers::pi;
 
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    m.pathRunout = m.pathFallHeight = m.pathToeX = m.pathToeY = m.pathToeGroundZ = nan;
     if (path.size() >= 2) {
         for (std::size_t k = 0; k + 1 < path.size(); ++k)
             m.pathLength +=
                 std::hypot(path[k + 1].first - path[k].first, path[k + 1].second - path[k].second);
-        m.pathRunout =
-            projectOntoPath(path, m.toeX, m.toeY) - projectOntoPath(path, crownX, crownY);
-    } else {
-        m.pathRunout = std::numeric_limits<double>::quiet_NaN();
+        // On a bent valley the farthest cell along the thalweg need not be the farthest in a
+        // straight line: the path toe is the kept deposit cell of largest arc-length projection.
+        const double s0 = projectOntoPath(path, crownX, crownY);
+        double best = -std::numeric_limits<double>::infinity();
+        for (int r = 0; r < nr; ++r)
+            for (int c = 0; c < nc; ++c) {
+                const int id = label[r * nc + c];
+                if (id < 0 || !keep[id]) continue;
+                const double s =
+                    projectOntoPath(path, thickness.cellCenterX(c), thickness.cellCenterY(r));
+                if (s > best) {
+                    best = s;
+                    m.pathToeX = thickness.cellCenterX(c);
+                    m.pathToeY = thickness.cellCenterY(r);
+                    m.pathToeGroundZ = ground.at(c, r);
+                }
+            }
+        m.pathRunout = best - s0;
+        m.pathFallHeight = crownZ - m.pathToeGroundZ;
     }
 
     // Mass quantiles of horizontal distance from the crown, volume-weighted over all cells.
@@ -171,6 +188,8 @@ nlohmann::json RunoutMetrics::toJson() const {
             {"h_over_l", num(hOverL)},
             {"fahrboeschung_deg", fahrboeschungDeg},
             {"path_runout_m", num(pathRunout)},
+            {"path_fall_height_m", num(pathFallHeight)},
+            {"path_toe", {num(pathToeX), num(pathToeY), num(pathToeGroundZ)}},
             {"path_length_m", pathLength},
             {"runout_mass_quantiles_m", q},
             {"deposit_area_m2", depositArea},

@@ -11,8 +11,11 @@
 //   L       run-out distance = horizontal distance crown -> toe (m);
 //   H       fall height = z_crown - ground elevation at the toe (the pre-deposit DEM), (m);
 //   H/L, Fahrboeschung angle = atan(H / L) (Heim 1932);
-//   L_path  travel along the thalweg polyline from site.json: arc length of the toe's
-//           projection minus that of the crown's projection;
+//   L_path  travel along the thalweg polyline from site.json: the largest arc length of the
+//           projection onto the path of a kept deposit cell (the "path toe") minus that of the
+//           crown's projection; H_path = z_crown - ground at the path toe. On our Wenjiagou
+//           reconstruction the path is 4170 m long (the field run-out read as travel along the
+//           valley), so L_path, H_path are what compare with the paper's Table 4;
 //   L_q     mass-quantile run-out: the horizontal distance from the crown within which a fraction
 //           q of the deposit's bulk volume lies (robust to a thin leading fringe);
 //   area    number of cells with thickness >= areaThickness times the cell area;
@@ -38,6 +41,8 @@ struct RunoutMetrics {
     double toeX = 0, toeY = 0, toeGroundZ = 0, toeThickness = 0;
     double runout = 0, fallHeight = 0, hOverL = 0, fahrboeschungDeg = 0;
     double pathRunout = 0;  // NaN without a path
+    double pathToeX = 0, pathToeY = 0, pathToeGroundZ = 0,
+           pathFallHeight = 0;  // NaN without a path
     double pathLength = 0;
     std::vector<std::pair<double, double>> quantileRunout;  // (q, distance m)
     double depositArea = 0, depositVolume = 0;

@@ -59,6 +59,8 @@ SweepSpec parseSweepSpec(const std::string& text, const std::filesystem::path& f
         spec.baseConfig = base.is_absolute() ? base : spec.file.parent_path() / base;
         if (sweep["run_prefix"]) spec.runPrefix = sweep["run_prefix"].as<std::string>();
         if (sweep["runout_field"]) spec.runoutField = sweep["runout_field"].as<std::string>();
+        if (sweep["fall_height_field"])
+            spec.fallHeightField = sweep["fall_height_field"].as<std::string>();
         if (sweep["field_runout_m"]) spec.fieldRunout = sweep["field_runout_m"].as<double>();
         if (sweep["field_fall_height_m"])
             spec.fieldFallHeight = sweep["field_fall_height_m"].as<double>();
@@ -115,6 +117,8 @@ SweepResult runSweep(const SweepSpec& spec, const MetricFunction& metrics) {
     SweepResult result;
     result.fieldRunout = spec.fieldRunout;
     result.fieldFallHeight = spec.fieldFallHeight;
+    result.runoutField = spec.runoutField;
+    result.fallHeightField = spec.fallHeightField;
     for (const auto& group : spec.groups) {
         std::vector<double> runouts;
         for (const auto& v : group.variants) {
@@ -132,7 +136,7 @@ SweepResult runSweep(const SweepSpec& spec, const MetricFunction& metrics) {
                 overrides.push_back(fmt::format("{}={:.17g}", key, v.value));
             const nlohmann::json m = metrics(overrides, row.runName);
             row.runout = numberField(m, spec.runoutField, row.runName);
-            row.fallHeight = numberField(m, "fall_height_m", row.runName);
+            row.fallHeight = numberField(m, spec.fallHeightField, row.runName);
             row.wallTime = m.contains("wall_time_s") && m["wall_time_s"].is_number()
                                ? m["wall_time_s"].get<double>()
                                : kNaN;
@@ -169,6 +173,9 @@ std::string table4Csv(const SweepResult& r) {
 std::string table4Markdown(const SweepResult& r) {
     std::string out =
         "# Table 4 reproduction: run-out distance and fall height\n\n"
+        "Run-out and fall height are the fields `" +
+        r.runoutField + "` and `" + r.fallHeightField +
+        "` of each run's analyse/metrics.json.\n\n"
         "| parameter | value | run-out (m) | fall height (m) | paper run-out (m) | paper fall "
         "height (m) | "
         "run-out difference (m) | wall time (s) |\n|---|---|---|---|---|---|---|---|\n";

@@ -41,6 +41,7 @@ struct SweepSpec {
     std::vector<std::string> baseOverrides;
     std::string runPrefix = "table4";
     std::string runoutField = "runout_m";               // metrics.json field used as run-out
+    std::string fallHeightField = "fall_height_m";      // and as fall height
     double fieldRunout = 4170, fieldFallHeight = 1360;  // Huang (2010)
     std::vector<SweepGroup> groups;
 };
@@ -75,6 +76,7 @@ struct SweepResult {
     std::vector<SweepRow> rows;
     std::vector<TrendCheck> trends;
     double fieldRunout = 0, fieldFallHeight = 0;
+    std::string runoutField, fallHeightField;  // the metrics.json fields used
 };
 
 // Runs every variant (in file order) through `metrics` and checks the trends.
@@ -92,7 +94,8 @@ struct BackAnalysisOptions {
     double runoutTolerance = 10;      // m: stop when |run-out - target| <= this
     double frictionTolerance = 1e-3;  // stop when the bracket is this narrow
     int maxRuns = 8;
-    std::string runoutField = "runout_m";
+    // Travel along the thalweg: on our reconstruction the path is the field run-out long.
+    std::string runoutField = "path_runout_m";
     std::string runPrefix = "backanalysis";
     std::vector<std::string> baseOverrides;
 };

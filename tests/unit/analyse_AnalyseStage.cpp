@@ -8,7 +8,10 @@
 #include <numbers>
 
 #include "pipeline/AtomicFile.hpp"
+#include "pipeline/Config.hpp"
+#include "pipeline/Errors.hpp"
 #include "pipeline/Hdf5File.hpp"
+#include "pipeline/Registry.hpp"
 #include "pipeline/StageContext.hpp"
 #include "stages/AnalyseStage.hpp"
 #include "terrain/RasterIo.hpp"
@@ -204,4 +207,68 @@ TEST_F(AnalyseStageTest, ComparesWithAnObservedRasterAndOutline) {
     EXPECT_NEAR(o["excess_travel_distance_ratio"].get<double>(),
                 std::hypot(885.0, 15.0) / std::hypot(915.0, 15.0) - 1.0, 1e-12);
     EXPECT_FALSE(fs::exists(m_root / "out/residual_thickness.tif"));
+}
+
+// The stage's declared options through the real config loader: defaults resolve, bad values and
+// unknown keys fail with the key named.
+namespace {
+class Upstream : public Stage {
+  public:
+    explicit Upstream(std::string n) : m_name(std::move(n)) {}
+    std::string name() const override { return m_name; }
+    std::string summary() const override { return "faux upstream"; }
+    void declareOptions(OptionSet&) const override {}
+    std::vector<std::string> inputs(const Options&) const override { return {}; }
+    void run(StageContext&) const override {}
+
+  private:
+    std::string m_name;
+};
+
+Registry analyseRegistry() {
+    Registry r;
+    for (const char* n : {"terrain.site", "terrain.ingest", "source", "simulate"})
+        r.add(std::make_unique<Upstream>(n));
+    r.add(std::make_unique<AnalyseStage>());
+    return r;
+}
+
+std::string loadError(const std::string& analyseSection) {
+    const Registry reg = analyseRegistry();
+    try {
+        loadConfigText(
+            "stages: [terrain.site, terrain.ingest, source, simulate, analyse]\n" + analyseSection,
+            "test.yaml", fs::temp_directory_path(), reg);
+    } catch (const ConfigError& e) {
+        return e.what();
+    }
+    return "";
+}
+}  // namespace
+
+TEST(AnalyseStageOptions, DefaultsResolveAndBadValuesNameTheKey) {
+    const Registry reg = analyseRegistry();
+    const ResolvedConfig c = loadConfigText(
+        "stages: [terrain.site, terrain.ingest, source, simulate, analyse]\nanalyse:\n  "
+        "toe_thickness_m: 2\n",
+        "test.yaml", fs::temp_directory_path(), reg);
+    const Options& o = c.options.at("analyse");
+    EXPECT_DOUBLE_EQ(o.number("toe_thickness_m"), 2.0);
+    EXPECT_DOUBLE_EQ(o.number("negative_domain_multiple"), 5.0);
+    EXPECT_TRUE(o.isNull("observation"));
+    EXPECT_TRUE(o.isNull("profiles"));
+    EXPECT_EQ(o.numbers("runout_quantiles").size(), 4u);
+    EXPECT_EQ(loadError(""), "");
+    EXPECT_NE(loadError("analyse:\n  negative_domain: five\n").find("negative_domain"),
+              std::string::npos);
+    EXPECT_NE(loadError("analyse:\n  toe_thikness_m: 1\n").find("toe_thikness_m"),
+              std::string::npos);
+    EXPECT_NE(loadError("analyse:\n  toe_thickness_m: -1\n").find("toe_thickness_m"),
+              std::string::npos);
+    EXPECT_NE(loadError("analyse:\n  observation: /no/such/file.tif\n").find("observation"),
+              std::string::npos);
+    EXPECT_NE(loadError("analyse:\n  runout_quantiles: [0.5, 1.5]\n").find("runout_quantiles"),
+              std::string::npos);
+    EXPECT_NE(loadError("analyse:\n  profiles: [{name: a, from: [0, 0]}]\n").find("profiles"),
+              std::string::npos);
 }

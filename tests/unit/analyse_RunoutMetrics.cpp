@@ -71,3 +71,26 @@ TEST(RunoutMetrics, EmptyDepositIsAnError) {
     const Raster g = ground();
     EXPECT_THROW(computeRunout(g.likeThis(0.0), g, 0, 0, 0, {}, RunoutOptions{}), std::exception);
 }
+
+TEST(RunoutMetrics, PathToeDiffersFromTheStraightLineToeOnABentValley) {
+    // 50 x 50 cells of 10 m from (0, 0) to (500, 500), ground z = 1000 - 0.5 (x + y).
+    Raster g(50, 50, 0.0, 500.0, 10.0);
+    for (int r = 0; r < 50; ++r)
+        for (int c = 0; c < 50; ++c)
+            g.at(c, r) = 1000 - 0.5 * (g.cellCenterX(c) + g.cellCenterY(r));
+    Raster t = g.likeThis(0.0);
+    auto cell = [&](double x, double y) -> double& {
+        return t.at(static_cast<int>(x / 10), static_cast<int>((500 - y) / 10));
+    };
+    cell(455, 15) = 3.0;   // A: straight 450.1 m from the crown; projects at s = 410
+    cell(325, 285) = 3.0;  // B: straight 425.2 m; projects onto the second leg at s = 680
+    const std::vector<std::pair<double, double>> path = {{5, 5}, {405, 5}, {405, 305}};
+    const RunoutMetrics m = computeRunout(t, g, 5.0, 5.0, 1000.0, path, RunoutOptions{});
+    EXPECT_NEAR(m.toeX, 455.0, 1e-9);
+    EXPECT_NEAR(m.runout, std::hypot(450.0, 10.0), 1e-9);
+    EXPECT_NEAR(m.pathToeX, 325.0, 1e-9);
+    EXPECT_NEAR(m.pathToeY, 285.0, 1e-9);
+    EXPECT_NEAR(m.pathRunout, 680.0, 1e-9);
+    EXPECT_NEAR(m.pathFallHeight, 1000 - (1000 - 0.5 * (325 + 285)), 1e-9);
+    EXPECT_NEAR(m.fallHeight, 0.5 * (455 + 15), 1e-9);
+}

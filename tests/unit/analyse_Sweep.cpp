@@ -121,6 +121,8 @@ TEST(BackAnalysis, FindsTheFrictionOfTheTargetRunout) {
         return nlohmann::json{{"runout_m", 3000 + 150 / mu}, {"fall_height_m", 1360.0}};
     };
     BackAnalysisOptions o;
+    EXPECT_EQ(o.runoutField, "path_runout_m");
+    o.runoutField = "runout_m";
     o.runoutTolerance = 5;
     o.maxRuns = 12;
     const BackAnalysisResult r = backAnalyse(o, fake);
@@ -145,6 +147,8 @@ TEST(Sweep, TheShippedTable4FileParsesWithThePapersNumbers) {
     EXPECT_DOUBLE_EQ(s.groups[0].variants[1].paperRunout, 4175);
     EXPECT_DOUBLE_EQ(s.groups[2].variants[1].value * s.groups[2].displayScale, 2e8);  // kN/m
     EXPECT_DOUBLE_EQ(s.fieldRunout, 4170);
+    EXPECT_EQ(s.runoutField, "path_runout_m");
+    EXPECT_EQ(s.fallHeightField, "path_fall_height_m");
     EXPECT_EQ(s.groups[0].trend, "decreasing");
     EXPECT_EQ(s.groups[2].trend, "increasing");
 }

@@ -130,6 +130,7 @@ TEST_F(SweepPipelineTest, ABadKeyFailsBeforeAnyRun) {
 TEST_F(SweepPipelineTest, BackAnalysisFindsTheFriction) {
     BackAnalysisOptions o;
     o.keys = {"analyse.wall_friction"};
+    o.runoutField = "runout_m";
     o.targetRunout = 4170;
     o.runoutTolerance = 5;
     o.maxRuns = 10;
