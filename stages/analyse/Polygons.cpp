@@ -134,6 +134,7 @@ std::vector<Polygon> traceOutline(const Raster& values, double threshold) {
         (signedArea(ring) > 0 ? outers : holes).push_back(std::move(ring));
     }
     std::vector<Polygon> polys;
+    polys.reserve(outers.size());
     for (auto& o : outers) polys.push_back({std::move(o), {}});
     std::sort(polys.begin(), polys.end(), [](const Polygon& a, const Polygon& b) {
         return std::abs(signedArea(a.exterior)) < std::abs(signedArea(b.exterior));

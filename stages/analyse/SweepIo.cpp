@@ -103,8 +103,7 @@ SweepResult runTable4(const fs::path& sweepFile, const Registry& registry, int t
             loadConfig(spec.baseConfig, registry,
                        variantOverrides(spec.baseOverrides, g.keys, v.value));
     if (outDir.empty()) outDir = base.outputDir / spec.runPrefix;
-    const SweepResult result =
-        runSweep(spec, pipelineMetricFunction(registry, spec.baseConfig, threads));
+    SweepResult result = runSweep(spec, pipelineMetricFunction(registry, spec.baseConfig, threads));
     writeSweep(result, outDir);
     return result;
 }
@@ -115,7 +114,7 @@ BackAnalysisResult runBackAnalysis(const fs::path& config, const Registry& regis
     loadConfig(config, registry, variantOverrides(o.baseOverrides, o.keys, o.lower));
     loadConfig(config, registry, variantOverrides(o.baseOverrides, o.keys, o.upper));
     if (outDir.empty()) outDir = base.outputDir / o.runPrefix;
-    const BackAnalysisResult r = backAnalyse(o, pipelineMetricFunction(registry, config, threads));
+    BackAnalysisResult r = backAnalyse(o, pipelineMetricFunction(registry, config, threads));
     fs::create_directories(outDir);
     writeFileAtomic(outDir / "backanalysis.json", r.toJson().dump(2) + "\n");
     writeFileAtomic(outDir / "backanalysis.md", r.markdown());
