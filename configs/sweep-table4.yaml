@@ -5,7 +5,7 @@
 # Values are SI, as the config keys take them; display_scale/display_unit give the paper's units.
 # Variants share every stage whose key does not change (the terrain stages always; the source
 # stage too unless the varied key belongs to it).
-# NOTE: the config keys below must match the source/simulate stages' option names.
+# Keys as declared by the simulate stage (branch bonds: stages/SimulateStage.cpp).
 sweep:
   base_config: wenjiagou.yaml
   run_prefix: table4
@@ -28,7 +28,7 @@ sweep:
         - {value: 0.3, paper_runout_m: 3708, paper_fall_height_m: 1346}
         - {value: 0.4, paper_runout_m: 3634, paper_fall_height_m: 1341}
     - parameter: parallel bond strength
-      keys: [source.bond_normal_strength_pa, source.bond_shear_strength_pa]
+      keys: [simulate.pb_tensile_strength_pa, simulate.pb_shear_strength_pa]
       unit: Pa
       display_unit: MPa
       display_scale: 1.0e-6
@@ -38,7 +38,7 @@ sweep:
         - {value: 2.0e6, paper_runout_m: 4168, paper_fall_height_m: 1361}
         - {value: 2.0e7, paper_runout_m: 4082, paper_fall_height_m: 1357}
     - parameter: contact stiffness
-      keys: [simulate.normal_stiffness_n_per_m, simulate.shear_stiffness_n_per_m]
+      keys: [simulate.contact_normal_stiffness_n_per_m, simulate.contact_shear_stiffness_n_per_m]
       unit: N/m
       display_unit: kN/m
       display_scale: 1.0e-3
