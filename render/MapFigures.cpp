@@ -1,0 +1,358 @@
+// Plan-view figures: Fig. 5 (source parts), Fig. 6/8/10 plan maps (deposit thickness),
+// Fig. 12 (part positions), Fig. 13 (speed) and the animation frames.
+#include <vtkActor.h>
+#include <vtkCellArray.h>
+#include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkImageActor.h>
+#include <vtkLookupTable.h>
+#include <vtkNew.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkPolyDataMapper.h>
+#include <vtkProperty.h>
+#include <vtkRenderer.h>
+#include <vtkScalarBarActor.h>
+#include <vtkTextActor.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+
+#include "pipeline/Errors.hpp"
+#include "render/Figures.hpp"
+#include "render/ImageCompare.hpp"
+#include "render/OffscreenContext.hpp"
+#include "render/detail/VtkFigure.hpp"
+
+namespace rockslide {
+
+using namespace detail;
+
+namespace {
+
+constexpr double kTitleStrip = 0.93;  // panels end here; the title sits above
+constexpr double kSideStrip = 0.80;   // panels end here; legends and colour bars sit right of it
+
+void requireDem(const Raster& dem, const std::string& what) {
+    if (dem.cols() < 3 || dem.rows() < 3)
+        throw Error(what + ": the DEM has " + std::to_string(dem.cols()) + "x" +
+                    std::to_string(dem.rows()) + " cells; at least 3x3 are needed");
+    if (dem.data().size() != static_cast<std::size_t>(dem.cols()) * dem.rows())
+        throw Error(what + ": the DEM's data does not match its size");
+}
+
+// The frame renderer (whole window): white background, figure title.
+vtkSmartPointer<vtkRenderer> frameRenderer(vtkGenericOpenGLRenderWindow* win, const std::string& title,
+                                           int height) {
+    auto ren = addRenderer(win, 0, 0, 1, 1);
+    addText(ren, title, 0.5, 0.5 * (1 + kTitleStrip), fontPx(height, 30), true, 1);
+    return ren;
+}
+
+double viewportAspect(const std::array<double, 4>& vp, const FigureOptions& opt) {
+    return ((vp[2] - vp[0]) * opt.width) / ((vp[3] - vp[1]) * opt.height);
+}
+
+std::vector<double> elevationLevels(const Raster& dem, double& interval) {
+    double lo = INFINITY, hi = -INFINITY;
+    for (double v : dem.data())
+        if (std::isfinite(v)) { lo = std::min(lo, v); hi = std::max(hi, v); }
+    std::vector<double> levels;
+    if (!(hi > lo)) return levels;
+    interval = niceNumber((hi - lo) / 12.0);
+    for (double z = std::ceil(lo / interval) * interval; z <= hi; z += interval) levels.push_back(z);
+    return levels;
+}
+
+// Hillshade (with optional per-cell colours already blended in) plus light elevation contours.
+void addPlanBase(vtkRenderer* ren, const Raster& dem,
+                 const std::vector<std::array<std::uint8_t, 3>>& colours, bool contours) {
+    ren->AddActor(rasterImage(dem, colours, 0.0));
+    if (contours) {
+        double interval = 0;
+        const auto levels = elevationLevels(dem, interval);
+        if (!levels.empty())
+            ren->AddActor(contourLines(dem, levels, std::nan(""), 0.5, {0.45, 0.32, 0.20}, 1.0, 0.55));
+    }
+}
+
+std::string elevationContourNote(const Raster& dem) {
+    double interval = 0;
+    elevationLevels(dem, interval);
+    return interval > 0 ? "Elevation contours: " + formatNumber(interval) + " m" : "";
+}
+
+std::string timeLabel(double t) {
+    return "t = " + formatNumber(t, std::abs(t - std::round(t)) < 1e-6 ? 0 : 1) + " s";
+}
+
+int panelColumns(int n) { return n <= 1 ? 1 : (n <= 4 ? 2 : (n <= 9 ? 3 : 4)); }
+
+void requireFrame(const ParticleFrame& f, const std::string& what) {
+    if (f.position.empty()) throw Error(what + ": the frame at " + timeLabel(f.time) + " has no particles");
+    if (!f.velocity.empty() && f.velocity.size() != f.position.size())
+        throw Error(what + ": the frame at " + timeLabel(f.time) + " has " +
+                    std::to_string(f.position.size()) + " positions but " +
+                    std::to_string(f.velocity.size()) + " velocities");
+}
+
+std::vector<std::array<double, 3>> planPoints(const ParticleFrame& f) {
+    std::vector<std::array<double, 3>> xyz(f.position.size());
+    // Flattened to one height above the map so every particle is drawn over the relief.
+    for (std::size_t i = 0; i < f.position.size(); ++i) xyz[i] = {f.position[i].x(), f.position[i].y(), 10.0};
+    return xyz;
+}
+
+double pointSize(const FigureOptions& opt, std::size_t n, int panels) {
+    const double base = 9.0 * opt.height / 1200.0 / std::sqrt(double(std::max(1, panels)));
+    return std::clamp(base * (n > 5000 ? 0.7 : 1.0), 3.0, 10.0);
+}
+
+// Particle panels, shared by Fig. 12, Fig. 13 and the animation frames.
+template <class ColourOf>
+RgbImage particlePanels(const Raster& dem, const std::vector<ParticleFrame>& frames,
+                        const FigureOptions& opt, const std::string& defaultTitle,
+                        ColourOf colourOf, const std::function<void(vtkRenderer*)>& side,
+                        const std::string& what) {
+    requireDem(dem, what);
+    if (frames.empty()) throw Error(what + ": no frames to draw");
+    for (const auto& f : frames) requireFrame(f, what);
+    OffscreenContext ctx(opt.width, opt.height);
+    auto* win = windowOf(ctx);
+    auto frame = frameRenderer(win, opt.title.empty() ? defaultTitle : opt.title, opt.height);
+    side(frame);
+    const auto base = hillshadeColours(hillshade(dem));
+    const Extent e = rasterExtent(dem);
+    const int n = int(frames.size());
+    const auto vps = panelGrid(n, panelColumns(n), 0.0, 0.0, kSideStrip, kTitleStrip);
+    for (int i = 0; i < n; ++i) {
+        auto ren = addRenderer(win, vps[i][0], vps[i][1], vps[i][2], vps[i][3]);
+        addPlanBase(ren, dem, base, false);
+        const auto& f = frames[i];
+        std::vector<Rgb> colours(f.position.size());
+        for (std::size_t k = 0; k < f.position.size(); ++k) colours[k] = colourOf(f, k);
+        ren->AddActor(pointCloud(planPoints(f), colours, pointSize(opt, f.position.size(), n)));
+        const int fs = fontPx(opt.height, n > 4 ? 20 : 24);
+        addText(ren, n > 1 ? "(" + std::string(1, char('a' + i)) + ") " + timeLabel(f.time) : timeLabel(f.time),
+                0.03, 0.95, fs, true, 0);
+        if (i == 0) {
+            addScaleBar(ren, e.minX, e.maxX, e.minY, e.maxY, 20, fontPx(opt.height, n > 4 ? 15 : 18));
+            addNorthArrow(ren, e.minX, e.maxX, e.minY, e.maxY, 20, fontPx(opt.height, n > 4 ? 15 : 18));
+        }
+        fitPlanCamera(ren, e.minX, e.maxX, e.minY, e.maxY, viewportAspect(vps[i], opt), 0.08);
+    }
+    RgbImage img = ctx.capture();
+    requireRendered(img, what);
+    return img;
+}
+
+double speedOf(const ParticleFrame& f, std::size_t k) {
+    return f.velocity.empty() ? 0.0 : f.velocity[k].norm();
+}
+
+}  // namespace
+
+RgbImage renderSourcePartsMap(const Raster& dem, const Raster& parts,
+                              const std::vector<ProfileLine>& profiles, const FigureOptions& opt) {
+    const std::string what = "Fig. 5 (source parts)";
+    requireDem(dem, what);
+    if (parts.cols() == 0) throw Error(what + ": the source-parts raster is empty");
+    OffscreenContext ctx(opt.width, opt.height);
+    auto* win = windowOf(ctx);
+    auto frame = frameRenderer(win, opt.title.empty() ? "Source parts and profile lines" : opt.title,
+                               opt.height);
+
+    // Part colours blended over the relief; the area of each part from its cell count.
+    auto colours = hillshadeColours(hillshade(dem));
+    double area[4] = {0, 0, 0, 0};
+    for (int r = 0; r < parts.rows(); ++r)
+        for (int c = 0; c < parts.cols(); ++c) {
+            const double v = parts.at(c, r);
+            if (std::isfinite(v) && v >= 1 && v <= 3) area[int(std::lround(v))] += parts.cellSize() * parts.cellSize();
+        }
+    if (area[1] + area[2] + area[3] <= 0)
+        throw Error(what + ": the source-parts raster holds no cell of part 1, 2 or 3");
+    for (int r = 0; r < dem.rows(); ++r)
+        for (int c = 0; c < dem.cols(); ++c) {
+            const double x = dem.cellCenterX(c), y = dem.cellCenterY(r);
+            if (!parts.contains(x, y)) continue;
+            const int pc = std::clamp(int((x - parts.originX()) / parts.cellSize()), 0, parts.cols() - 1);
+            const int pr = std::clamp(int((parts.originY() - y) / parts.cellSize()), 0, parts.rows() - 1);
+            const double v = parts.at(pc, pr);
+            if (!std::isfinite(v) || v < 1 || v > 3) continue;
+            auto& px = colours[static_cast<std::size_t>(r) * dem.cols() + c];
+            px = blendOverRelief(px, partColour(int(std::lround(v))), 0.75);
+        }
+    const Extent e = rasterExtent(dem);
+    const std::array<double, 4> vp{0.0, 0.0, kSideStrip, kTitleStrip};
+    auto ren = addRenderer(win, vp[0], vp[1], vp[2], vp[3]);
+    addPlanBase(ren, dem, colours, true);
+
+    // Profile lines with their end labels (I and I' for "I-I'").
+    const int fs = fontPx(opt.height, 22);
+    const double diag = std::hypot(e.maxX - e.minX, e.maxY - e.minY);
+    for (const auto& p : profiles) {
+        vtkNew<vtkPoints> pts;
+        pts->InsertNextPoint(p.fromX, p.fromY, 5);
+        pts->InsertNextPoint(p.toX, p.toY, 5);
+        vtkNew<vtkCellArray> lines;
+        const vtkIdType seg[2] = {0, 1};
+        lines->InsertNextCell(2, seg);
+        vtkNew<vtkPolyData> pd;
+        pd->SetPoints(pts);
+        pd->SetLines(lines);
+        vtkNew<vtkPolyDataMapper> mapper;
+        mapper->SetInputData(pd);
+        vtkNew<vtkActor> actor;
+        actor->SetMapper(mapper);
+        actor->GetProperty()->SetColor(0.05, 0.05, 0.05);
+        actor->GetProperty()->SetLineWidth(static_cast<float>(3.0 * opt.height / 1200.0 + 0.5));
+        actor->GetProperty()->LightingOff();
+        ren->AddActor(actor);
+        const double len = std::hypot(p.toX - p.fromX, p.toY - p.fromY);
+        if (len <= 0) throw Error(what + ": profile " + p.name + " has zero length");
+        const double ux = (p.toX - p.fromX) / len, uy = (p.toY - p.fromY) / len;
+        const double off = 0.025 * diag;
+        const auto dash = p.name.find('-');
+        const std::string a = dash == std::string::npos ? p.name : p.name.substr(0, dash);
+        const std::string b = dash == std::string::npos ? p.name + "'" : p.name.substr(dash + 1);
+        addWorldText(ren, a, p.fromX - ux * off, p.fromY - uy * off, 6, fs, true, 1);
+        addWorldText(ren, b, p.toX + ux * off, p.toY + uy * off, 6, fs, true, 1);
+    }
+    addScaleBar(ren, e.minX, e.maxX, e.minY, e.maxY, 20, fontPx(opt.height, 20));
+    addNorthArrow(ren, e.minX, e.maxX, e.minY, e.maxY, 20, fontPx(opt.height, 22));
+    fitPlanCamera(ren, e.minX, e.maxX, e.minY, e.maxY, viewportAspect(vp, opt), 0.04);
+
+    const int lfs = fontPx(opt.height, 22);
+    std::vector<std::pair<std::string, Rgb>> legend;
+    for (int k = 1; k <= 3; ++k)
+        legend.push_back({"Part " + partName(k) + "  (" + formatNumber(area[k] / 1e6, 3) + " km\xc2\xb2)",
+                          partColour(k)});
+    addText(frame, "Source", kSideStrip + 0.01, 0.86, lfs, true, 0);
+    addLegend(frame, legend, kSideStrip + 0.01, 0.84, lfs, opt.height);
+    addText(frame, "\xe2\x80\x94  profile line", kSideStrip + 0.01, 0.62, lfs, false, 0);
+    addText(frame, elevationContourNote(dem), kSideStrip + 0.01, 0.57, fontPx(opt.height, 18), false, 0);
+    RgbImage img = ctx.capture();
+    requireRendered(img, what);
+    return img;
+}
+
+RgbImage renderDepositMaps(const Raster& dem, const std::vector<DepositVariant>& variants,
+                           double contourInterval, const FigureOptions& opt) {
+    const std::string what = "deposit maps";
+    requireDem(dem, what);
+    if (variants.empty()) throw Error(what + ": no variants to draw");
+    double maxT = 0;
+    for (const auto& v : variants) {
+        if (v.thickness.cols() == 0) throw Error(what + ": variant '" + v.label + "' has no thickness raster");
+        for (double t : v.thickness.data())
+            if (std::isfinite(t)) maxT = std::max(maxT, t);
+    }
+    if (!(maxT > 0)) throw Error(what + ": every variant's deposit thickness is zero");
+    const double colourMax = niceNumber(maxT) >= maxT ? niceNumber(maxT) : 2 * niceNumber(maxT);
+    if (contourInterval <= 0) contourInterval = niceNumber(colourMax / 5.0);
+    // Thin films below this are noise of the particle-to-grid spreading, not deposit.
+    const double minShown = std::max(0.05, 0.01 * maxT);
+
+    OffscreenContext ctx(opt.width, opt.height);
+    auto* win = windowOf(ctx);
+    auto frame = frameRenderer(win, opt.title.empty() ? "Deposit thickness" : opt.title, opt.height);
+    auto lut = thicknessLut(colourMax);
+    const int fs = fontPx(opt.height, 20);
+    addScalarBar(frame, lut, "Thickness (m)", kSideStrip + 0.03, 0.25, 0.12, 0.6, fs);
+    addText(frame, "Contours every " + formatNumber(contourInterval) + " m", kSideStrip + 0.01, 0.18,
+            fontPx(opt.height, 17), false, 0);
+    const auto shade = hillshadeColours(hillshade(dem));
+    const Extent e = rasterExtent(dem);
+    const int n = int(variants.size());
+    const auto vps = panelGrid(n, panelColumns(n), 0.0, 0.0, kSideStrip, kTitleStrip);
+    for (int i = 0; i < n; ++i) {
+        const auto& v = variants[i];
+        auto colours = shade;
+        for (int r = 0; r < dem.rows(); ++r)
+            for (int c = 0; c < dem.cols(); ++c) {
+                const double t = sampleRaster(v.thickness, dem.cellCenterX(c), dem.cellCenterY(r));
+                if (!(t > minShown)) continue;
+                auto& px = colours[static_cast<std::size_t>(r) * dem.cols() + c];
+                px = blendOverRelief(px, lutColour(lut, t), 0.85);
+            }
+        auto ren = addRenderer(win, vps[i][0], vps[i][1], vps[i][2], vps[i][3]);
+        addPlanBase(ren, dem, colours, false);
+        std::vector<double> levels;
+        for (double l = contourInterval; l <= maxT + 1e-9; l += contourInterval) levels.push_back(l);
+        if (!levels.empty())
+            ren->AddActor(contourLines(v.thickness, levels, 0.0, 5.0, {0.1, 0.05, 0.05}, 1.2, 0.9));
+        const int tfs = fontPx(opt.height, n > 4 ? 20 : 24);
+        addText(ren, n > 1 ? "(" + std::string(1, char('a' + i)) + ") " + v.label : v.label, 0.03, 0.95,
+                tfs, true, 0);
+        if (n <= 4 || i == 0) {
+            addScaleBar(ren, e.minX, e.maxX, e.minY, e.maxY, 20, fontPx(opt.height, n > 1 ? 16 : 20));
+            addNorthArrow(ren, e.minX, e.maxX, e.minY, e.maxY, 20, fontPx(opt.height, n > 1 ? 16 : 20));
+        }
+        fitPlanCamera(ren, e.minX, e.maxX, e.minY, e.maxY, viewportAspect(vps[i], opt), 0.08);
+    }
+    RgbImage img = ctx.capture();
+    requireRendered(img, what);
+    return img;
+}
+
+RgbImage renderPartPositions(const Raster& dem, const std::vector<int>& part,
+                             const std::vector<ParticleFrame>& frames, const FigureOptions& opt) {
+    const std::string what = "Fig. 12 (part positions)";
+    for (const auto& f : frames)
+        if (f.position.size() != part.size())
+            throw Error(what + ": " + std::to_string(part.size()) + " part ids but the frame at " +
+                        timeLabel(f.time) + " has " + std::to_string(f.position.size()) + " particles");
+    const int height = opt.height;
+    return particlePanels(
+        dem, frames, opt, "Positions of the sliding mass",
+        [&](const ParticleFrame&, std::size_t k) { return partColour(part[k]); },
+        [&](vtkRenderer* frame) {
+            std::vector<std::pair<std::string, Rgb>> legend;
+            for (int k = 1; k <= 3; ++k) legend.push_back({"Part " + partName(k), partColour(k)});
+            addLegend(frame, legend, kSideStrip + 0.02, 0.85, fontPx(height, 22), height);
+        },
+        what);
+}
+
+RgbImage renderSpeedPanels(const Raster& dem, const std::vector<ParticleFrame>& frames,
+                           double maxSpeed, const FigureOptions& opt) {
+    const std::string what = "Fig. 13 (speed)";
+    if (!(maxSpeed > 0)) throw Error(what + ": the colour scale's maximum speed must be > 0 m/s");
+    for (const auto& f : frames)
+        if (f.velocity.size() != f.position.size())
+            throw Error(what + ": the frame at " + timeLabel(f.time) + " has no velocities");
+    auto lut = speedLut(maxSpeed);
+    const int height = opt.height;
+    return particlePanels(
+        dem, frames, opt, "Particle speed",
+        [&](const ParticleFrame& f, std::size_t k) { return lutColour(lut, speedOf(f, k)); },
+        [&](vtkRenderer* frame) {
+            addScalarBar(frame, lut, "Speed (m/s)", kSideStrip + 0.03, 0.2, 0.12, 0.65, fontPx(height, 20));
+        },
+        what);
+}
+
+RgbImage renderAnimationFrame(const Raster& dem, const ParticleFrame& frame, double maxSpeed,
+                              const FigureOptions& opt) {
+    const std::string what = "animation frame";
+    if (!(maxSpeed > 0)) throw Error(what + ": the colour scale's maximum speed must be > 0 m/s");
+    auto lut = speedLut(maxSpeed);
+    const int height = opt.height;
+    return particlePanels(
+        dem, {frame}, opt, "Rock avalanche run",
+        [&](const ParticleFrame& f, std::size_t k) { return lutColour(lut, speedOf(f, k)); },
+        [&](vtkRenderer* fr) {
+            addScalarBar(fr, lut, "Speed (m/s)", kSideStrip + 0.03, 0.2, 0.12, 0.65, fontPx(height, 22));
+        },
+        what);
+}
+
+RgbImage renderTextSample(const std::string& text, int fontSize, int width, int height) {
+    OffscreenContext ctx(width, height);
+    auto ren = addRenderer(windowOf(ctx), 0, 0, 1, 1);
+    addText(ren, text, 0.5, 0.5, fontSize, false, 1);
+    return ctx.capture();
+}
+
+}  // namespace rockslide
