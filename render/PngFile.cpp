@@ -8,7 +8,9 @@
 #include <vtkStringArray.h>
 #include <vtkUnsignedCharArray.h>
 
+#include <array>
 #include <cstring>
+#include <iterator>
 #include <fstream>
 #include <system_error>
 #include <unistd.h>
@@ -30,6 +32,57 @@ bool isPng(const std::filesystem::path& path) {
     return in.gcount() == 8 && std::memcmp(sig, expected, 8) == 0;
 }
 
+std::uint32_t crc32(const unsigned char* data, std::size_t n, std::uint32_t crc = 0xffffffffu) {
+    static const auto table = [] {
+        std::array<std::uint32_t, 256> t{};
+        for (std::uint32_t i = 0; i < 256; ++i) {
+            std::uint32_t c = i;
+            for (int k = 0; k < 8; ++k) c = (c & 1) ? 0xedb88320u ^ (c >> 1) : c >> 1;
+            t[i] = c;
+        }
+        return t;
+    }();
+    for (std::size_t i = 0; i < n; ++i) crc = table[(crc ^ data[i]) & 0xff] ^ (crc >> 8);
+    return crc;
+}
+
+std::uint32_t be32(const unsigned char* p) {
+    return (std::uint32_t(p[0]) << 24) | (std::uint32_t(p[1]) << 16) | (std::uint32_t(p[2]) << 8) |
+           std::uint32_t(p[3]);
+}
+
+// Walks every chunk and checks its CRC (PNG spec, section 5.3), so a truncated or damaged file
+// is reported here: libpng inside VTK would abort the process on it instead.
+// Returns the tEXt chunks.
+std::map<std::string, std::string> validatePng(const std::filesystem::path& path) {
+    if (!std::filesystem::exists(path)) throw IoError(path.string(), "no such PNG file");
+    if (!isPng(path)) throw IoError(path.string(), "not a PNG file (bad signature)");
+    std::ifstream in(path, std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const auto* b = reinterpret_cast<const unsigned char*>(bytes.data());
+    std::size_t pos = 8;
+    std::map<std::string, std::string> text;
+    bool sawHeader = false;
+    while (true) {
+        if (pos + 12 > bytes.size()) throw IoError(path.string(), "truncated PNG (no IEND chunk)");
+        const std::uint32_t len = be32(b + pos);
+        if (len > bytes.size() - pos - 12) throw IoError(path.string(), "truncated PNG chunk");
+        const std::string type(bytes, pos + 4, 4);
+        if (crc32(b + pos + 4, len + 4) ^ 0xffffffffu ^ be32(b + pos + 8 + len))
+            throw IoError(path.string(), "damaged PNG: CRC mismatch in chunk " + type);
+        if (!sawHeader && type != "IHDR") throw IoError(path.string(), "PNG does not start with IHDR");
+        sawHeader = true;
+        if (type == "tEXt") {
+            const std::string body(bytes, pos + 8, len);
+            const auto nul = body.find('\0');
+            if (nul != std::string::npos) text[body.substr(0, nul)] = body.substr(nul + 1);
+        }
+        pos += 12 + len;
+        if (type == "IEND") break;
+    }
+    return text;
+}
+
 }  // namespace
 
 void writePng(const std::filesystem::path& path, const RgbImage& image,
@@ -47,8 +100,9 @@ void writePng(const std::filesystem::path& path, const RgbImage& image,
     std::error_code ec;
     if (!path.parent_path().empty()) std::filesystem::create_directories(path.parent_path(), ec);
     // Temporary name in the same folder, so the final rename is atomic.
-    const auto temp = path.parent_path() /
-                      ("." + path.filename().string() + ".tmp" + std::to_string(::getpid()));
+    std::string tempName = ".";
+    tempName.append(path.filename().string()).append(".tmp").append(std::to_string(::getpid()));
+    const auto temp = path.parent_path() / tempName;
     vtkNew<vtkPNGWriter> writer;
     writer->SetInputData(data);
     writer->SetFileName(temp.string().c_str());
@@ -68,8 +122,7 @@ void writePng(const std::filesystem::path& path, const RgbImage& image,
 }
 
 RgbImage readPng(const std::filesystem::path& path) {
-    if (!std::filesystem::exists(path)) throw IoError(path.string(), "no such PNG file");
-    if (!isPng(path)) throw IoError(path.string(), "not a PNG file (bad signature)");
+    validatePng(path);
     vtkNew<vtkPNGReader> reader;
     reader->SetFileName(path.string().c_str());
     reader->Update();
@@ -98,31 +151,7 @@ RgbImage readPng(const std::filesystem::path& path) {
 }
 
 std::map<std::string, std::string> readPngText(const std::filesystem::path& path) {
-    if (!std::filesystem::exists(path) || !isPng(path))
-        throw IoError(path.string(), "not a readable PNG file");
-    // Walk the chunks ourselves: tEXt is "keyword\0text" in Latin-1.
-    std::ifstream in(path, std::ios::binary);
-    in.seekg(8);
-    std::map<std::string, std::string> out;
-    while (in) {
-        unsigned char head[8];
-        in.read(reinterpret_cast<char*>(head), 8);
-        if (in.gcount() != 8) break;
-        const std::uint32_t len = (std::uint32_t(head[0]) << 24) | (std::uint32_t(head[1]) << 16) |
-                                  (std::uint32_t(head[2]) << 8) | std::uint32_t(head[3]);
-        const std::string type(reinterpret_cast<char*>(head + 4), 4);
-        std::string body(len, '\0');
-        in.read(body.data(), len);
-        if (static_cast<std::uint32_t>(in.gcount()) != len)
-            throw IoError(path.string(), "truncated PNG chunk " + type);
-        in.seekg(4, std::ios::cur);  // CRC
-        if (type == "tEXt") {
-            const auto nul = body.find('\0');
-            if (nul != std::string::npos) out[body.substr(0, nul)] = body.substr(nul + 1);
-        }
-        if (type == "IEND") break;
-    }
-    return out;
+    return validatePng(path);
 }
 
 }  // namespace rockslide
