@@ -21,7 +21,7 @@ struct FigureOptions {
     std::string title;  // empty: the figure's default title
 };
 
-struct ProfileLine {
+struct ProfileTrack {
     std::string name;  // "I-I'": the label at the start is the part before '-', at the end after it
     double fromX = 0, fromY = 0, toX = 0, toY = 0;  // m
 };
@@ -66,7 +66,7 @@ struct BondSeries {
 // Fig. 5: source parts I/II/III (red/green/purple) and the profile lines over a hillshade.
 // `parts` holds the part id per cell (0 = none) on any grid covering the DEM.
 RgbImage renderSourcePartsMap(const Raster& dem, const Raster& parts,
-                              const std::vector<ProfileLine>& profiles, const FigureOptions& opt);
+                              const std::vector<ProfileTrack>& profiles, const FigureOptions& opt);
 
 // Fig. 6/8/10 (plan): one panel per variant, deposit thickness over the hillshade with
 // thickness contours every `contourInterval` m (0 = chosen from the thickest deposit).

@@ -153,7 +153,7 @@ double speedOf(const ParticleFrame& f, std::size_t k) {
 }  // namespace
 
 RgbImage renderSourcePartsMap(const Raster& dem, const Raster& parts,
-                              const std::vector<ProfileLine>& profiles, const FigureOptions& opt) {
+                              const std::vector<ProfileTrack>& profiles, const FigureOptions& opt) {
     const std::string what = "Fig. 5 (source parts)";
     requireDem(dem, what);
     if (parts.cols() == 0) throw Error(what + ": the source-parts raster is empty");

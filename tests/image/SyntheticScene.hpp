@@ -54,9 +54,9 @@ inline Raster parts() {
     return r;
 }
 
-inline std::vector<ProfileLine> profiles() {
+inline std::vector<ProfileTrack> profiles() {
     const char* names[6] = {"I-I'", "II-II'", "III-III'", "IV-IV'", "V-V'", "VI-VI'"};
-    std::vector<ProfileLine> out;
+    std::vector<ProfileTrack> out;
     for (int i = 0; i < 6; ++i) {
         const double x = 680 - i * 100.0;
         out.push_back({names[i], x, 170, x, 530});
