@@ -64,7 +64,7 @@ RgbImage renderDeposit3d(const TriMesh& terrain, const std::vector<DepositVarian
         for (double t : v.thickness.data())
             if (std::isfinite(t)) maxT = std::max(maxT, t);
     if (!(maxT > 0)) throw Error(what + ": every variant's deposit thickness is zero");
-    const double colourMax = niceNumber(maxT) >= maxT ? niceNumber(maxT) : 2 * niceNumber(maxT);
+    const double colourMax = niceCeil(maxT);
     const double minShown = std::max(0.05, 0.01 * maxT);
 
     vtkNew<vtkPoints> pts;

@@ -249,7 +249,7 @@ RgbImage renderDepositMaps(const Raster& dem, const std::vector<DepositVariant>&
             if (std::isfinite(t)) maxT = std::max(maxT, t);
     }
     if (!(maxT > 0)) throw Error(what + ": every variant's deposit thickness is zero");
-    const double colourMax = niceNumber(maxT) >= maxT ? niceNumber(maxT) : 2 * niceNumber(maxT);
+    const double colourMax = niceCeil(maxT);
     if (contourInterval <= 0) contourInterval = niceNumber(colourMax / 5.0);
     // Thin films below this are noise of the particle-to-grid spreading, not deposit.
     const double minShown = std::max(0.05, 0.01 * maxT);

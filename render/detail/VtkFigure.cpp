@@ -198,6 +198,14 @@ double niceNumber(double value) {
     return n * p;
 }
 
+double niceCeil(double value) {
+    if (!(value > 0)) return 1;
+    const double p = std::pow(10.0, std::floor(std::log10(value)));
+    for (double m : {1.0, 1.2, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0})
+        if (m * p >= value * (1 - 1e-12)) return m * p;
+    return 10 * p;
+}
+
 std::string formatNumber(double value, int decimals) {
     if (decimals < 0) {
         const double a = std::abs(value);
@@ -493,8 +501,27 @@ vtkSmartPointer<vtkScalarBarActor> addScalarBar(vtkRenderer* ren, vtkLookupTable
     auto bar = vtkSmartPointer<vtkScalarBarActor>::New();
     bar->SetLookupTable(lut);
     bar->SetTitle(title.c_str());
-    bar->SetNumberOfLabels(6);
-    bar->SetLabelFormat("%.0f");
+    // Labels on round steps: the range [0, max] split into 4..7 equal steps of 1, 2, 2.5 or 5
+    // times a power of ten.
+    double* range = lut->GetTableRange();
+    const double top = range[1] - range[0];
+    int labels = 6;
+    double step = top / 5;
+    bool found = false;
+    for (int k = -3; k <= 6 && !found; ++k)
+        for (double c : {1.0, 2.0, 2.5, 5.0}) {
+            const double st = c * std::pow(10.0, k), n = top / st;
+            if (std::abs(n - std::round(n)) < 1e-6 && n >= 3.5 && n <= 7.5) {
+                labels = int(std::lround(n)) + 1;
+                step = st;
+                found = true;
+                break;
+            }
+        }
+    bar->SetNumberOfLabels(labels);
+    const int decimals = step >= 1 ? 0 : (step >= 0.1 ? 1 : 2);
+    const std::string format = "%." + std::to_string(decimals) + "f";
+    bar->SetLabelFormat(format.c_str());
     bar->SetOrientationToVertical();
     bar->SetUnconstrainedFontSize(true);
     bar->SetBarRatio(0.25);

@@ -65,6 +65,9 @@ void fitPlanCamera(vtkRenderer* ren, double minX, double maxX, double minY, doub
 // A 1, 2 or 5 times a power of ten close to `value`.
 double niceNumber(double value);
 std::string formatNumber(double value, int decimals = -1);
+// The smallest of 1, 1.2, 1.5, 2, 2.5, 3, 4, 5, 6, 8 times a power of ten that is >= value:
+// the top of a colour scale that the data nearly fills and that labels in round steps.
+double niceCeil(double value);
 
 // Scale bar (alternating black/white blocks, "0" and "<L> m|km") in world coordinates near
 // the bottom-left corner of the extent; north arrow near the top-right.
