@@ -14,13 +14,6 @@
 
 namespace rockslide {
 
-// Stopgap until branch `terrain` (which owns terrain/Raster.cpp) is merged: a weak
-// definition of the one Raster member the tests need; the terrain library's strong one wins.
-__attribute__((weak)) Raster::Raster(int cols, int rows, double originX, double originY,
-                                     double cellSize, double fill)
-    : m_cols(cols), m_rows(rows), m_originX(originX), m_originY(originY), m_cellSize(cellSize),
-      m_data(static_cast<std::size_t>(cols) * rows, fill) {}
-
 namespace synthetic {
 
 constexpr double kCell = 10.0;

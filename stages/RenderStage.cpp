@@ -1,0 +1,472 @@
+#include "stages/RenderStage.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <set>
+
+#include <nlohmann/json.hpp>
+
+#include "pipeline/AtomicFile.hpp"
+#include "pipeline/Errors.hpp"
+#include "pipeline/Hdf5File.hpp"
+#include "pipeline/Log.hpp"
+#include "pipeline/StageContext.hpp"
+#include "render/Animation.hpp"
+#include "render/Figures.hpp"
+#include "render/ParaviewExport.hpp"
+#include "render/PngFile.hpp"
+#include "terrain/RasterIo.hpp"
+
+namespace rockslide {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::vector<std::string> kFigures = {"fig05", "fig06", "fig07", "fig12", "fig13",
+                                           "fig14", "fig15", "animation", "paraview"};
+
+// Everything is drawn in the simulation's local frame (CONTRACTS.md): x = x_crs - origin_x.
+Raster toLocal(const Raster& r, double ox, double oy) {
+    Raster out(r.cols(), r.rows(), r.originX() - ox, r.originY() - oy, r.cellSize());
+    out.data() = r.data();
+    out.setEpsg(r.epsg());
+    return out;
+}
+
+Raster readLocalRaster(const fs::path& path, double ox, double oy) {
+    if (!fs::exists(path))
+        throw IoError(path.string(), "missing input raster", "run the upstream stage that writes it");
+    return toLocal(readRaster(path), ox, oy);
+}
+
+nlohmann::json readJson(const fs::path& path) {
+    try {
+        return nlohmann::json::parse(readFile(path));
+    } catch (const nlohmann::json::exception& e) {
+        throw IoError(path.string(), std::string("not valid JSON: ") + e.what());
+    }
+}
+
+std::vector<double> require(const Hdf5File& h, const std::string& path) {
+    if (!h.exists(path))
+        throw IoError(h.path().string(), "has no dataset " + path, "rerun the stage that writes it");
+    return h.readDoubles(path);
+}
+
+std::vector<std::int32_t> requireInts(const Hdf5File& h, const std::string& path) {
+    if (!h.exists(path))
+        throw IoError(h.path().string(), "has no dataset " + path, "rerun the stage that writes it");
+    return h.readInts(path);
+}
+
+struct Simulation {
+    double originX = 0, originY = 0;
+    std::vector<double> radius;
+    std::vector<int> part;
+    std::vector<ParticleFrame> snapshots;
+    MonitorSeries monitors;
+    BondSeries bonds;
+    BondNetwork network;
+};
+
+Simulation readSimulation(const fs::path& file) {
+    Hdf5File h(file, Hdf5File::Mode::ReadOnly);
+    Simulation s;
+    for (const char* a : {"origin_x", "origin_y"})
+        if (!h.hasAttribute("/", a))
+            throw IoError(file.string(), std::string("has no root attribute ") + a);
+    s.originX = h.numberAttribute("/", "origin_x");
+    s.originY = h.numberAttribute("/", "origin_y");
+    s.radius = require(h, "/particles/radius");
+    const auto part = requireInts(h, "/particles/part");
+    s.part.assign(part.begin(), part.end());
+    const std::size_t n = s.radius.size();
+    if (s.part.size() != n) throw IoError(file.string(), "/particles/part and /particles/radius differ in length");
+    const auto time = require(h, "/snapshots/time");
+    const auto pos = require(h, "/snapshots/position");
+    const auto vel = require(h, "/snapshots/velocity");
+    if (pos.size() != time.size() * n * 3 || vel.size() != pos.size())
+        throw IoError(file.string(), "/snapshots/position or velocity is not S x N x 3 for S = " +
+                                         std::to_string(time.size()) + ", N = " + std::to_string(n));
+    for (std::size_t k = 0; k < time.size(); ++k) {
+        ParticleFrame f;
+        f.time = time[k];
+        f.position.resize(n);
+        f.velocity.resize(n);
+        for (std::size_t i = 0; i < n; ++i) {
+            const std::size_t o = (k * n + i) * 3;
+            f.position[i] = {pos[o], pos[o + 1], pos[o + 2]};
+            f.velocity[i] = {vel[o], vel[o + 1], vel[o + 2]};
+        }
+        s.snapshots.push_back(std::move(f));
+    }
+    s.monitors.time = require(h, "/series/time");
+    const auto mpart = requireInts(h, "/monitors/part");
+    s.monitors.part.assign(mpart.begin(), mpart.end());
+    s.monitors.velocity = require(h, "/series/monitor_velocity");
+    s.bonds.time = s.monitors.time;
+    s.bonds.broken = require(h, "/series/broken_bonds");
+    if (h.exists("/series/broken_bonds_by_part")) s.bonds.brokenByPart = h.readDoubles("/series/broken_bonds_by_part");
+    if (h.exists("/bonds/pairs")) {
+        const auto pairs = h.readInts("/bonds/pairs");
+        s.bonds.totalBonds = double(pairs.size() / 2);
+        if (h.exists("/bonds/break_time")) {
+            s.network.breakTime = h.readDoubles("/bonds/break_time");
+            for (std::size_t b = 0; b + 1 < pairs.size(); b += 2) s.network.pairs.push_back({pairs[b], pairs[b + 1]});
+            if (s.network.breakTime.size() != s.network.pairs.size())
+                throw IoError(file.string(), "/bonds/break_time and /bonds/pairs differ in length");
+        }
+    }
+    return s;
+}
+
+TriMesh readMesh(const fs::path& file, double ox, double oy) {
+    Hdf5File h(file, Hdf5File::Mode::ReadOnly);
+    if (h.hasAttribute("/", "origin_x") &&
+        (std::abs(h.numberAttribute("/", "origin_x") - ox) > 1e-6 ||
+         std::abs(h.numberAttribute("/", "origin_y") - oy) > 1e-6))
+        throw IoError(file.string(), "its local origin differs from simulation.h5's",
+                      "rerun simulate after terrain.mesh");
+    const auto v = require(h, "/mesh/vertices");
+    const auto t = requireInts(h, "/mesh/triangles");
+    TriMesh m;
+    for (std::size_t i = 0; i + 2 < v.size(); i += 3) m.vertices.emplace_back(v[i], v[i + 1], v[i + 2]);
+    for (std::size_t i = 0; i + 2 < t.size(); i += 3) m.triangles.push_back({t[i], t[i + 1], t[i + 2]});
+    if (h.exists("/mesh/surface_ids")) m.surfaceIds = h.readInts("/mesh/surface_ids");
+    return m;
+}
+
+std::vector<ProfileTrack> readProfileTracks(const fs::path& siteJson, double ox, double oy) {
+    const auto j = readJson(siteJson);
+    std::vector<ProfileTrack> out;
+    if (!j.contains("profiles")) return out;
+    for (const auto& p : j.at("profiles")) {
+        try {
+            out.push_back({p.at("name").get<std::string>(), p.at("from").at(0).get<double>() - ox,
+                           p.at("from").at(1).get<double>() - oy, p.at("to").at(0).get<double>() - ox,
+                           p.at("to").at(1).get<double>() - oy});
+        } catch (const nlohmann::json::exception& e) {
+            throw IoError(siteJson.string(), std::string("profiles: ") + e.what());
+        }
+    }
+    return out;
+}
+
+struct ProfileSet {
+    std::vector<std::string> names;
+    std::vector<std::vector<double>> distance, pre, post;
+};
+
+ProfileSet readProfiles(const fs::path& file) {
+    Hdf5File h(file, Hdf5File::Mode::ReadOnly);
+    ProfileSet s;
+    if (!h.exists("/profiles")) throw IoError(file.string(), "has no /profiles group");
+    auto groups = h.children("/profiles");
+    std::sort(groups.begin(), groups.end());
+    for (const auto& g : groups) {
+        const std::string p = "/profiles/" + g;
+        s.names.push_back(h.hasAttribute(p, "name") ? h.stringAttribute(p, "name") : g);
+        s.distance.push_back(require(h, p + "/distance"));
+        s.pre.push_back(require(h, p + "/pre_event"));
+        s.post.push_back(require(h, p + "/post_event"));
+    }
+    return s;
+}
+
+struct Variant {
+    std::string label;
+    fs::path analyseDir;
+};
+
+std::vector<Variant> variantsOf(const Options& o, const fs::path& ownAnalyse) {
+    std::vector<Variant> out;
+    if (o.isNull("variants")) {
+        const std::string label = o.string("variant_label");
+        out.push_back({label.empty() ? "simulated" : label, ownAnalyse});
+        return out;
+    }
+    for (const auto& v : o.raw("variants"))
+        out.push_back({v.at("label").get<std::string>(), fs::path(v.at("analyse_dir").get<std::string>())});
+    return out;
+}
+
+// Nearest snapshot to each wanted time; times past the end of the run are dropped.
+std::vector<ParticleFrame> framesAt(const std::vector<ParticleFrame>& snaps, const std::vector<double>& times,
+                                    std::vector<double>& dropped) {
+    std::vector<ParticleFrame> out;
+    std::set<std::size_t> used;
+    for (double t : times) {
+        if (snaps.empty() || t > snaps.back().time + 1e-9) {
+            dropped.push_back(t);
+            continue;
+        }
+        std::size_t best = 0;
+        for (std::size_t k = 1; k < snaps.size(); ++k)
+            if (std::abs(snaps[k].time - t) < std::abs(snaps[best].time - t)) best = k;
+        if (used.insert(best).second) out.push_back(snaps[best]);
+    }
+    return out;
+}
+
+// The top of the speed scale: 1, 1.2, 1.5, 2, 2.5, 3, 4, 5, 6 or 8 times a power of ten.
+double roundedUp(double v) {
+    if (!(v > 0)) return 1;
+    const double p = std::pow(10.0, std::floor(std::log10(v)));
+    for (double m : {1.0, 1.2, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0})
+        if (m * p >= v * (1 - 1e-12)) return m * p;
+    return 10 * p;
+}
+
+}  // namespace
+
+std::string RenderStage::summary() const {
+    return "the paper's figures (5, 6/8/10, 7/9/11, 12-15) off-screen, an animation and ParaView exports";
+}
+
+void RenderStage::declareOptions(OptionSet& o) const {
+    o.add("figures", OptionType::StringList,
+          "what to make: fig05 fig06 fig07 fig12 fig13 fig14 fig15 animation paraview")
+        .defaultValue(kFigures)
+        .check([](const nlohmann::json& j) -> std::string {
+            if (!j.is_array()) return "must be a list";
+            for (const auto& f : j)
+                if (!f.is_string() || std::find(kFigures.begin(), kFigures.end(), f.get<std::string>()) == kFigures.end())
+                    return "unknown figure " + f.dump() + " (choose from fig05 fig06 fig07 fig12 fig13 fig14 fig15 animation paraview)";
+            return "";
+        });
+    o.add("width_px", OptionType::Integer, "figure width").unit("1").defaultValue(1600).min(320).max(6000);
+    o.add("height_px", OptionType::Integer, "figure height").unit("1").defaultValue(1200).min(240).max(6000);
+    o.add("snapshot_times_s", OptionType::NumberList,
+          "times of the Fig. 12/13 panels (the nearest snapshot is drawn; later than the run: left out)")
+        .unit("s")
+        .defaultValue(std::vector<double>{5, 10, 15, 30, 40, 70, 115})
+        .listSize(1, 12);
+    o.add("speed_scale_m_s", OptionType::Number,
+          "top of the fixed speed colour scale of Fig. 13 and the animation; 0: the run's peak snapshot speed rounded up")
+        .unit("m/s")
+        .defaultValue(0.0)
+        .min(0);
+    o.add("contour_interval_m", OptionType::Number, "deposit thickness contour interval; 0: automatic")
+        .unit("m")
+        .defaultValue(0.0)
+        .min(0);
+    o.add("view_azimuth_deg", OptionType::Number,
+          "where the camera of the 3-D deposit view stands, clockwise from north")
+        .unit("deg")
+        .defaultValue(215.0)
+        .min(0)
+        .max(360);
+    o.add("view_elevation_deg", OptionType::Number, "camera height angle of the 3-D deposit view")
+        .unit("deg")
+        .defaultValue(35.0)
+        .min(0, true)
+        .max(90, true);
+    o.add("animation_fps", OptionType::Number, "frames per second of the MP4").unit("1/s").defaultValue(10.0).min(0, true);
+    o.add("animation_stride", OptionType::Integer, "animate every n-th snapshot").unit("1").defaultValue(1).min(1);
+    o.add("animation_width_px", OptionType::Integer, "animation frame width (height = 3/4 of it)")
+        .unit("1")
+        .defaultValue(960)
+        .min(320)
+        .max(4000);
+    o.add("mp4", OptionType::Bool, "also encode the frames as MP4 when ffmpeg is on PATH").defaultValue(true);
+    o.add("paraview_stride", OptionType::Integer, "export every n-th snapshot to ParaView").unit("1").defaultValue(1).min(1);
+    o.add("variant_label", OptionType::String, "label of this run in Figs. 6 and 7 (empty: \"simulated\")")
+        .defaultValue("");
+    o.add("variants", OptionType::Json,
+          "swept runs for Figs. 6/8/10 and 7/9/11: [{label, analyse_dir}] (each folder an analyse "
+          "output with deposit_thickness.tif and profiles.h5); null: this run only")
+        .nullable()
+        .defaultValue(nullptr)
+        .check([](const nlohmann::json& j) -> std::string {
+            if (j.is_null()) return "";
+            if (!j.is_array() || j.empty() || j.size() > 6) return "must be a list of 1..6 {label, analyse_dir}";
+            for (const auto& v : j)
+                if (!v.is_object() || !v.contains("label") || !v.contains("analyse_dir") ||
+                    !v["label"].is_string() || !v["analyse_dir"].is_string())
+                    return "each variant needs a string label and a string analyse_dir";
+            return "";
+        });
+}
+
+std::vector<std::string> RenderStage::inputs(const Options&) const {
+    return {"analyse", "simulate", "terrain.ingest", "terrain.mesh", "terrain.site"};
+}
+
+void RenderStage::validate(const Options& o, Validator& v) const {
+    if (o.isNull("variants")) return;
+    for (const auto& var : o.raw("variants")) {
+        const fs::path d = var.at("analyse_dir").get<std::string>();
+        for (const char* f : {"deposit_thickness.tif", "profiles.h5"})
+            if (!fs::exists(d / f))
+                v.fail("variants", "variant '" + var.at("label").get<std::string>() + "': " + (d / f).string() + " does not exist",
+                       "point analyse_dir at the analyse folder of that run");
+    }
+}
+
+std::vector<fs::path> RenderStage::externalFiles(const Options& o) const {
+    std::vector<fs::path> out;
+    if (o.isNull("variants")) return out;
+    for (const auto& var : o.raw("variants")) {
+        const fs::path d = var.at("analyse_dir").get<std::string>();
+        out.push_back(d / "deposit_thickness.tif");
+        out.push_back(d / "profiles.h5");
+    }
+    return out;
+}
+
+void RenderStage::run(StageContext& ctx) const {
+    const Options& o = ctx.options();
+    const auto wanted = o.strings("figures");
+    auto want = [&](const std::string& f) { return std::find(wanted.begin(), wanted.end(), f) != wanted.end(); };
+    const FigureOptions fig{int(o.integer("width_px")), int(o.integer("height_px")), ""};
+    const auto stamp = ctx.provenance().attributes();
+    nlohmann::json report = {{"figures", nlohmann::json::object()}, {"notes", nlohmann::json::array()}};
+
+    const fs::path simDir = ctx.inputDir("simulate"), analyseDir = ctx.inputDir("analyse");
+    const fs::path siteDir = ctx.inputDir("terrain.site");
+    const Simulation sim = readSimulation(simDir / "simulation.h5");
+    const double ox = sim.originX, oy = sim.originY;
+    const Raster dem = readLocalRaster(ctx.inputDir("terrain.ingest") / "dem.tif", ox, oy);
+    const auto variants = variantsOf(o, analyseDir);
+
+    const std::size_t steps = wanted.size();
+    ctx.progress().begin("rendering", double(steps), "figures");
+    std::size_t done = 0;
+    auto timed = [&](const std::string& key, const std::string& file, auto&& render) {
+        const auto t0 = std::chrono::steady_clock::now();
+        const RgbImage img = render();
+        writePng(ctx.output(file), img, stamp);
+        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        report["figures"][key] = {{"file", file}, {"seconds", s}, {"width", img.width}, {"height", img.height}};
+        log::info("[render] {} in {:.2f} s", file, s);
+    };
+    auto tick = [&](const std::string& what) { ctx.progress().update(double(++done), what); };
+
+    if (want("fig05")) {
+        const Raster parts = readLocalRaster(siteDir / "source_parts.tif", ox, oy);
+        const auto tracks = readProfileTracks(siteDir / "site.json", ox, oy);
+        timed("fig05", "fig05_source_parts.png", [&] {
+            return renderSourcePartsMap(dem, parts, tracks, {fig.width, fig.height, "Source parts I, II, III and profile lines"});
+        });
+        tick("fig05");
+    }
+    std::vector<DepositVariant> deposits;
+    if (want("fig06")) {
+        for (const auto& v : variants)
+            deposits.push_back({v.label, readLocalRaster(v.analyseDir / "deposit_thickness.tif", ox, oy)});
+        timed("fig06_map", "fig06_deposit_map.png", [&] {
+            return renderDepositMaps(dem, deposits, o.number("contour_interval_m"), {fig.width, fig.height, "Deposit thickness"});
+        });
+        const TriMesh mesh = readMesh(ctx.inputDir("terrain.mesh") / "mesh.h5", ox, oy);
+        timed("fig06_3d", "fig06_deposit_3d.png", [&] {
+            return renderDeposit3d(mesh, deposits, o.number("view_azimuth_deg"), o.number("view_elevation_deg"),
+                                   {fig.width, fig.height, "Deposit on the terrain"});
+        });
+        if (want("paraview")) {
+            fs::create_directories(ctx.output("paraview"));
+            writeTerrainVtp(ctx.output("paraview") / "terrain.vtp", mesh);
+        }
+        tick("fig06");
+    }
+    if (want("fig07")) {
+        std::vector<ProfileSet> sets;
+        std::vector<std::string> labels;
+        for (const auto& v : variants) {
+            sets.push_back(readProfiles(v.analyseDir / "profiles.h5"));
+            labels.push_back(v.label);
+        }
+        std::vector<ProfilePanel> panels;
+        for (std::size_t k = 0; k < sets.front().names.size(); ++k) {
+            ProfilePanel p{sets.front().names[k], sets.front().distance[k], sets.front().pre[k], {}};
+            for (std::size_t v = 0; v < sets.size(); ++v) {
+                if (k >= sets[v].names.size() || sets[v].post[k].size() != p.distance.size())
+                    throw IoError((variants[v].analyseDir / "profiles.h5").string(),
+                                  "profile " + p.name + " is missing or sampled differently from the first variant's",
+                                  "analyse every variant with the same profiles and DEM");
+                p.post.push_back(sets[v].post[k]);
+            }
+            panels.push_back(std::move(p));
+        }
+        if (panels.empty()) throw IoError((analyseDir / "profiles.h5").string(), "holds no profiles");
+        timed("fig07", "fig07_profiles.png", [&] {
+            return renderProfiles(panels, labels, {fig.width, fig.height, "Profiles: pre- and post-event surface"});
+        });
+        tick("fig07");
+    }
+
+    double speedMax = o.number("speed_scale_m_s");
+    if (speedMax <= 0) {
+        double peak = 0;
+        for (const auto& f : sim.snapshots)
+            for (const auto& v : f.velocity) peak = std::max(peak, v.norm());
+        speedMax = roundedUp(peak);
+    }
+    report["speed_scale_m_s"] = speedMax;
+    if (want("fig12") || want("fig13")) {
+        std::vector<double> dropped;
+        const auto frames = framesAt(sim.snapshots, o.numbers("snapshot_times_s"), dropped);
+        for (double t : dropped) report["notes"].push_back("no snapshot at " + std::to_string(t) + " s: the run is shorter");
+        if (frames.empty()) throw SimulationError(0, 0, -1, "render: no snapshot for any of snapshot_times_s");
+        if (want("fig12")) {
+            timed("fig12", "fig12_positions.png", [&] {
+                return renderPartPositions(dem, sim.part, frames, {fig.width, fig.height, "Positions of parts I (red), II (green), III (purple)"});
+            });
+            tick("fig12");
+        }
+        if (want("fig13")) {
+            timed("fig13", "fig13_velocity.png", [&] {
+                return renderSpeedPanels(dem, frames, speedMax, {fig.width, fig.height, "Particle speed (m/s)"});
+            });
+            tick("fig13");
+        }
+    }
+    if (want("fig14")) {
+        timed("fig14", "fig14_monitor_velocity.png", [&] {
+            return renderMonitorVelocity(sim.monitors, {fig.width, fig.height, "Velocity of the monitoring points"});
+        });
+        tick("fig14");
+    }
+    if (want("fig15")) {
+        timed("fig15", "fig15_broken_bonds.png", [&] { return renderBrokenBonds(sim.bonds, fig); });
+        tick("fig15");
+    }
+    const auto stride = [](const std::vector<ParticleFrame>& all, std::int64_t n) {
+        std::vector<ParticleFrame> out;
+        for (std::size_t k = 0; k < all.size(); k += std::size_t(n)) out.push_back(all[k]);
+        if (!all.empty() && (all.size() - 1) % std::size_t(n) != 0) out.push_back(all.back());
+        return out;
+    };
+    if (want("animation")) {
+        const auto t0 = std::chrono::steady_clock::now();
+        const int w = int(o.integer("animation_width_px"));
+        const auto frames = stride(sim.snapshots, o.integer("animation_stride"));
+        const auto r = writeAnimation(ctx.output("frames"), o.flag("mp4") ? ctx.output("animation.mp4") : fs::path(),
+                                      dem, frames, speedMax, o.number("animation_fps"), {w, w * 3 / 4, ""}, stamp);
+        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        report["figures"]["animation"] = {{"frames", r.frames.size()}, {"seconds", s},
+                                          {"mp4", r.mp4.empty() ? nlohmann::json(nullptr) : nlohmann::json("animation.mp4")}};
+        if (!r.note.empty()) report["notes"].push_back("animation: " + r.note);
+        tick("animation");
+    }
+    if (want("paraview")) {
+        const auto t0 = std::chrono::steady_clock::now();
+        const auto frames = stride(sim.snapshots, o.integer("paraview_stride"));
+        const auto files = writeParaviewSeries(ctx.output("paraview"), {sim.radius, sim.part}, frames, sim.network);
+        if (!fs::exists(ctx.output("paraview") / "terrain.vtp"))
+            writeTerrainVtp(ctx.output("paraview") / "terrain.vtp", readMesh(ctx.inputDir("terrain.mesh") / "mesh.h5", ox, oy));
+        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        report["figures"]["paraview"] = {{"files", files.files.size() + 1}, {"seconds", s}};
+        tick("paraview");
+    }
+    ctx.progress().end();
+    report["origin"] = {ox, oy};
+    report["provenance"] = ctx.provenance().toJson();
+    writeFileAtomic(ctx.output("render.json"), report.dump(2) + "\n");
+    ctx.summary()["figures"] = report["figures"].size();
+    ctx.summary()["speed_scale_m_s"] = speedMax;
+    if (!report["notes"].empty()) ctx.summary()["notes"] = report["notes"];
+}
+
+}  // namespace rockslide

@@ -1,0 +1,209 @@
+// The render stage end to end on a synthetic run: upstream folders (terrain.ingest, terrain.site,
+// terrain.mesh, simulate, analyse) are written in code in the contract's formats (CONTRACTS.md),
+// the stage runs, and every figure, the animation frames, the ParaView series and render.json
+// must exist, be stamped with provenance and not be blank renders.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "../image/SyntheticScene.hpp"
+#include "pipeline/AtomicFile.hpp"
+#include "pipeline/Errors.hpp"
+#include "pipeline/Hdf5File.hpp"
+#include "pipeline/OptionSpec.hpp"
+#include "pipeline/StageContext.hpp"
+#include "render/ImageCompare.hpp"
+#include "render/PngFile.hpp"
+#include "stages/RenderStage.hpp"
+#include "terrain/RasterIo.hpp"
+
+namespace rockslide {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr double kOx = 500000.0, kOy = 3500000.0;  // the local frame's origin in EPSG:32648
+
+Raster inCrs(const Raster& local) {
+    Raster r(local.cols(), local.rows(), local.originX() + kOx, local.originY() + kOy, local.cellSize());
+    r.data() = local.data();
+    r.setEpsg(32648);
+    return r;
+}
+
+struct Upstream {
+    fs::path root;
+    std::map<std::string, fs::path> dirs;
+};
+
+Upstream writeUpstream(const fs::path& root) {
+    fs::remove_all(root);
+    Upstream u{root, {}};
+    for (const char* s : {"terrain.ingest", "terrain.site", "terrain.mesh", "simulate", "analyse"}) {
+        u.dirs[s] = root / s;
+        fs::create_directories(root / s);
+    }
+    writeGeoTiff(inCrs(synthetic::dem()), u.dirs["terrain.ingest"] / "dem.tif");
+    GeoTiffOptions byte;
+    byte.type = RasterType::Byte;
+    byte.nodata = 255;
+    writeGeoTiff(inCrs(synthetic::parts()), u.dirs["terrain.site"] / "source_parts.tif", byte);
+    nlohmann::json site = {{"kind", "chute"}, {"epsg", 32648}, {"profiles", nlohmann::json::array()}};
+    for (const auto& p : synthetic::profiles())
+        site["profiles"].push_back({{"name", p.name}, {"from", {p.fromX + kOx, p.fromY + kOy}}, {"to", {p.toX + kOx, p.toY + kOy}}});
+    writeFileAtomic(u.dirs["terrain.site"] / "site.json", site.dump());
+
+    const TriMesh mesh = synthetic::mesh();
+    {
+        Hdf5File h(u.dirs["terrain.mesh"] / "mesh.h5", Hdf5File::Mode::Create);
+        std::vector<double> v;
+        for (const auto& p : mesh.vertices) v.insert(v.end(), {p.x(), p.y(), p.z()});
+        std::vector<std::int32_t> t;
+        for (const auto& tri : mesh.triangles) t.insert(t.end(), tri.begin(), tri.end());
+        h.write("/mesh/vertices", v, {mesh.vertices.size(), 3});
+        h.write("/mesh/triangles", t, {mesh.triangles.size(), 3});
+        h.write("/mesh/surface_ids", mesh.surfaceIds);
+        h.setAttribute("/", "origin_x", kOx);
+        h.setAttribute("/", "origin_y", kOy);
+    }
+    {
+        const auto p = synthetic::particles();
+        const std::size_t n = p.part.size();
+        Hdf5File h(u.dirs["simulate"] / "simulation.h5", Hdf5File::Mode::Create);
+        h.setAttribute("/", "origin_x", kOx);
+        h.setAttribute("/", "origin_y", kOy);
+        h.setAttribute("/", "epsg", std::int64_t(32648));
+        h.write("/particles/radius", std::vector<double>(n, 3.0));
+        h.write("/particles/part", std::vector<std::int32_t>(p.part.begin(), p.part.end()));
+        std::vector<double> times, pos, vel;
+        for (double t = 0; t <= 60 + 1e-9; t += 5) {
+            times.push_back(t);
+            const auto f = synthetic::frameAt(p, t);
+            for (std::size_t i = 0; i < n; ++i) {
+                pos.insert(pos.end(), {f.position[i].x(), f.position[i].y(), f.position[i].z()});
+                vel.insert(vel.end(), {f.velocity[i].x(), f.velocity[i].y(), f.velocity[i].z()});
+            }
+        }
+        h.write("/snapshots/time", times);
+        h.write("/snapshots/position", pos, {times.size(), n, 3});
+        h.write("/snapshots/velocity", vel, {times.size(), n, 3});
+        const auto m = synthetic::monitors();
+        const auto b = synthetic::bonds();
+        h.write("/series/time", m.time);
+        h.write("/series/monitor_velocity", m.velocity, {m.time.size(), m.part.size(), 3});
+        h.write("/monitors/part", std::vector<std::int32_t>(m.part.begin(), m.part.end()));
+        h.write("/series/broken_bonds", b.broken);
+        h.write("/series/broken_bonds_by_part", b.brokenByPart, {b.time.size(), 3});
+        std::vector<std::int32_t> pairs;
+        std::vector<double> breaks;
+        for (std::int32_t i = 0; i + 1 < std::int32_t(n); i += 2) {
+            pairs.insert(pairs.end(), {i, i + 1});
+            breaks.push_back(i % 4 == 0 ? 12.0 : std::nan(""));
+        }
+        h.write("/bonds/pairs", pairs, {pairs.size() / 2, 2});
+        h.write("/bonds/break_time", breaks);
+    }
+    writeGeoTiff(inCrs(synthetic::thickness(1)), u.dirs["analyse"] / "deposit_thickness.tif");
+    {
+        Hdf5File h(u.dirs["analyse"] / "profiles.h5", Hdf5File::Mode::Create);
+        const auto panels = synthetic::profilePanels(1);
+        for (std::size_t k = 0; k < panels.size(); ++k) {
+            const std::string g = "/profiles/0" + std::to_string(k + 1);
+            h.createGroup(g);
+            h.setAttribute(g, "name", panels[k].name);
+            h.write(g + "/distance", panels[k].distance);
+            h.write(g + "/pre_event", panels[k].pre);
+            h.write(g + "/post_event", panels[k].post[0]);
+        }
+    }
+    return u;
+}
+
+Options renderOptions(nlohmann::json overrides) {
+    RenderStage stage;
+    OptionSet set;
+    stage.declareOptions(set);
+    nlohmann::json values = nlohmann::json::object();
+    for (const auto& s : set.specs()) values[s.key()] = s.defaultJson().value_or(nullptr);
+    for (auto& [k, v] : overrides.items()) values[k] = v;
+    return Options("render", values);
+}
+
+TEST(RenderStage, RendersEveryFigureFromContractFiles) {
+    const fs::path root = fs::path(ROCKSLIDE_BINARY_DIR) / "stage-render";
+    const Upstream u = writeUpstream(root / "in");
+    fs::remove_all(root / "out");
+    fs::create_directories(root / "out");
+    const Options opts = renderOptions({{"width_px", 800}, {"height_px", 600}, {"animation_width_px", 400},
+                                        {"animation_stride", 3}, {"paraview_stride", 2}, {"variant_label", "friction 0.2"}});
+    Provenance prov;
+    prov.stage = "render";
+    prov.stageKey = "testkey";
+    StageContext ctx(opts, root / "out", u.dirs, root / "scratch", prov, 1);
+    RenderStage().run(ctx);
+
+    for (const char* f : {"fig05_source_parts.png", "fig06_deposit_map.png", "fig06_deposit_3d.png", "fig07_profiles.png",
+                          "fig12_positions.png", "fig13_velocity.png", "fig14_monitor_velocity.png",
+                          "fig15_broken_bonds.png"}) {
+        SCOPED_TRACE(f);
+        ASSERT_TRUE(fs::exists(root / "out" / f));
+        const RgbImage img = readPng(root / "out" / f);
+        EXPECT_EQ(img.width, 800);
+        EXPECT_NO_THROW(requireRendered(img, f));
+        EXPECT_EQ(readPngText(root / "out" / f).at("rockslide_stage_key"), "testkey");
+    }
+    // 13 snapshots (0..60 s every 5 s), every 3rd animated: 0, 15, 30, 45, 60 s.
+    EXPECT_TRUE(fs::exists(root / "out/frames/frame_0004.png"));
+    EXPECT_FALSE(fs::exists(root / "out/frames/frame_0005.png"));
+    EXPECT_TRUE(fs::exists(root / "out/paraview/run.pvd"));
+    EXPECT_TRUE(fs::exists(root / "out/paraview/bonds.pvd"));
+    EXPECT_TRUE(fs::exists(root / "out/paraview/terrain.vtp"));
+    EXPECT_TRUE(fs::exists(root / "out/paraview/particles_0006.vtp"));
+    const auto report = nlohmann::json::parse(readFile(root / "out/render.json"));
+    EXPECT_EQ(report.at("figures").size(), 10u);  // 8 PNG (fig06 twice) + animation + paraview
+    // The automatic speed scale is the peak snapshot speed rounded up to a round number.
+    double peak = 0;
+    const auto p = synthetic::particles();
+    for (double t = 0; t <= 60 + 1e-9; t += 5)
+        for (const auto& v : synthetic::frameAt(p, t).velocity) peak = std::max(peak, v.norm());
+    EXPECT_GE(report.at("speed_scale_m_s").get<double>(), peak);
+    EXPECT_LE(report.at("speed_scale_m_s").get<double>(), 1.34 * peak);
+    // 70 and 115 s are past the end of this 60 s run: left out, with a note.
+    EXPECT_EQ(report.at("notes").size() >= 2, true) << report.dump(2);
+}
+
+TEST(RenderStage, MissingDatasetNamesTheFile) {
+    const fs::path root = fs::path(ROCKSLIDE_BINARY_DIR) / "stage-render-bad";
+    Upstream u = writeUpstream(root / "in");
+    {
+        Hdf5File h(u.dirs["simulate"] / "simulation.h5", Hdf5File::Mode::Create);  // emptied
+        h.setAttribute("/", "origin_x", kOx);
+        h.setAttribute("/", "origin_y", kOy);
+    }
+    fs::create_directories(root / "out");
+    const Options opts = renderOptions({{"figures", {"fig15"}}});
+    StageContext ctx(opts, root / "out", u.dirs, root / "scratch", Provenance{}, 1);
+    try {
+        RenderStage().run(ctx);
+        FAIL() << "ran without /particles/radius";
+    } catch (const IoError& e) {
+        EXPECT_NE(e.file().find("simulation.h5"), std::string::npos) << e.what();
+    }
+}
+
+TEST(RenderStage, OptionsRejectUnknownFigures) {
+    RenderStage stage;
+    OptionSet set;
+    stage.declareOptions(set);
+    const OptionSpec* figures = set.find("figures");
+    ASSERT_NE(figures, nullptr);
+    std::string error, fix;
+    figures->normalise(nlohmann::json::array({"fig05", "fig99"}), "/", error, fix);
+    EXPECT_NE(error.find("fig99"), std::string::npos) << error;
+}
+
+}  // namespace
+}  // namespace rockslide
