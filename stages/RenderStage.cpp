@@ -354,8 +354,17 @@ void RenderStage::run(StageContext& ctx) const {
     }
     std::vector<DepositVariant> deposits;
     if (want("fig06")) {
-        for (const auto& v : variants)
-            deposits.push_back({v.label, readLocalRaster(v.analyseDir / "deposit_thickness.tif", ox, oy)});
+        for (const auto& v : variants) {
+            // The panel says the run-out when the analyse stage measured one (metrics.json).
+            std::string label = v.label;
+            const fs::path metrics = v.analyseDir / "metrics.json";
+            if (fs::exists(metrics)) {
+                const auto m = readJson(metrics);
+                if (m.contains("runout_m") && m["runout_m"].is_number())
+                    label += ", run-out " + std::to_string(std::lround(m["runout_m"].get<double>())) + " m";
+            }
+            deposits.push_back({label, readLocalRaster(v.analyseDir / "deposit_thickness.tif", ox, oy)});
+        }
         timed("fig06_map", "fig06_deposit_map.png", [&] {
             return renderDepositMaps(dem, deposits, o.number("contour_interval_m"), {fig.width, fig.height, "Deposit thickness"});
         });

@@ -107,6 +107,7 @@ Upstream writeUpstream(const fs::path& root) {
         h.write("/bonds/break_time", breaks);
     }
     writeGeoTiff(inCrs(synthetic::thickness(1)), u.dirs["analyse"] / "deposit_thickness.tif");
+    writeFileAtomic(u.dirs["analyse"] / "metrics.json", R"({"runout_m": 612.4, "fall_height_m": 150.0})");
     {
         Hdf5File h(u.dirs["analyse"] / "profiles.h5", Hdf5File::Mode::Create);
         const auto panels = synthetic::profilePanels(1);
