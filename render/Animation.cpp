@@ -1,10 +1,10 @@
 #include "render/Animation.hpp"
 
+#include <sys/wait.h>
+#include <unistd.h>
 #include <cstdio>
 #include <cstdlib>
 #include <sstream>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include "pipeline/Errors.hpp"
 #include "render/PngFile.hpp"
@@ -44,9 +44,10 @@ int runProgram(const std::vector<std::string>& args) {
 
 }  // namespace
 
-AnimationResult writeAnimation(const std::filesystem::path& dir, const std::filesystem::path& mp4Path,
-                               const Raster& dem, const std::vector<ParticleFrame>& frames,
-                               double maxSpeed, double framesPerSecond, const FigureOptions& opt,
+AnimationResult writeAnimation(const std::filesystem::path& dir,
+                               const std::filesystem::path& mp4Path, const Raster& dem,
+                               const std::vector<ParticleFrame>& frames, double maxSpeed,
+                               double framesPerSecond, const FigureOptions& opt,
                                const std::map<std::string, std::string>& provenance,
                                const std::function<void(std::size_t, std::size_t)>& progress) {
     if (frames.empty()) throw Error("animation: no snapshots to animate");
@@ -73,10 +74,10 @@ AnimationResult writeAnimation(const std::filesystem::path& dir, const std::file
     }
     // H.264 needs even sizes; yuv420p plays everywhere.
     const auto temp = mp4Path.parent_path() / ("." + mp4Path.filename().string() + ".tmp.mp4");
-    const int rc = runProgram({ffmpeg.string(), "-y", "-loglevel", "error", "-framerate",
-                               std::to_string(framesPerSecond), "-i", (dir / "frame_%04d.png").string(),
-                               "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-c:v", "libx264", "-pix_fmt",
-                               "yuv420p", temp.string()});
+    const int rc = runProgram(
+        {ffmpeg.string(), "-y", "-loglevel", "error", "-framerate", std::to_string(framesPerSecond),
+         "-i", (dir / "frame_%04d.png").string(), "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-c:v",
+         "libx264", "-pix_fmt", "yuv420p", temp.string()});
     if (rc != 0 || !std::filesystem::exists(temp)) {
         std::error_code ec;
         std::filesystem::remove(temp, ec);

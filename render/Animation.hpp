@@ -21,9 +21,10 @@ struct AnimationResult {
 // Writes <dir>/frame_0000.png ... (each with `provenance` as PNG text) and the MP4 to
 // `mp4Path` (skipped, with a note, if the path is empty or ffmpeg is missing or fails).
 // `progress(done, total)` is called after each frame.
-AnimationResult writeAnimation(const std::filesystem::path& dir, const std::filesystem::path& mp4Path,
-                               const Raster& dem, const std::vector<ParticleFrame>& frames,
-                               double maxSpeed, double framesPerSecond, const FigureOptions& opt,
+AnimationResult writeAnimation(const std::filesystem::path& dir,
+                               const std::filesystem::path& mp4Path, const Raster& dem,
+                               const std::vector<ParticleFrame>& frames, double maxSpeed,
+                               double framesPerSecond, const FigureOptions& opt,
                                const std::map<std::string, std::string>& provenance,
                                const std::function<void(std::size_t, std::size_t)>& progress = {});
 

@@ -60,7 +60,8 @@ BaselineResult checkAgainstBaselines(const std::string& name, const RgbImage& im
     for (const auto& b : baselines) {
         const RgbImage base = readPng(b);
         ImageDifference d = compareImages(image, base, tolerance.channelThreshold);
-        if (first || (d.sameSize && (!r.best.sameSize || d.differentPixels < r.best.differentPixels))) {
+        if (first ||
+            (d.sameSize && (!r.best.sameSize || d.differentPixels < r.best.differentPixels))) {
             r.best = std::move(d);
             r.bestBaseline = b;
             first = false;
@@ -73,9 +74,9 @@ BaselineResult checkAgainstBaselines(const std::string& name, const RgbImage& im
             << " differs from baseline " << r.bestBaseline.string();
     } else {
         msg << name << ": " << r.best.differentPixels << " pixels (" << r.best.differentPercent
-            << " %) differ by more than " << tolerance.channelThreshold << " (max channel difference "
-            << r.best.maxChannelDifference << ") from " << r.bestBaseline.string() << "; allowed "
-            << tolerance.maxDifferentPercent << " %";
+            << " %) differ by more than " << tolerance.channelThreshold
+            << " (max channel difference " << r.best.maxChannelDifference << ") from "
+            << r.bestBaseline.string() << "; allowed " << tolerance.maxDifferentPercent << " %";
     }
     r.passed = r.best.within(tolerance);
     if (!r.passed) {

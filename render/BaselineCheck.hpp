@@ -13,9 +13,9 @@ namespace rockslide {
 
 struct BaselineResult {
     bool passed = false;
-    std::string message;              // what happened, with the paths written
+    std::string message;                 // what happened, with the paths written
     std::filesystem::path bestBaseline;  // the closest baseline (empty if none)
-    ImageDifference best;             // the comparison with it
+    ImageDifference best;                // the comparison with it
 };
 
 // `outputDir` receives <name>.test.png and <name>.diff.png on failure, or <name>.png as a

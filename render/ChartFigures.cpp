@@ -80,7 +80,10 @@ void styleChart(vtkChartXY* chart, const std::string& title, int fs) {
 }
 
 void fixRange(vtkAxis* axis, double lo, double hi) {
-    if (!(hi > lo)) { lo -= 1; hi += 1; }
+    if (!(hi > lo)) {
+        lo -= 1;
+        hi += 1;
+    }
     axis->SetBehavior(vtkAxis::FIXED);
     axis->SetRange(lo, hi);
 }
@@ -102,7 +105,8 @@ struct ChartFigure {
         matrix->SetBorders(int(150 * s), int(110 * s), int(50 * s), int(130 * s));
         matrix->SetGutter(vtkVector2f(float(170 * s), float((r > 2 ? 120 : 150) * s)));
         view->GetScene()->AddItem(matrix);
-        addText(view->GetRenderer(), title, 0.5, 1.0 - 40.0 * s / opt.height, fontPx(opt.height, 30), true, 1);
+        addText(view->GetRenderer(), title, 0.5, 1.0 - 40.0 * s / opt.height,
+                fontPx(opt.height, 30), true, 1);
     }
     // Reading order, top-left first.
     vtkChartXY* chart(int i) {
@@ -128,7 +132,7 @@ void legendAt(vtkChartXY* chart, int fs, int vertical = vtkChartLegend::TOP) {
 
 // Colours for swept values: distinct, colour-blind-safe (Okabe & Ito 2008).
 Rgb variantColour(std::size_t i) {
-    static const Rgb c[] = {{0.0, 0.45, 0.70}, {0.84, 0.37, 0.0}, {0.0, 0.62, 0.45},
+    static const Rgb c[] = {{0.0, 0.45, 0.70},  {0.84, 0.37, 0.0}, {0.0, 0.62, 0.45},
                             {0.80, 0.47, 0.65}, {0.90, 0.62, 0.0}, {0.34, 0.71, 0.91}};
     return c[i % 6];
 }
@@ -141,18 +145,22 @@ RgbImage renderProfiles(const std::vector<ProfilePanel>& panels,
     if (panels.empty()) throw Error(what + ": no profile panels");
     for (const auto& p : panels) {
         if (p.distance.size() < 2 || p.pre.size() != p.distance.size())
-            throw Error(what + ": profile " + p.name + " needs matching distance and pre-event samples");
+            throw Error(what + ": profile " + p.name +
+                        " needs matching distance and pre-event samples");
         if (p.post.size() != variantLabels.size())
             throw Error(what + ": profile " + p.name + " has " + std::to_string(p.post.size()) +
-                        " post-event lines for " + std::to_string(variantLabels.size()) + " variants");
+                        " post-event lines for " + std::to_string(variantLabels.size()) +
+                        " variants");
         for (const auto& q : p.post)
             if (q.size() != p.distance.size())
-                throw Error(what + ": profile " + p.name + ": a post-event line has the wrong length");
+                throw Error(what + ": profile " + p.name +
+                            ": a post-event line has the wrong length");
     }
     const int n = int(panels.size());
     const int cols = n <= 3 ? n : (n <= 4 ? 2 : 3);
     const int rows = (n + cols - 1) / cols;
-    ChartFigure fig(opt, cols, rows, opt.title.empty() ? "Profiles: pre- and post-event surface" : opt.title);
+    ChartFigure fig(opt, cols, rows,
+                    opt.title.empty() ? "Profiles: pre- and post-event surface" : opt.title);
     const int fs = fontPx(opt.height, 19);
     for (int i = 0; i < n; ++i) {
         const auto& p = panels[i];
@@ -160,8 +168,10 @@ RgbImage renderProfiles(const std::vector<ProfilePanel>& panels,
         styleChart(chart, p.name, fontPx(opt.height, 22));
         // Post-event surfaces first, the pre-event surface drawn last on top as a dashed line.
         for (std::size_t v = 0; v < p.post.size(); ++v)
-            addLine(chart, p.distance, p.post[v], variantLabels[v], {variantColour(v), 2.5 * opt.height / 1200.0 + 0.5});
-        addLine(chart, p.distance, p.pre, "pre-event", {{0, 0, 0}, 2.0 * opt.height / 1200.0 + 0.5, vtkPen::DASH_LINE});
+            addLine(chart, p.distance, p.post[v], variantLabels[v],
+                    {variantColour(v), 2.5 * opt.height / 1200.0 + 0.5});
+        addLine(chart, p.distance, p.pre, "pre-event",
+                {{0, 0, 0}, 2.0 * opt.height / 1200.0 + 0.5, vtkPen::DASH_LINE});
         styleAxis(chart->GetAxis(vtkAxis::BOTTOM), "Distance along profile (m)", fs);
         styleAxis(chart->GetAxis(vtkAxis::LEFT), "Elevation (m)", fs);
         fixRange(chart->GetAxis(vtkAxis::BOTTOM), p.distance.front(), p.distance.back());
@@ -175,15 +185,18 @@ RgbImage renderMonitorVelocity(const MonitorSeries& s, const FigureOptions& opt)
     const std::size_t T = s.time.size(), M = s.part.size();
     if (T < 2 || M == 0) throw Error(what + ": needs at least 2 times and 1 monitor");
     if (s.velocity.size() != T * M * 3)
-        throw Error(what + ": velocity has " + std::to_string(s.velocity.size()) + " values, expected T*M*3 = " +
-                    std::to_string(T * M * 3));
+        throw Error(what + ": velocity has " + std::to_string(s.velocity.size()) +
+                    " values, expected T*M*3 = " + std::to_string(T * M * 3));
     // One y-range per component, shared by the three parts, so the panels compare at a glance.
     double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
     for (std::size_t t = 0; t < T; ++t)
         for (std::size_t m = 0; m < M; ++m)
             for (int c = 0; c < 3; ++c) {
                 const double v = s.velocity[(t * M + m) * 3 + c];
-                if (std::isfinite(v)) { lo[c] = std::min(lo[c], v); hi[c] = std::max(hi[c], v); }
+                if (std::isfinite(v)) {
+                    lo[c] = std::min(lo[c], v);
+                    hi[c] = std::max(hi[c], v);
+                }
             }
     ChartFigure fig(opt, 3, 3, opt.title.empty() ? "Velocity of the monitoring points" : opt.title);
     const char* comp[3] = {"X", "Y", "Z"};
@@ -194,8 +207,9 @@ RgbImage renderMonitorVelocity(const MonitorSeries& s, const FigureOptions& opt)
             if (s.part[m] == part) mons.push_back(m);
         for (int c = 0; c < 3; ++c) {
             auto* chart = fig.chart((part - 1) * 3 + c);
-            styleChart(chart, "Part " + partName(part) + ": v" + std::string(1, char('x' + c)) + " (" +
-                                  std::to_string(mons.size()) + " points)",
+            styleChart(chart,
+                       "Part " + partName(part) + ": v" + std::string(1, char('x' + c)) + " (" +
+                           std::to_string(mons.size()) + " points)",
                        fontPx(opt.height, 20));
             std::vector<double> mean(T, 0.0);
             for (std::size_t k = 0; k < mons.size(); ++k) {
@@ -204,15 +218,18 @@ RgbImage renderMonitorVelocity(const MonitorSeries& s, const FigureOptions& opt)
                     y[t] = s.velocity[(t * M + mons[k]) * 3 + c];
                     mean[t] += y[t] / double(mons.size());
                 }
-                addLine(chart, s.time, y, "monitor points", {partColour(part), 1.0, vtkPen::SOLID_LINE, 0.45, k == 0});
+                addLine(chart, s.time, y, "monitor points",
+                        {partColour(part), 1.0, vtkPen::SOLID_LINE, 0.45, k == 0});
             }
-            if (!mons.empty()) addLine(chart, s.time, mean, "mean", {{0, 0, 0}, 2.2 * opt.height / 1200.0 + 0.4});
+            if (!mons.empty())
+                addLine(chart, s.time, mean, "mean", {{0, 0, 0}, 2.2 * opt.height / 1200.0 + 0.4});
             styleAxis(chart->GetAxis(vtkAxis::BOTTOM), part == 3 ? "Time (s)" : "", fs);
             styleAxis(chart->GetAxis(vtkAxis::LEFT), std::string(comp[c]) + " velocity (m/s)", fs);
             fixRange(chart->GetAxis(vtkAxis::BOTTOM), s.time.front(), s.time.back());
             const double pad = 0.05 * (hi[c] - lo[c]);
             fixRange(chart->GetAxis(vtkAxis::LEFT), lo[c] - pad, hi[c] + pad);
-            if (c == 0 && !mons.empty()) legendAt(chart, fontPx(opt.height, 16), vtkChartLegend::BOTTOM);
+            if (c == 0 && !mons.empty())
+                legendAt(chart, fontPx(opt.height, 16), vtkChartLegend::BOTTOM);
         }
     }
     return fig.capture(what);
@@ -221,7 +238,8 @@ RgbImage renderMonitorVelocity(const MonitorSeries& s, const FigureOptions& opt)
 RgbImage renderBrokenBonds(const BondSeries& s, const FigureOptions& opt) {
     const std::string what = "Fig. 15 (broken bonds)";
     const std::size_t T = s.time.size();
-    if (T < 2 || s.broken.size() != T) throw Error(what + ": needs matching time and broken-bond series (>= 2 samples)");
+    if (T < 2 || s.broken.size() != T)
+        throw Error(what + ": needs matching time and broken-bond series (>= 2 samples)");
     if (!s.brokenByPart.empty() && s.brokenByPart.size() != T * 3)
         throw Error(what + ": broken bonds by part must hold T x 3 values");
     std::string title = opt.title.empty() ? "Broken parallel bonds" : opt.title;
@@ -234,14 +252,16 @@ RgbImage renderBrokenBonds(const BondSeries& s, const FigureOptions& opt) {
         for (int p = 0; p < 3; ++p) {
             std::vector<double> y(T);
             for (std::size_t t = 0; t < T; ++t) y[t] = s.brokenByPart[t * 3 + p];
-            addLine(chart, s.time, y, "Part " + partName(p + 1), {partColour(p + 1), 2.5 * opt.height / 1200.0 + 0.5});
+            addLine(chart, s.time, y, "Part " + partName(p + 1),
+                    {partColour(p + 1), 2.5 * opt.height / 1200.0 + 0.5});
         }
     addLine(chart, s.time, s.broken, "Total", {{0, 0, 0}, 3.5 * opt.height / 1200.0 + 0.5});
     styleAxis(chart->GetAxis(vtkAxis::BOTTOM), "Time (s)", fs);
     styleAxis(chart->GetAxis(vtkAxis::LEFT), "Number of broken bonds", fs);
     fixRange(chart->GetAxis(vtkAxis::BOTTOM), s.time.front(), s.time.back());
     double hi = 0;
-    for (double v : s.broken) if (std::isfinite(v)) hi = std::max(hi, v);
+    for (double v : s.broken)
+        if (std::isfinite(v)) hi = std::max(hi, v);
     fixRange(chart->GetAxis(vtkAxis::LEFT), 0, hi > 0 ? hi * 1.05 : 1);
     chart->SetShowLegend(true);
     chart->GetLegend()->SetHorizontalAlignment(vtkChartLegend::RIGHT);

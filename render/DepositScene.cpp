@@ -56,10 +56,13 @@ RgbImage renderDeposit3d(const TriMesh& terrain, const std::vector<DepositVarian
     for (const auto& t : terrain.triangles)
         for (int k = 0; k < 3; ++k)
             if (t[k] < 0 || t[k] >= nv)
-                throw Error(what + ": a triangle refers to vertex " + std::to_string(t[k]) + " of " +
-                            std::to_string(nv));
+                throw Error(what + ": a triangle refers to vertex " + std::to_string(t[k]) +
+                            " of " + std::to_string(nv));
     double zLo = INFINITY, zHi = -INFINITY, maxT = 0;
-    for (const auto& v : terrain.vertices) { zLo = std::min(zLo, v.z()); zHi = std::max(zHi, v.z()); }
+    for (const auto& v : terrain.vertices) {
+        zLo = std::min(zLo, v.z());
+        zHi = std::max(zHi, v.z());
+    }
     for (const auto& v : variants)
         for (double t : v.thickness.data())
             if (std::isfinite(t)) maxT = std::max(maxT, t);
@@ -110,7 +113,8 @@ RgbImage renderDeposit3d(const TriMesh& terrain, const std::vector<DepositVarian
             Rgb c = terrainTint((v.z() - zLo) / std::max(1e-9, zHi - zLo));
             const double t = sampleRaster(var.thickness, v.x(), v.y());
             if (t > minShown) c = lutColour(lut, t);
-            colours->SetTuple3(k, std::lround(255 * c.r), std::lround(255 * c.g), std::lround(255 * c.b));
+            colours->SetTuple3(k, std::lround(255 * c.r), std::lround(255 * c.g),
+                               std::lround(255 * c.b));
         }
         vtkNew<vtkPolyData> coloured;
         coloured->ShallowCopy(normals->GetOutput());
@@ -127,8 +131,8 @@ RgbImage renderDeposit3d(const TriMesh& terrain, const std::vector<DepositVarian
         auto ren = addRenderer(win, vps[i][0], vps[i][1], vps[i][2], vps[i][3]);
         ren->AddActor(actor);
 
-        addText(ren, n > 1 ? "(" + std::string(1, char('a' + i)) + ") " + var.label : var.label, 0.03, 0.95,
-                fontPx(opt.height, n > 4 ? 20 : 24), true, 0);
+        addText(ren, n > 1 ? "(" + std::string(1, char('a' + i)) + ") " + var.label : var.label,
+                0.03, 0.95, fontPx(opt.height, n > 4 ? 20 : 24), true, 0);
 
         // A sun from the north-west for relief, plus a weak headlight so shadowed slopes read.
         vtkNew<vtkLight> sun;

@@ -16,7 +16,7 @@
 namespace rockslide {
 
 struct FigureOptions {
-    int width = 1600;   // pixels
+    int width = 1600;  // pixels
     int height = 1200;
     std::string title;  // empty: the figure's default title
 };

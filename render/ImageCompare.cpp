@@ -8,7 +8,8 @@
 
 namespace rockslide {
 
-ImageDifference compareImages(const RgbImage& test, const RgbImage& baseline, int channelThreshold) {
+ImageDifference compareImages(const RgbImage& test, const RgbImage& baseline,
+                              int channelThreshold) {
     ImageDifference d;
     d.sameSize = test.width == baseline.width && test.height == baseline.height && !test.empty();
     if (!d.sameSize) {
@@ -27,7 +28,9 @@ ImageDifference compareImages(const RgbImage& test, const RgbImage& baseline, in
             auto* o = d.diff.pixel(x, y);
             if (m > channelThreshold) {
                 ++d.differentPixels;
-                o[0] = 255; o[1] = 0; o[2] = 0;
+                o[0] = 255;
+                o[1] = 0;
+                o[2] = 0;
             } else {
                 // A faded grey copy, so the red marks can be placed in the figure.
                 const int lum = (a[0] * 3 + a[1] * 6 + a[2]) / 10;
@@ -63,7 +66,8 @@ void requireRendered(const RgbImage& image, const std::string& what) {
     if (image.empty()) throw Error(what + ": the render produced an empty image");
     const ImageStats s = imageStats(image);
     if (s.meanLuminance < 8.0)
-        throw Error(what + ": the render is black (mean luminance " + std::to_string(s.meanLuminance) +
+        throw Error(what + ": the render is black (mean luminance " +
+                    std::to_string(s.meanLuminance) +
                     "): GL did not draw; check the OSMesa link order (see render/OsMesaShim.cpp)");
     // A figure has axes, text and data: far more than a flat background.
     if (s.distinctColours < 3 || s.distinctColourShare < 0.001)

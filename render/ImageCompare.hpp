@@ -9,7 +9,7 @@
 namespace rockslide {
 
 struct ImageTolerance {
-    int channelThreshold = 2;      // a channel difference above this marks the pixel different
+    int channelThreshold = 2;          // a channel difference above this marks the pixel different
     double maxDifferentPercent = 0.1;  // the comparison fails above this share of pixels (%)
 };
 
@@ -29,9 +29,9 @@ ImageDifference compareImages(const RgbImage& test, const RgbImage& baseline, in
 // What a render went wrong looks like: one flat colour (black from a missing GL context,
 // the background colour only from a camera looking at nothing).
 struct ImageStats {
-    double meanLuminance = 0;      // 0..255
+    double meanLuminance = 0;        // 0..255
     double distinctColourShare = 0;  // share of pixels that differ from the most common colour
-    int distinctColours = 0;       // up to 4096 counted (12-bit quantised)
+    int distinctColours = 0;         // up to 4096 counted (12-bit quantised)
 };
 ImageStats imageStats(const RgbImage& image);
 

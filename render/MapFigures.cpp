@@ -42,8 +42,8 @@ void requireDem(const Raster& dem, const std::string& what) {
 }
 
 // The frame renderer (whole window): white background, figure title.
-vtkSmartPointer<vtkRenderer> frameRenderer(vtkGenericOpenGLRenderWindow* win, const std::string& title,
-                                           int height) {
+vtkSmartPointer<vtkRenderer> frameRenderer(vtkGenericOpenGLRenderWindow* win,
+                                           const std::string& title, int height) {
     auto ren = addRenderer(win, 0, 0, 1, 1);
     addText(ren, title, 0.5, 0.5 * (1 + kTitleStrip), fontPx(height, 30), true, 1);
     return ren;
@@ -56,11 +56,15 @@ double viewportAspect(const std::array<double, 4>& vp, const FigureOptions& opt)
 std::vector<double> elevationLevels(const Raster& dem, double& interval) {
     double lo = INFINITY, hi = -INFINITY;
     for (double v : dem.data())
-        if (std::isfinite(v)) { lo = std::min(lo, v); hi = std::max(hi, v); }
+        if (std::isfinite(v)) {
+            lo = std::min(lo, v);
+            hi = std::max(hi, v);
+        }
     std::vector<double> levels;
     if (!(hi > lo)) return levels;
     interval = niceNumber((hi - lo) / 12.0);
-    for (double z = std::ceil(lo / interval) * interval; z <= hi; z += interval) levels.push_back(z);
+    for (double z = std::ceil(lo / interval) * interval; z <= hi; z += interval)
+        levels.push_back(z);
     return levels;
 }
 
@@ -72,7 +76,8 @@ void addPlanBase(vtkRenderer* ren, const Raster& dem,
         double interval = 0;
         const auto levels = elevationLevels(dem, interval);
         if (!levels.empty())
-            ren->AddActor(contourLines(dem, levels, std::nan(""), 0.5, {0.45, 0.32, 0.20}, 1.0, 0.55));
+            ren->AddActor(
+                contourLines(dem, levels, std::nan(""), 0.5, {0.45, 0.32, 0.20}, 1.0, 0.55));
     }
 }
 
@@ -86,10 +91,13 @@ std::string timeLabel(double t) {
     return "t = " + formatNumber(t, std::abs(t - std::round(t)) < 1e-6 ? 0 : 1) + " s";
 }
 
-int panelColumns(int n) { return n <= 1 ? 1 : (n <= 4 ? 2 : (n <= 9 ? 3 : 4)); }
+int panelColumns(int n) {
+    return n <= 1 ? 1 : (n <= 4 ? 2 : (n <= 9 ? 3 : 4));
+}
 
 void requireFrame(const ParticleFrame& f, const std::string& what) {
-    if (f.position.empty()) throw Error(what + ": the frame at " + timeLabel(f.time) + " has no particles");
+    if (f.position.empty())
+        throw Error(what + ": the frame at " + timeLabel(f.time) + " has no particles");
     if (!f.velocity.empty() && f.velocity.size() != f.position.size())
         throw Error(what + ": the frame at " + timeLabel(f.time) + " has " +
                     std::to_string(f.position.size()) + " positions but " +
@@ -99,7 +107,8 @@ void requireFrame(const ParticleFrame& f, const std::string& what) {
 std::vector<std::array<double, 3>> planPoints(const ParticleFrame& f) {
     std::vector<std::array<double, 3>> xyz(f.position.size());
     // Flattened to one height above the map so every particle is drawn over the relief.
-    for (std::size_t i = 0; i < f.position.size(); ++i) xyz[i] = {f.position[i].x(), f.position[i].y(), 10.0};
+    for (std::size_t i = 0; i < f.position.size(); ++i)
+        xyz[i] = {f.position[i].x(), f.position[i].y(), 10.0};
     return xyz;
 }
 
@@ -133,11 +142,15 @@ RgbImage particlePanels(const Raster& dem, const std::vector<ParticleFrame>& fra
         for (std::size_t k = 0; k < f.position.size(); ++k) colours[k] = colourOf(f, k);
         ren->AddActor(pointCloud(planPoints(f), colours, pointSize(opt, f.position.size(), n)));
         const int fs = fontPx(opt.height, n > 4 ? 20 : 24);
-        addText(ren, n > 1 ? "(" + std::string(1, char('a' + i)) + ") " + timeLabel(f.time) : timeLabel(f.time),
+        addText(ren,
+                n > 1 ? "(" + std::string(1, char('a' + i)) + ") " + timeLabel(f.time)
+                      : timeLabel(f.time),
                 0.03, 0.95, fs, true, 0);
         if (i == 0) {
-            addScaleBar(ren, e.minX, e.maxX, e.minY, e.maxY, 20, fontPx(opt.height, n > 4 ? 15 : 18));
-            addNorthArrow(ren, e.minX, e.maxX, e.minY, e.maxY, 20, fontPx(opt.height, n > 4 ? 15 : 18));
+            addScaleBar(ren, e.minX, e.maxX, e.minY, e.maxY, 20,
+                        fontPx(opt.height, n > 4 ? 15 : 18));
+            addNorthArrow(ren, e.minX, e.maxX, e.minY, e.maxY, 20,
+                          fontPx(opt.height, n > 4 ? 15 : 18));
         }
         fitPlanCamera(ren, e.minX, e.maxX, e.minY, e.maxY, viewportAspect(vps[i], opt), 0.08);
     }
@@ -159,8 +172,8 @@ RgbImage renderSourcePartsMap(const Raster& dem, const Raster& parts,
     if (parts.cols() == 0) throw Error(what + ": the source-parts raster is empty");
     OffscreenContext ctx(opt.width, opt.height);
     auto* win = windowOf(ctx);
-    auto frame = frameRenderer(win, opt.title.empty() ? "Source parts and profile lines" : opt.title,
-                               opt.height);
+    auto frame = frameRenderer(
+        win, opt.title.empty() ? "Source parts and profile lines" : opt.title, opt.height);
 
     // Part colours blended over the relief; the area of each part from its cell count.
     auto colours = hillshadeColours(hillshade(dem));
@@ -168,7 +181,8 @@ RgbImage renderSourcePartsMap(const Raster& dem, const Raster& parts,
     for (int r = 0; r < parts.rows(); ++r)
         for (int c = 0; c < parts.cols(); ++c) {
             const double v = parts.at(c, r);
-            if (std::isfinite(v) && v >= 1 && v <= 3) area[int(std::lround(v))] += parts.cellSize() * parts.cellSize();
+            if (std::isfinite(v) && v >= 1 && v <= 3)
+                area[int(std::lround(v))] += parts.cellSize() * parts.cellSize();
         }
     if (area[1] + area[2] + area[3] <= 0)
         throw Error(what + ": the source-parts raster holds no cell of part 1, 2 or 3");
@@ -176,8 +190,10 @@ RgbImage renderSourcePartsMap(const Raster& dem, const Raster& parts,
         for (int c = 0; c < dem.cols(); ++c) {
             const double x = dem.cellCenterX(c), y = dem.cellCenterY(r);
             if (!parts.contains(x, y)) continue;
-            const int pc = std::clamp(int((x - parts.originX()) / parts.cellSize()), 0, parts.cols() - 1);
-            const int pr = std::clamp(int((parts.originY() - y) / parts.cellSize()), 0, parts.rows() - 1);
+            const int pc =
+                std::clamp(int((x - parts.originX()) / parts.cellSize()), 0, parts.cols() - 1);
+            const int pr =
+                std::clamp(int((parts.originY() - y) / parts.cellSize()), 0, parts.rows() - 1);
             const double v = parts.at(pc, pr);
             if (!std::isfinite(v) || v < 1 || v > 3) continue;
             auto& px = colours[static_cast<std::size_t>(r) * dem.cols() + c];
@@ -226,12 +242,14 @@ RgbImage renderSourcePartsMap(const Raster& dem, const Raster& parts,
     const int lfs = fontPx(opt.height, 22);
     std::vector<std::pair<std::string, Rgb>> legend;
     for (int k = 1; k <= 3; ++k)
-        legend.push_back({"Part " + partName(k) + "  (" + formatNumber(area[k] / 1e6, 3) + " km\xc2\xb2)",
-                          partColour(k)});
+        legend.push_back(
+            {"Part " + partName(k) + "  (" + formatNumber(area[k] / 1e6, 3) + " km\xc2\xb2)",
+             partColour(k)});
     addText(frame, "Source", kSideStrip + 0.01, 0.86, lfs, true, 0);
     addLegend(frame, legend, kSideStrip + 0.01, 0.84, lfs, opt.height);
     addText(frame, "\xe2\x80\x94  profile line", kSideStrip + 0.01, 0.62, lfs, false, 0);
-    addText(frame, elevationContourNote(dem), kSideStrip + 0.01, 0.57, fontPx(opt.height, 18), false, 0);
+    addText(frame, elevationContourNote(dem), kSideStrip + 0.01, 0.57, fontPx(opt.height, 18),
+            false, 0);
     RgbImage img = ctx.capture();
     requireRendered(img, what);
     return img;
@@ -244,7 +262,8 @@ RgbImage renderDepositMaps(const Raster& dem, const std::vector<DepositVariant>&
     if (variants.empty()) throw Error(what + ": no variants to draw");
     double maxT = 0;
     for (const auto& v : variants) {
-        if (v.thickness.cols() == 0) throw Error(what + ": variant '" + v.label + "' has no thickness raster");
+        if (v.thickness.cols() == 0)
+            throw Error(what + ": variant '" + v.label + "' has no thickness raster");
         for (double t : v.thickness.data())
             if (std::isfinite(t)) maxT = std::max(maxT, t);
     }
@@ -256,12 +275,13 @@ RgbImage renderDepositMaps(const Raster& dem, const std::vector<DepositVariant>&
 
     OffscreenContext ctx(opt.width, opt.height);
     auto* win = windowOf(ctx);
-    auto frame = frameRenderer(win, opt.title.empty() ? "Deposit thickness" : opt.title, opt.height);
+    auto frame =
+        frameRenderer(win, opt.title.empty() ? "Deposit thickness" : opt.title, opt.height);
     auto lut = thicknessLut(colourMax);
     const int fs = fontPx(opt.height, 20);
     addScalarBar(frame, lut, "Thickness (m)", kSideStrip + 0.03, 0.25, 0.12, 0.6, fs);
-    addText(frame, "Contours every " + formatNumber(contourInterval) + " m", kSideStrip + 0.01, 0.18,
-            fontPx(opt.height, 17), false, 0);
+    addText(frame, "Contours every " + formatNumber(contourInterval) + " m", kSideStrip + 0.01,
+            0.18, fontPx(opt.height, 17), false, 0);
     const auto shade = hillshadeColours(hillshade(dem));
     const Extent e = rasterExtent(dem);
     const int n = int(variants.size());
@@ -279,15 +299,18 @@ RgbImage renderDepositMaps(const Raster& dem, const std::vector<DepositVariant>&
         auto ren = addRenderer(win, vps[i][0], vps[i][1], vps[i][2], vps[i][3]);
         addPlanBase(ren, dem, colours, false);
         std::vector<double> levels;
-        for (double l = contourInterval; l <= maxT + 1e-9; l += contourInterval) levels.push_back(l);
+        for (double l = contourInterval; l <= maxT + 1e-9; l += contourInterval)
+            levels.push_back(l);
         if (!levels.empty())
             ren->AddActor(contourLines(v.thickness, levels, 0.0, 5.0, {0.1, 0.05, 0.05}, 1.2, 0.9));
         const int tfs = fontPx(opt.height, n > 4 ? 20 : 24);
-        addText(ren, n > 1 ? "(" + std::string(1, char('a' + i)) + ") " + v.label : v.label, 0.03, 0.95,
-                tfs, true, 0);
+        addText(ren, n > 1 ? "(" + std::string(1, char('a' + i)) + ") " + v.label : v.label, 0.03,
+                0.95, tfs, true, 0);
         if (n <= 4 || i == 0) {
-            addScaleBar(ren, e.minX, e.maxX, e.minY, e.maxY, 20, fontPx(opt.height, n > 1 ? 16 : 20));
-            addNorthArrow(ren, e.minX, e.maxX, e.minY, e.maxY, 20, fontPx(opt.height, n > 1 ? 16 : 20));
+            addScaleBar(ren, e.minX, e.maxX, e.minY, e.maxY, 20,
+                        fontPx(opt.height, n > 1 ? 16 : 20));
+            addNorthArrow(ren, e.minX, e.maxX, e.minY, e.maxY, 20,
+                          fontPx(opt.height, n > 1 ? 16 : 20));
         }
         fitPlanCamera(ren, e.minX, e.maxX, e.minY, e.maxY, viewportAspect(vps[i], opt), 0.08);
     }
@@ -302,7 +325,8 @@ RgbImage renderPartPositions(const Raster& dem, const std::vector<int>& part,
     for (const auto& f : frames)
         if (f.position.size() != part.size())
             throw Error(what + ": " + std::to_string(part.size()) + " part ids but the frame at " +
-                        timeLabel(f.time) + " has " + std::to_string(f.position.size()) + " particles");
+                        timeLabel(f.time) + " has " + std::to_string(f.position.size()) +
+                        " particles");
     const int height = opt.height;
     return particlePanels(
         dem, frames, opt, "Positions of the sliding mass",
@@ -328,7 +352,8 @@ RgbImage renderSpeedPanels(const Raster& dem, const std::vector<ParticleFrame>& 
         dem, frames, opt, "Particle speed",
         [&](const ParticleFrame& f, std::size_t k) { return lutColour(lut, speedOf(f, k)); },
         [&](vtkRenderer* frame) {
-            addScalarBar(frame, lut, "Speed (m/s)", kSideStrip + 0.03, 0.2, 0.12, 0.65, fontPx(height, 20));
+            addScalarBar(frame, lut, "Speed (m/s)", kSideStrip + 0.03, 0.2, 0.12, 0.65,
+                         fontPx(height, 20));
         },
         what);
 }
@@ -343,7 +368,8 @@ RgbImage renderAnimationFrame(const Raster& dem, const ParticleFrame& frame, dou
         dem, {frame}, opt, "Rock avalanche run",
         [&](const ParticleFrame& f, std::size_t k) { return lutColour(lut, speedOf(f, k)); },
         [&](vtkRenderer* fr) {
-            addScalarBar(fr, lut, "Speed (m/s)", kSideStrip + 0.03, 0.2, 0.12, 0.65, fontPx(height, 22));
+            addScalarBar(fr, lut, "Speed (m/s)", kSideStrip + 0.03, 0.2, 0.12, 0.65,
+                         fontPx(height, 22));
         },
         what);
 }

@@ -6,9 +6,9 @@
 #include <vtkGenericOpenGLRenderWindow.h>
 #include <vtkImageData.h>
 #include <vtkNew.h>
+#include <vtkPointData.h>
 #include <vtkSmartPointer.h>
 #include <vtkUnsignedCharArray.h>
-#include <vtkPointData.h>
 #include <vtkWindowToImageFilter.h>
 
 #include <cstring>
@@ -32,28 +32,43 @@ OffscreenContext::OffscreenContext(int width, int height) : m_impl(std::make_uni
                     std::to_string(height) + " is outside 16..8192 pixels");
     m_impl->width = width;
     m_impl->height = height;
-    const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 24,
-                           OSMESA_STENCIL_BITS, 8, OSMESA_ACCUM_BITS, 0,
-                           OSMESA_PROFILE, OSMESA_CORE_PROFILE,
-                           OSMESA_CONTEXT_MAJOR_VERSION, 3, OSMESA_CONTEXT_MINOR_VERSION, 2, 0};
+    const int attribs[] = {OSMESA_FORMAT,
+                           OSMESA_RGBA,
+                           OSMESA_DEPTH_BITS,
+                           24,
+                           OSMESA_STENCIL_BITS,
+                           8,
+                           OSMESA_ACCUM_BITS,
+                           0,
+                           OSMESA_PROFILE,
+                           OSMESA_CORE_PROFILE,
+                           OSMESA_CONTEXT_MAJOR_VERSION,
+                           3,
+                           OSMESA_CONTEXT_MINOR_VERSION,
+                           2,
+                           0};
     m_impl->context = OSMesaCreateContextAttribs(attribs, nullptr);
     if (!m_impl->context)
-        throw Error("off-screen render: OSMesaCreateContextAttribs failed (is libosmesa6 installed "
-                    "and does Mesa offer a 3.2 core profile?)");
+        throw Error(
+            "off-screen render: OSMesaCreateContextAttribs failed (is libosmesa6 installed "
+            "and does Mesa offer a 3.2 core profile?)");
     m_impl->buffer.assign(static_cast<std::size_t>(width) * height * 4, 0);
-    if (!OSMesaMakeCurrent(m_impl->context, m_impl->buffer.data(), GL_UNSIGNED_BYTE, width, height)) {
+    if (!OSMesaMakeCurrent(m_impl->context, m_impl->buffer.data(), GL_UNSIGNED_BYTE, width,
+                           height)) {
         OSMesaDestroyContext(m_impl->context);
         throw Error("off-screen render: OSMesaMakeCurrent failed");
     }
     const auto* v = glGetString(GL_VERSION);
     if (!v) {
         OSMesaDestroyContext(m_impl->context);
-        throw Error("off-screen render: glGetString(GL_VERSION) is null: GL calls do not reach "
-                    "OSMesa (link OSMesa before any libGL/libOpenGL, and compile "
-                    "render/OsMesaShim.cpp into the executable with ENABLE_EXPORTS)");
+        throw Error(
+            "off-screen render: glGetString(GL_VERSION) is null: GL calls do not reach "
+            "OSMesa (link OSMesa before any libGL/libOpenGL, and compile "
+            "render/OsMesaShim.cpp into the executable with ENABLE_EXPORTS)");
     }
     m_impl->version = reinterpret_cast<const char*>(v);
-    if (const auto* r = glGetString(GL_RENDERER)) m_impl->renderer = reinterpret_cast<const char*>(r);
+    if (const auto* r = glGetString(GL_RENDERER))
+        m_impl->renderer = reinterpret_cast<const char*>(r);
 
     auto& win = m_impl->window;
     win = vtkSmartPointer<vtkGenericOpenGLRenderWindow>::New();
@@ -76,11 +91,21 @@ OffscreenContext::~OffscreenContext() {
     if (m_impl->context) OSMesaDestroyContext(m_impl->context);
 }
 
-int OffscreenContext::width() const { return m_impl->width; }
-int OffscreenContext::height() const { return m_impl->height; }
-std::string OffscreenContext::glVersion() const { return m_impl->version; }
-std::string OffscreenContext::glRenderer() const { return m_impl->renderer; }
-void* OffscreenContext::vtkWindow() { return m_impl->window.Get(); }
+int OffscreenContext::width() const {
+    return m_impl->width;
+}
+int OffscreenContext::height() const {
+    return m_impl->height;
+}
+std::string OffscreenContext::glVersion() const {
+    return m_impl->version;
+}
+std::string OffscreenContext::glRenderer() const {
+    return m_impl->renderer;
+}
+void* OffscreenContext::vtkWindow() {
+    return m_impl->window.Get();
+}
 
 RgbImage OffscreenContext::capture() {
     auto* win = m_impl->window.Get();

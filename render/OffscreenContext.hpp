@@ -11,7 +11,7 @@
 namespace rockslide {
 
 class OffscreenContext {
-public:
+  public:
     // Throws rockslide::Error if OSMesa gives no context or GL reports no version (the
     // all-black-image failure of a wrong link order).
     OffscreenContext(int width, int height);
@@ -31,7 +31,7 @@ public:
     // that this header stays free of VTK.
     void* vtkWindow();
 
-private:
+  private:
     struct Impl;
     std::unique_ptr<Impl> m_impl;
 };

@@ -10,11 +10,11 @@
 #include <vtkPolyData.h>
 #include <vtkXMLPolyDataWriter.h>
 
+#include <unistd.h>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
-#include <unistd.h>
 
 #include "pipeline/Errors.hpp"
 
@@ -66,7 +66,8 @@ void writeText(const std::filesystem::path& path, const std::string& text) {
 std::string pvd(const std::vector<std::pair<double, std::string>>& entries) {
     std::ostringstream s;
     s.precision(10);
-    s << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
+    s << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" "
+         "byte_order=\"LittleEndian\">\n"
          "  <Collection>\n";
     for (const auto& [t, f] : entries)
         s << "    <DataSet timestep=\"" << t << "\" group=\"\" part=\"0\" file=\"" << f << "\"/>\n";
@@ -82,8 +83,10 @@ std::string numbered(const std::string& stem, std::size_t i) {
 
 }  // namespace
 
-ParaviewFiles writeParaviewSeries(const std::filesystem::path& dir, const ParticleAttributes& attributes,
-                                  const std::vector<ParticleFrame>& frames, const BondNetwork& bonds) {
+ParaviewFiles writeParaviewSeries(const std::filesystem::path& dir,
+                                  const ParticleAttributes& attributes,
+                                  const std::vector<ParticleFrame>& frames,
+                                  const BondNetwork& bonds) {
     if (frames.empty()) throw Error("ParaView export: no snapshots");
     const std::size_t n = attributes.radius.size();
     if (attributes.part.size() != n)
@@ -93,16 +96,17 @@ ParaviewFiles writeParaviewSeries(const std::filesystem::path& dir, const Partic
         throw Error("ParaView export: every bond needs a break time (NaN = intact)");
     for (const auto& p : bonds.pairs)
         if (p[0] < 0 || p[1] < 0 || std::size_t(p[0]) >= n || std::size_t(p[1]) >= n)
-            throw Error("ParaView export: a bond refers to particle " + std::to_string(std::max(p[0], p[1])) +
-                        " of " + std::to_string(n));
+            throw Error("ParaView export: a bond refers to particle " +
+                        std::to_string(std::max(p[0], p[1])) + " of " + std::to_string(n));
     std::filesystem::create_directories(dir);
     ParaviewFiles out;
     std::vector<std::pair<double, std::string>> series, bondSeries;
     for (std::size_t s = 0; s < frames.size(); ++s) {
         const auto& f = frames[s];
         if (f.position.size() != n || (!f.velocity.empty() && f.velocity.size() != n))
-            throw Error("ParaView export: the snapshot at t = " + std::to_string(f.time) + " s has " +
-                        std::to_string(f.position.size()) + " particles, expected " + std::to_string(n));
+            throw Error("ParaView export: the snapshot at t = " + std::to_string(f.time) +
+                        " s has " + std::to_string(f.position.size()) + " particles, expected " +
+                        std::to_string(n));
         vtkNew<vtkPoints> pts;
         pts->SetDataTypeToDouble();
         pts->SetNumberOfPoints(static_cast<vtkIdType>(n));
@@ -166,7 +170,8 @@ ParaviewFiles writeParaviewSeries(const std::filesystem::path& dir, const Partic
 }
 
 void writeTerrainVtp(const std::filesystem::path& path, const TriMesh& mesh) {
-    if (mesh.vertices.empty() || mesh.triangles.empty()) throw Error("ParaView export: the terrain mesh is empty");
+    if (mesh.vertices.empty() || mesh.triangles.empty())
+        throw Error("ParaView export: the terrain mesh is empty");
     vtkNew<vtkPoints> pts;
     pts->SetDataTypeToDouble();
     vtkNew<vtkDoubleArray> elevation;
@@ -182,7 +187,8 @@ void writeTerrainVtp(const std::filesystem::path& path, const TriMesh& mesh) {
     for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
         const auto& t = mesh.triangles[i];
         for (int k = 0; k < 3; ++k)
-            if (t[k] < 0 || t[k] >= nv) throw Error("ParaView export: a triangle refers to a missing vertex");
+            if (t[k] < 0 || t[k] >= nv)
+                throw Error("ParaView export: a triangle refers to a missing vertex");
         const vtkIdType c[3] = {t[0], t[1], t[2]};
         tris->InsertNextCell(3, c);
         ids->InsertNextValue(i < mesh.surfaceIds.size() ? mesh.surfaceIds[i] : -1);

@@ -31,8 +31,10 @@ struct ParaviewFiles {
 
 // <dir>/particles_0000.vtp ... + <dir>/run.pvd; with bonds also bonds_0000.vtp ... + bonds.pvd.
 // Point arrays: radius (m), part, velocity (m/s, vector), speed (m/s).
-ParaviewFiles writeParaviewSeries(const std::filesystem::path& dir, const ParticleAttributes& attributes,
-                                  const std::vector<ParticleFrame>& frames, const BondNetwork& bonds = {});
+ParaviewFiles writeParaviewSeries(const std::filesystem::path& dir,
+                                  const ParticleAttributes& attributes,
+                                  const std::vector<ParticleFrame>& frames,
+                                  const BondNetwork& bonds = {});
 
 // The terrain mesh with cell array surface_id and point array elevation (m).
 void writeTerrainVtp(const std::filesystem::path& path, const TriMesh& mesh);

@@ -8,12 +8,12 @@
 #include <vtkStringArray.h>
 #include <vtkUnsignedCharArray.h>
 
+#include <unistd.h>
 #include <array>
 #include <cstring>
-#include <iterator>
 #include <fstream>
+#include <iterator>
 #include <system_error>
-#include <unistd.h>
 
 #include "pipeline/Errors.hpp"
 
@@ -22,7 +22,9 @@ namespace rockslide {
 namespace {
 
 // PNG text keywords are 1..79 Latin-1 characters; longer keys would be rejected by libpng.
-std::string pngKey(const std::string& key) { return key.substr(0, 79); }
+std::string pngKey(const std::string& key) {
+    return key.substr(0, 79);
+}
 
 bool isPng(const std::filesystem::path& path) {
     std::ifstream in(path, std::ios::binary);
@@ -70,7 +72,8 @@ std::map<std::string, std::string> validatePng(const std::filesystem::path& path
         const std::string type(bytes, pos + 4, 4);
         if (crc32(b + pos + 4, len + 4) ^ 0xffffffffu ^ be32(b + pos + 8 + len))
             throw IoError(path.string(), "damaged PNG: CRC mismatch in chunk " + type);
-        if (!sawHeader && type != "IHDR") throw IoError(path.string(), "PNG does not start with IHDR");
+        if (!sawHeader && type != "IHDR")
+            throw IoError(path.string(), "PNG does not start with IHDR");
         sawHeader = true;
         if (type == "tEXt") {
             const std::string body(bytes, pos + 8, len);
@@ -87,7 +90,8 @@ std::map<std::string, std::string> validatePng(const std::filesystem::path& path
 
 void writePng(const std::filesystem::path& path, const RgbImage& image,
               const std::map<std::string, std::string>& text) {
-    if (image.empty() || image.rgb.size() != static_cast<std::size_t>(image.width) * image.height * 3)
+    if (image.empty() ||
+        image.rgb.size() != static_cast<std::size_t>(image.width) * image.height * 3)
         throw IoError(path.string(), "refusing to write an empty or malformed image");
     vtkNew<vtkImageData> data;
     data->SetDimensions(image.width, image.height, 1);
@@ -142,7 +146,9 @@ RgbImage readPng(const std::filesystem::path& path) {
             const unsigned char* s = src + (static_cast<std::size_t>(y) * dims[0] + x) * nc;
             unsigned char* d = out.pixel(x, dims[1] - 1 - y);
             if (nc >= 3) {
-                d[0] = s[0]; d[1] = s[1]; d[2] = s[2];
+                d[0] = s[0];
+                d[1] = s[1];
+                d[2] = s[2];
             } else {
                 d[0] = d[1] = d[2] = s[0];
             }

@@ -15,7 +15,9 @@ struct RgbImage {
     RgbImage(int w, int h, std::uint8_t fill = 255)
         : width(w), height(h), rgb(static_cast<std::size_t>(w) * h * 3, fill) {}
 
-    std::uint8_t* pixel(int x, int y) { return &rgb[(static_cast<std::size_t>(y) * width + x) * 3]; }
+    std::uint8_t* pixel(int x, int y) {
+        return &rgb[(static_cast<std::size_t>(y) * width + x) * 3];
+    }
     const std::uint8_t* pixel(int x, int y) const {
         return &rgb[(static_cast<std::size_t>(y) * width + x) * 3];
     }

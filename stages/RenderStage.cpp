@@ -24,7 +24,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::vector<std::string> kFigures = {"fig05", "fig06", "fig07", "fig12", "fig13",
+const std::vector<std::string> kFigures = {"fig05", "fig06", "fig07",     "fig12",   "fig13",
                                            "fig14", "fig15", "animation", "paraview"};
 
 // Everything is drawn in the simulation's local frame (CONTRACTS.md): x = x_crs - origin_x.
@@ -37,7 +37,8 @@ Raster toLocal(const Raster& r, double ox, double oy) {
 
 Raster readLocalRaster(const fs::path& path, double ox, double oy) {
     if (!fs::exists(path))
-        throw IoError(path.string(), "missing input raster", "run the upstream stage that writes it");
+        throw IoError(path.string(), "missing input raster",
+                      "run the upstream stage that writes it");
     return toLocal(readRaster(path), ox, oy);
 }
 
@@ -51,13 +52,15 @@ nlohmann::json readJson(const fs::path& path) {
 
 std::vector<double> require(const Hdf5File& h, const std::string& path) {
     if (!h.exists(path))
-        throw IoError(h.path().string(), "has no dataset " + path, "rerun the stage that writes it");
+        throw IoError(h.path().string(), "has no dataset " + path,
+                      "rerun the stage that writes it");
     return h.readDoubles(path);
 }
 
 std::vector<std::int32_t> requireInts(const Hdf5File& h, const std::string& path) {
     if (!h.exists(path))
-        throw IoError(h.path().string(), "has no dataset " + path, "rerun the stage that writes it");
+        throw IoError(h.path().string(), "has no dataset " + path,
+                      "rerun the stage that writes it");
     return h.readInts(path);
 }
 
@@ -83,13 +86,15 @@ Simulation readSimulation(const fs::path& file) {
     const auto part = requireInts(h, "/particles/part");
     s.part.assign(part.begin(), part.end());
     const std::size_t n = s.radius.size();
-    if (s.part.size() != n) throw IoError(file.string(), "/particles/part and /particles/radius differ in length");
+    if (s.part.size() != n)
+        throw IoError(file.string(), "/particles/part and /particles/radius differ in length");
     const auto time = require(h, "/snapshots/time");
     const auto pos = require(h, "/snapshots/position");
     const auto vel = require(h, "/snapshots/velocity");
     if (pos.size() != time.size() * n * 3 || vel.size() != pos.size())
         throw IoError(file.string(), "/snapshots/position or velocity is not S x N x 3 for S = " +
-                                         std::to_string(time.size()) + ", N = " + std::to_string(n));
+                                         std::to_string(time.size()) +
+                                         ", N = " + std::to_string(n));
     for (std::size_t k = 0; k < time.size(); ++k) {
         ParticleFrame f;
         f.time = time[k];
@@ -108,13 +113,15 @@ Simulation readSimulation(const fs::path& file) {
     s.monitors.velocity = require(h, "/series/monitor_velocity");
     s.bonds.time = s.monitors.time;
     s.bonds.broken = require(h, "/series/broken_bonds");
-    if (h.exists("/series/broken_bonds_by_part")) s.bonds.brokenByPart = h.readDoubles("/series/broken_bonds_by_part");
+    if (h.exists("/series/broken_bonds_by_part"))
+        s.bonds.brokenByPart = h.readDoubles("/series/broken_bonds_by_part");
     if (h.exists("/bonds/pairs")) {
         const auto pairs = h.readInts("/bonds/pairs");
         s.bonds.totalBonds = double(pairs.size() / 2);
         if (h.exists("/bonds/break_time")) {
             s.network.breakTime = h.readDoubles("/bonds/break_time");
-            for (std::size_t b = 0; b + 1 < pairs.size(); b += 2) s.network.pairs.push_back({pairs[b], pairs[b + 1]});
+            for (std::size_t b = 0; b + 1 < pairs.size(); b += 2)
+                s.network.pairs.push_back({pairs[b], pairs[b + 1]});
             if (s.network.breakTime.size() != s.network.pairs.size())
                 throw IoError(file.string(), "/bonds/break_time and /bonds/pairs differ in length");
         }
@@ -132,8 +139,10 @@ TriMesh readMesh(const fs::path& file, double ox, double oy) {
     const auto v = require(h, "/mesh/vertices");
     const auto t = requireInts(h, "/mesh/triangles");
     TriMesh m;
-    for (std::size_t i = 0; i + 2 < v.size(); i += 3) m.vertices.emplace_back(v[i], v[i + 1], v[i + 2]);
-    for (std::size_t i = 0; i + 2 < t.size(); i += 3) m.triangles.push_back({t[i], t[i + 1], t[i + 2]});
+    for (std::size_t i = 0; i + 2 < v.size(); i += 3)
+        m.vertices.emplace_back(v[i], v[i + 1], v[i + 2]);
+    for (std::size_t i = 0; i + 2 < t.size(); i += 3)
+        m.triangles.push_back({t[i], t[i + 1], t[i + 2]});
     if (h.exists("/mesh/surface_ids")) m.surfaceIds = h.readInts("/mesh/surface_ids");
     return m;
 }
@@ -145,7 +154,8 @@ std::vector<ProfileTrack> readProfileTracks(const fs::path& siteJson, double ox,
     for (const auto& p : j.at("profiles")) {
         try {
             out.push_back({p.at("name").get<std::string>(), p.at("from").at(0).get<double>() - ox,
-                           p.at("from").at(1).get<double>() - oy, p.at("to").at(0).get<double>() - ox,
+                           p.at("from").at(1).get<double>() - oy,
+                           p.at("to").at(0).get<double>() - ox,
                            p.at("to").at(1).get<double>() - oy});
         } catch (const nlohmann::json::exception& e) {
             throw IoError(siteJson.string(), std::string("profiles: ") + e.what());
@@ -188,12 +198,14 @@ std::vector<Variant> variantsOf(const Options& o, const fs::path& ownAnalyse) {
         return out;
     }
     for (const auto& v : o.raw("variants"))
-        out.push_back({v.at("label").get<std::string>(), fs::path(v.at("analyse_dir").get<std::string>())});
+        out.push_back(
+            {v.at("label").get<std::string>(), fs::path(v.at("analyse_dir").get<std::string>())});
     return out;
 }
 
 // Nearest snapshot to each wanted time; times past the end of the run are dropped.
-std::vector<ParticleFrame> framesAt(const std::vector<ParticleFrame>& snaps, const std::vector<double>& times,
+std::vector<ParticleFrame> framesAt(const std::vector<ParticleFrame>& snaps,
+                                    const std::vector<double>& times,
                                     std::vector<double>& dropped) {
     std::vector<ParticleFrame> out;
     std::set<std::size_t> used;
@@ -222,7 +234,8 @@ double roundedUp(double v) {
 }  // namespace
 
 std::string RenderStage::summary() const {
-    return "the paper's figures (5, 6/8/10, 7/9/11, 12-15) off-screen, an animation and ParaView exports";
+    return "the paper's figures (5, 6/8/10, 7/9/11, 12-15) off-screen, an animation and ParaView "
+           "exports";
 }
 
 void RenderStage::declareOptions(OptionSet& o) const {
@@ -232,23 +245,37 @@ void RenderStage::declareOptions(OptionSet& o) const {
         .check([](const nlohmann::json& j) -> std::string {
             if (!j.is_array()) return "must be a list";
             for (const auto& f : j)
-                if (!f.is_string() || std::find(kFigures.begin(), kFigures.end(), f.get<std::string>()) == kFigures.end())
-                    return "unknown figure " + f.dump() + " (choose from fig05 fig06 fig07 fig12 fig13 fig14 fig15 animation paraview)";
+                if (!f.is_string() || std::find(kFigures.begin(), kFigures.end(),
+                                                f.get<std::string>()) == kFigures.end())
+                    return "unknown figure " + f.dump() +
+                           " (choose from fig05 fig06 fig07 fig12 fig13 fig14 fig15 animation "
+                           "paraview)";
             return "";
         });
-    o.add("width_px", OptionType::Integer, "figure width").unit("1").defaultValue(1600).min(320).max(6000);
-    o.add("height_px", OptionType::Integer, "figure height").unit("1").defaultValue(1200).min(240).max(6000);
+    o.add("width_px", OptionType::Integer, "figure width")
+        .unit("1")
+        .defaultValue(1600)
+        .min(320)
+        .max(6000);
+    o.add("height_px", OptionType::Integer, "figure height")
+        .unit("1")
+        .defaultValue(1200)
+        .min(240)
+        .max(6000);
     o.add("snapshot_times_s", OptionType::NumberList,
-          "times of the Fig. 12/13 panels (the nearest snapshot is drawn; later than the run: left out)")
+          "times of the Fig. 12/13 panels (the nearest snapshot is drawn; later than the run: left "
+          "out)")
         .unit("s")
         .defaultValue(std::vector<double>{5, 10, 15, 30, 40, 70, 115})
         .listSize(1, 12);
     o.add("speed_scale_m_s", OptionType::Number,
-          "top of the fixed speed colour scale of Fig. 13 and the animation; 0: the run's peak snapshot speed rounded up")
+          "top of the fixed speed colour scale of Fig. 13 and the animation; 0: the run's peak "
+          "snapshot speed rounded up")
         .unit("m/s")
         .defaultValue(0.0)
         .min(0);
-    o.add("contour_interval_m", OptionType::Number, "deposit thickness contour interval; 0: automatic")
+    o.add("contour_interval_m", OptionType::Number,
+          "deposit thickness contour interval; 0: automatic")
         .unit("m")
         .defaultValue(0.0)
         .min(0);
@@ -263,16 +290,27 @@ void RenderStage::declareOptions(OptionSet& o) const {
         .defaultValue(35.0)
         .min(0, true)
         .max(90, true);
-    o.add("animation_fps", OptionType::Number, "frames per second of the MP4").unit("1/s").defaultValue(10.0).min(0, true);
-    o.add("animation_stride", OptionType::Integer, "animate every n-th snapshot").unit("1").defaultValue(1).min(1);
+    o.add("animation_fps", OptionType::Number, "frames per second of the MP4")
+        .unit("1/s")
+        .defaultValue(10.0)
+        .min(0, true);
+    o.add("animation_stride", OptionType::Integer, "animate every n-th snapshot")
+        .unit("1")
+        .defaultValue(1)
+        .min(1);
     o.add("animation_width_px", OptionType::Integer, "animation frame width (height = 3/4 of it)")
         .unit("1")
         .defaultValue(960)
         .min(320)
         .max(4000);
-    o.add("mp4", OptionType::Bool, "also encode the frames as MP4 when ffmpeg is on PATH").defaultValue(true);
-    o.add("paraview_stride", OptionType::Integer, "export every n-th snapshot to ParaView").unit("1").defaultValue(1).min(1);
-    o.add("variant_label", OptionType::String, "label of this run in Figs. 6 and 7 (empty: \"simulated\")")
+    o.add("mp4", OptionType::Bool, "also encode the frames as MP4 when ffmpeg is on PATH")
+        .defaultValue(true);
+    o.add("paraview_stride", OptionType::Integer, "export every n-th snapshot to ParaView")
+        .unit("1")
+        .defaultValue(1)
+        .min(1);
+    o.add("variant_label", OptionType::String,
+          "label of this run in Figs. 6 and 7 (empty: \"simulated\")")
         .defaultValue("");
     o.add("variants", OptionType::Json,
           "swept runs for Figs. 6/8/10 and 7/9/11: [{label, analyse_dir}] (each folder an analyse "
@@ -281,7 +319,8 @@ void RenderStage::declareOptions(OptionSet& o) const {
         .defaultValue(nullptr)
         .check([](const nlohmann::json& j) -> std::string {
             if (j.is_null()) return "";
-            if (!j.is_array() || j.empty() || j.size() > 6) return "must be a list of 1..6 {label, analyse_dir}";
+            if (!j.is_array() || j.empty() || j.size() > 6)
+                return "must be a list of 1..6 {label, analyse_dir}";
             for (const auto& v : j)
                 if (!v.is_object() || !v.contains("label") || !v.contains("analyse_dir") ||
                     !v["label"].is_string() || !v["analyse_dir"].is_string())
@@ -300,7 +339,9 @@ void RenderStage::validate(const Options& o, Validator& v) const {
         const fs::path d = var.at("analyse_dir").get<std::string>();
         for (const char* f : {"deposit_thickness.tif", "profiles.h5"})
             if (!fs::exists(d / f))
-                v.fail("variants", "variant '" + var.at("label").get<std::string>() + "': " + (d / f).string() + " does not exist",
+                v.fail("variants",
+                       "variant '" + var.at("label").get<std::string>() + "': " + (d / f).string() +
+                           " does not exist",
                        "point analyse_dir at the analyse folder of that run");
     }
 }
@@ -319,10 +360,13 @@ std::vector<fs::path> RenderStage::externalFiles(const Options& o) const {
 void RenderStage::run(StageContext& ctx) const {
     const Options& o = ctx.options();
     const auto wanted = o.strings("figures");
-    auto want = [&](const std::string& f) { return std::find(wanted.begin(), wanted.end(), f) != wanted.end(); };
+    auto want = [&](const std::string& f) {
+        return std::find(wanted.begin(), wanted.end(), f) != wanted.end();
+    };
     const FigureOptions fig{int(o.integer("width_px")), int(o.integer("height_px")), ""};
     const auto stamp = ctx.provenance().attributes();
-    nlohmann::json report = {{"figures", nlohmann::json::object()}, {"notes", nlohmann::json::array()}};
+    nlohmann::json report = {{"figures", nlohmann::json::object()},
+                             {"notes", nlohmann::json::array()}};
 
     const fs::path simDir = ctx.inputDir("simulate"), analyseDir = ctx.inputDir("analyse");
     const fs::path siteDir = ctx.inputDir("terrain.site");
@@ -338,8 +382,10 @@ void RenderStage::run(StageContext& ctx) const {
         const auto t0 = std::chrono::steady_clock::now();
         const RgbImage img = render();
         writePng(ctx.output(file), img, stamp);
-        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        report["figures"][key] = {{"file", file}, {"seconds", s}, {"width", img.width}, {"height", img.height}};
+        const double s =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        report["figures"][key] = {
+            {"file", file}, {"seconds", s}, {"width", img.width}, {"height", img.height}};
         log::info("[render] {} in {:.2f} s", file, s);
     };
     auto tick = [&](const std::string& what) { ctx.progress().update(double(++done), what); };
@@ -348,7 +394,9 @@ void RenderStage::run(StageContext& ctx) const {
         const Raster parts = readLocalRaster(siteDir / "source_parts.tif", ox, oy);
         const auto tracks = readProfileTracks(siteDir / "site.json", ox, oy);
         timed("fig05", "fig05_source_parts.png", [&] {
-            return renderSourcePartsMap(dem, parts, tracks, {fig.width, fig.height, "Source parts I, II, III and profile lines"});
+            return renderSourcePartsMap(
+                dem, parts, tracks,
+                {fig.width, fig.height, "Source parts I, II, III and profile lines"});
         });
         tick("fig05");
     }
@@ -361,16 +409,20 @@ void RenderStage::run(StageContext& ctx) const {
             if (fs::exists(metrics)) {
                 const auto m = readJson(metrics);
                 if (m.contains("runout_m") && m["runout_m"].is_number())
-                    label += ", run-out " + std::to_string(std::lround(m["runout_m"].get<double>())) + " m";
+                    label += ", run-out " +
+                             std::to_string(std::lround(m["runout_m"].get<double>())) + " m";
             }
-            deposits.push_back({label, readLocalRaster(v.analyseDir / "deposit_thickness.tif", ox, oy)});
+            deposits.push_back(
+                {label, readLocalRaster(v.analyseDir / "deposit_thickness.tif", ox, oy)});
         }
         timed("fig06_map", "fig06_deposit_map.png", [&] {
-            return renderDepositMaps(dem, deposits, o.number("contour_interval_m"), {fig.width, fig.height, "Deposit thickness"});
+            return renderDepositMaps(dem, deposits, o.number("contour_interval_m"),
+                                     {fig.width, fig.height, "Deposit thickness"});
         });
         const TriMesh mesh = readMesh(ctx.inputDir("terrain.mesh") / "mesh.h5", ox, oy);
         timed("fig06_3d", "fig06_deposit_3d.png", [&] {
-            return renderDeposit3d(mesh, deposits, o.number("view_azimuth_deg"), o.number("view_elevation_deg"),
+            return renderDeposit3d(mesh, deposits, o.number("view_azimuth_deg"),
+                                   o.number("view_elevation_deg"),
                                    {fig.width, fig.height, "Deposit on the terrain"});
         });
         if (want("paraview")) {
@@ -388,19 +440,23 @@ void RenderStage::run(StageContext& ctx) const {
         }
         std::vector<ProfilePanel> panels;
         for (std::size_t k = 0; k < sets.front().names.size(); ++k) {
-            ProfilePanel p{sets.front().names[k], sets.front().distance[k], sets.front().pre[k], {}};
+            ProfilePanel p{
+                sets.front().names[k], sets.front().distance[k], sets.front().pre[k], {}};
             for (std::size_t v = 0; v < sets.size(); ++v) {
                 if (k >= sets[v].names.size() || sets[v].post[k].size() != p.distance.size())
                     throw IoError((variants[v].analyseDir / "profiles.h5").string(),
-                                  "profile " + p.name + " is missing or sampled differently from the first variant's",
+                                  "profile " + p.name +
+                                      " is missing or sampled differently from the first variant's",
                                   "analyse every variant with the same profiles and DEM");
                 p.post.push_back(sets[v].post[k]);
             }
             panels.push_back(std::move(p));
         }
-        if (panels.empty()) throw IoError((analyseDir / "profiles.h5").string(), "holds no profiles");
+        if (panels.empty())
+            throw IoError((analyseDir / "profiles.h5").string(), "holds no profiles");
         timed("fig07", "fig07_profiles.png", [&] {
-            return renderProfiles(panels, labels, {fig.width, fig.height, "Profiles: pre- and post-event surface"});
+            return renderProfiles(panels, labels,
+                                  {fig.width, fig.height, "Profiles: pre- and post-event surface"});
         });
         tick("fig07");
     }
@@ -416,24 +472,32 @@ void RenderStage::run(StageContext& ctx) const {
     if (want("fig12") || want("fig13")) {
         std::vector<double> dropped;
         const auto frames = framesAt(sim.snapshots, o.numbers("snapshot_times_s"), dropped);
-        for (double t : dropped) report["notes"].push_back("no snapshot at " + std::to_string(t) + " s: the run is shorter");
-        if (frames.empty()) throw SimulationError(0, 0, -1, "render: no snapshot for any of snapshot_times_s");
+        for (double t : dropped)
+            report["notes"].push_back("no snapshot at " + std::to_string(t) +
+                                      " s: the run is shorter");
+        if (frames.empty())
+            throw SimulationError(0, 0, -1, "render: no snapshot for any of snapshot_times_s");
         if (want("fig12")) {
             timed("fig12", "fig12_positions.png", [&] {
-                return renderPartPositions(dem, sim.part, frames, {fig.width, fig.height, "Positions of parts I (red), II (green), III (purple)"});
+                return renderPartPositions(
+                    dem, sim.part, frames,
+                    {fig.width, fig.height,
+                     "Positions of parts I (red), II (green), III (purple)"});
             });
             tick("fig12");
         }
         if (want("fig13")) {
             timed("fig13", "fig13_velocity.png", [&] {
-                return renderSpeedPanels(dem, frames, speedMax, {fig.width, fig.height, "Particle speed (m/s)"});
+                return renderSpeedPanels(dem, frames, speedMax,
+                                         {fig.width, fig.height, "Particle speed (m/s)"});
             });
             tick("fig13");
         }
     }
     if (want("fig14")) {
         timed("fig14", "fig14_monitor_velocity.png", [&] {
-            return renderMonitorVelocity(sim.monitors, {fig.width, fig.height, "Velocity of the monitoring points"});
+            return renderMonitorVelocity(
+                sim.monitors, {fig.width, fig.height, "Velocity of the monitoring points"});
         });
         tick("fig14");
     }
@@ -451,21 +515,28 @@ void RenderStage::run(StageContext& ctx) const {
         const auto t0 = std::chrono::steady_clock::now();
         const int w = int(o.integer("animation_width_px"));
         const auto frames = stride(sim.snapshots, o.integer("animation_stride"));
-        const auto r = writeAnimation(ctx.output("frames"), o.flag("mp4") ? ctx.output("animation.mp4") : fs::path(),
-                                      dem, frames, speedMax, o.number("animation_fps"), {w, w * 3 / 4, ""}, stamp);
-        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        report["figures"]["animation"] = {{"frames", r.frames.size()}, {"seconds", s},
-                                          {"mp4", r.mp4.empty() ? nlohmann::json(nullptr) : nlohmann::json("animation.mp4")}};
+        const auto r = writeAnimation(
+            ctx.output("frames"), o.flag("mp4") ? ctx.output("animation.mp4") : fs::path(), dem,
+            frames, speedMax, o.number("animation_fps"), {w, w * 3 / 4, ""}, stamp);
+        const double s =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        report["figures"]["animation"] = {
+            {"frames", r.frames.size()},
+            {"seconds", s},
+            {"mp4", r.mp4.empty() ? nlohmann::json(nullptr) : nlohmann::json("animation.mp4")}};
         if (!r.note.empty()) report["notes"].push_back("animation: " + r.note);
         tick("animation");
     }
     if (want("paraview")) {
         const auto t0 = std::chrono::steady_clock::now();
         const auto frames = stride(sim.snapshots, o.integer("paraview_stride"));
-        const auto files = writeParaviewSeries(ctx.output("paraview"), {sim.radius, sim.part}, frames, sim.network);
+        const auto files = writeParaviewSeries(ctx.output("paraview"), {sim.radius, sim.part},
+                                               frames, sim.network);
         if (!fs::exists(ctx.output("paraview") / "terrain.vtp"))
-            writeTerrainVtp(ctx.output("paraview") / "terrain.vtp", readMesh(ctx.inputDir("terrain.mesh") / "mesh.h5", ox, oy));
-        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            writeTerrainVtp(ctx.output("paraview") / "terrain.vtp",
+                            readMesh(ctx.inputDir("terrain.mesh") / "mesh.h5", ox, oy));
+        const double s =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         report["figures"]["paraview"] = {{"files", files.files.size() + 1}, {"seconds", s}};
         tick("paraview");
     }

@@ -7,7 +7,7 @@
 namespace rockslide {
 
 class RenderStage : public Stage {
-public:
+  public:
     std::string name() const override { return "render"; }
     std::string summary() const override;
     void declareOptions(OptionSet& options) const override;

@@ -41,19 +41,27 @@ vtkGenericOpenGLRenderWindow* windowOf(OffscreenContext& ctx) {
 
 Rgb partColour(int part) {
     switch (part) {
-        case 1: return {0.84, 0.15, 0.16};  // red
-        case 2: return {0.17, 0.63, 0.17};  // green
-        case 3: return {0.58, 0.40, 0.74};  // purple
-        default: return {0.5, 0.5, 0.5};
+        case 1:
+            return {0.84, 0.15, 0.16};  // red
+        case 2:
+            return {0.17, 0.63, 0.17};  // green
+        case 3:
+            return {0.58, 0.40, 0.74};  // purple
+        default:
+            return {0.5, 0.5, 0.5};
     }
 }
 
 std::string partName(int part) {
     switch (part) {
-        case 1: return "I";
-        case 2: return "II";
-        case 3: return "III";
-        default: return "?";
+        case 1:
+            return "I";
+        case 2:
+            return "II";
+        case 3:
+            return "III";
+        default:
+            return "?";
     }
 }
 
@@ -61,7 +69,8 @@ std::vector<double> hillshade(const Raster& dem, double azimuthDeg, double altit
     const int nc = dem.cols(), nr = dem.rows();
     const double cs = dem.cellSize();
     const double az = azimuthDeg * M_PI / 180.0, alt = altitudeDeg * M_PI / 180.0;
-    const double lx = std::sin(az) * std::cos(alt), ly = std::cos(az) * std::cos(alt), lz = std::sin(alt);
+    const double lx = std::sin(az) * std::cos(alt), ly = std::cos(az) * std::cos(alt),
+                 lz = std::sin(alt);
     std::vector<double> out(static_cast<std::size_t>(nc) * nr, std::nan(""));
     auto z = [&](int c, int r) {
         c = std::clamp(c, 0, nc - 1);
@@ -108,8 +117,11 @@ vtkSmartPointer<vtkImageActor> rasterImage(const Raster& grid,
     for (int r = 0; r < grid.rows(); ++r)
         for (int c = 0; c < grid.cols(); ++c) {
             const auto& v = rgb[static_cast<std::size_t>(r) * grid.cols() + c];
-            unsigned char* d = p + (static_cast<std::size_t>(grid.rows() - 1 - r) * grid.cols() + c) * 3;
-            d[0] = v[0]; d[1] = v[1]; d[2] = v[2];
+            unsigned char* d =
+                p + (static_cast<std::size_t>(grid.rows() - 1 - r) * grid.cols() + c) * 3;
+            d[0] = v[0];
+            d[1] = v[1];
+            d[2] = v[2];
         }
     auto actor = vtkSmartPointer<vtkImageActor>::New();
     actor->GetMapper()->SetInputData(img);
@@ -133,8 +145,8 @@ std::vector<std::array<std::uint8_t, 3>> hillshadeColours(const std::vector<doub
     return out;
 }
 
-std::array<std::uint8_t, 3> blendOverRelief(const std::array<std::uint8_t, 3>& base, const Rgb& colour,
-                                           double alpha) {
+std::array<std::uint8_t, 3> blendOverRelief(const std::array<std::uint8_t, 3>& base,
+                                            const Rgb& colour, double alpha) {
     // Multiply-style blend: the colour carries the relief's light and dark.
     const double relief = std::clamp(0.35 + 0.65 * (base[0] / 255.0), 0.0, 1.0);
     auto mix = [&](std::uint8_t b, double c) {
@@ -276,8 +288,8 @@ void addScaleBar(vtkRenderer* ren, double minX, double maxX, double minY, double
     outline->GetProperty()->SetColor(0, 0, 0);
     outline->GetProperty()->SetLineWidth(1.5f);
     ren->AddActor(outline);
-    const std::string label = length >= 1000 ? formatNumber(length / 1000.0) + " km"
-                                             : formatNumber(length) + " m";
+    const std::string label =
+        length >= 1000 ? formatNumber(length / 1000.0) + " km" : formatNumber(length) + " m";
     addWorldText(ren, "0", x0, y0 + 2.2 * bh, z, fontSize, false, 1);
     addWorldText(ren, label, x0 + length, y0 + 2.2 * bh, z, fontSize, false, 1);
 }
@@ -317,21 +329,23 @@ void addNorthArrow(vtkRenderer* ren, double minX, double maxX, double minY, doub
     addWorldText(ren, "N", cx, top + 0.35 * s, z, fontSize, true, 1);
 }
 
-void addNorthArrow2d(vtkRenderer* ren, double angleRad, double nx, double ny, int sizePx, int fontSize) {
+void addNorthArrow2d(vtkRenderer* ren, double angleRad, double nx, double ny, int sizePx,
+                     int fontSize) {
     int* win = ren->GetRenderWindow()->GetSize();
     double* vp = ren->GetViewport();
     const double wpx = (vp[2] - vp[0]) * win[0], hpx = (vp[3] - vp[1]) * win[1];
     const double ux = std::cos(angleRad), uy = std::sin(angleRad);  // along the arrow, pixels
-    const double vx = -uy, vy = ux;                                  // across it
+    const double vx = -uy, vy = ux;                                 // across it
     const double L = sizePx;
     // Pixel offsets from the centre -> normalised viewport coordinates.
     auto at = [&](double a, double c) {
-        return std::array<double, 2>{nx + (a * ux + c * vx) * L / wpx, ny + (a * uy + c * vy) * L / hpx};
+        return std::array<double, 2>{nx + (a * ux + c * vx) * L / wpx,
+                                     ny + (a * uy + c * vy) * L / hpx};
     };
     // A shaft and a head: unambiguous whichever way it turns.
     vtkNew<vtkPoints> pts;
-    for (const auto& q : {at(0.5, 0), at(0.05, -0.2), at(0.05, 0.2), at(0.05, -0.05), at(0.05, 0.05),
-                          at(-0.5, 0.05), at(-0.5, -0.05)})
+    for (const auto& q : {at(0.5, 0), at(0.05, -0.2), at(0.05, 0.2), at(0.05, -0.05),
+                          at(0.05, 0.05), at(-0.5, 0.05), at(-0.5, -0.05)})
         pts->InsertNextPoint(q[0], q[1], 0);
     vtkNew<vtkCellArray> polys;
     const vtkIdType head[3] = {0, 1, 2}, shaft[4] = {3, 4, 5, 6};
@@ -368,14 +382,18 @@ void styleText(vtkTextProperty* p, int fontSize, bool bold, Rgb colour) {
     p->SetColor(colour.r, colour.g, colour.b);
 }
 
-vtkSmartPointer<vtkTextActor> addText(vtkRenderer* ren, const std::string& text, double nx, double ny,
-                                      int fontSize, bool bold, int justification, Rgb colour) {
+vtkSmartPointer<vtkTextActor> addText(vtkRenderer* ren, const std::string& text, double nx,
+                                      double ny, int fontSize, bool bold, int justification,
+                                      Rgb colour) {
     auto a = vtkSmartPointer<vtkTextActor>::New();
     a->SetInput(text.c_str());
     styleText(a->GetTextProperty(), fontSize, bold, colour);
-    if (justification == 1) a->GetTextProperty()->SetJustificationToCentered();
-    else if (justification == 2) a->GetTextProperty()->SetJustificationToRight();
-    else a->GetTextProperty()->SetJustificationToLeft();
+    if (justification == 1)
+        a->GetTextProperty()->SetJustificationToCentered();
+    else if (justification == 2)
+        a->GetTextProperty()->SetJustificationToRight();
+    else
+        a->GetTextProperty()->SetJustificationToLeft();
     a->GetTextProperty()->SetVerticalJustificationToCentered();
     a->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
     a->GetPositionCoordinate()->SetValue(nx, ny);
@@ -390,9 +408,12 @@ vtkSmartPointer<vtkTextActor> addWorldText(vtkRenderer* ren, const std::string& 
     a->SetInput(text.c_str());
     auto* p = a->GetTextProperty();
     styleText(p, fontSize, bold, colour);
-    if (justification == 1) p->SetJustificationToCentered();
-    else if (justification == 2) p->SetJustificationToRight();
-    else p->SetJustificationToLeft();
+    if (justification == 1)
+        p->SetJustificationToCentered();
+    else if (justification == 2)
+        p->SetJustificationToRight();
+    else
+        p->SetJustificationToLeft();
     p->SetVerticalJustificationToCentered();
     p->SetBackgroundColor(1, 1, 1);
     p->SetBackgroundOpacity(0.65);
@@ -447,7 +468,8 @@ void addLegend(vtkRenderer* ren, const std::vector<std::pair<std::string, Rgb>>&
 
 namespace {
 
-vtkSmartPointer<vtkLookupTable> lutFrom(const std::vector<std::array<double, 4>>& stops, double maxValue) {
+vtkSmartPointer<vtkLookupTable> lutFrom(const std::vector<std::array<double, 4>>& stops,
+                                        double maxValue) {
     vtkNew<vtkColorTransferFunction> ctf;
     for (const auto& s : stops) ctf->AddRGBPoint(s[0], s[1], s[2], s[3]);
     auto lut = vtkSmartPointer<vtkLookupTable>::New();

@@ -36,7 +36,8 @@ std::string partName(int part);  // "I", "II", "III"
 // Horn (1981) hillshade, 0..1, sun at azimuth `azimuthDeg` (clockwise from north) and
 // `altitudeDeg`: shade = cos(zenith)cos(slope) + sin(zenith)sin(slope)cos(azimuth - aspect).
 // NaN where the DEM cell or a neighbour is missing.
-std::vector<double> hillshade(const Raster& dem, double azimuthDeg = 315.0, double altitudeDeg = 45.0);
+std::vector<double> hillshade(const Raster& dem, double azimuthDeg = 315.0,
+                              double altitudeDeg = 45.0);
 
 // Bilinear sample between cell centres (NaN outside or next to a missing cell).
 double sampleRaster(const Raster& r, double x, double y);
@@ -50,12 +51,13 @@ vtkSmartPointer<vtkImageActor> rasterImage(const Raster& grid,
 std::vector<std::array<std::uint8_t, 3>> hillshadeColours(const std::vector<double>& shade);
 
 // Blends `colour` over the base colours with opacity `alpha`, keeping the relief visible.
-std::array<std::uint8_t, 3> blendOverRelief(const std::array<std::uint8_t, 3>& base, const Rgb& colour,
-                                           double alpha);
+std::array<std::uint8_t, 3> blendOverRelief(const std::array<std::uint8_t, 3>& base,
+                                            const Rgb& colour, double alpha);
 
 // Thin polylines of constant value of `field` (a raster's cells, NaN treated as `nanAs`).
 vtkSmartPointer<vtkActor> contourLines(const Raster& field, const std::vector<double>& levels,
-                                       double nanAs, double z, Rgb colour, double width, double opacity);
+                                       double nanAs, double z, Rgb colour, double width,
+                                       double opacity);
 
 // Fits a north-up parallel camera looking down on [minX,maxX] x [minY,maxY] for a viewport of
 // the given pixel aspect (width/height), with `margin` as a share of the extent.
@@ -78,12 +80,13 @@ void addNorthArrow(vtkRenderer* ren, double minX, double maxX, double minY, doub
 
 // A north arrow drawn in the viewport at (nx, ny) (its centre), pointing along `angleRad`
 // (screen radians, 0 = right, pi/2 = up), `sizePx` long: for perspective views.
-void addNorthArrow2d(vtkRenderer* ren, double angleRad, double nx, double ny, int sizePx, int fontSize);
+void addNorthArrow2d(vtkRenderer* ren, double angleRad, double nx, double ny, int sizePx,
+                     int fontSize);
 
 void styleText(vtkTextProperty* p, int fontSize, bool bold, Rgb colour = {0, 0, 0});
 // Text in normalised viewport coordinates of `ren`; justification 0 left, 1 centre, 2 right.
-vtkSmartPointer<vtkTextActor> addText(vtkRenderer* ren, const std::string& text, double nx, double ny,
-                                      int fontSize, bool bold, int justification = 0,
+vtkSmartPointer<vtkTextActor> addText(vtkRenderer* ren, const std::string& text, double nx,
+                                      double ny, int fontSize, bool bold, int justification = 0,
                                       Rgb colour = {0, 0, 0});
 // Text at a world position (with a white halo-less frame for legibility).
 vtkSmartPointer<vtkTextActor> addWorldText(vtkRenderer* ren, const std::string& text, double x,

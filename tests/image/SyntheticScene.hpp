@@ -60,7 +60,8 @@ inline std::vector<ProfileTrack> profiles() {
 // Deposit of variant i (0 = lowest friction, longest run-out): a mound in the run-out zone.
 inline Raster thickness(int variant) {
     Raster r(kCols, kRows, 0.0, kRows * kCell, kCell);
-    const double cx = 230 + 70.0 * variant, cy = 350, sx = 150 - 18.0 * variant, sy = 90 - 8.0 * variant;
+    const double cx = 230 + 70.0 * variant, cy = 350, sx = 150 - 18.0 * variant,
+                 sy = 90 - 8.0 * variant;
     const double peak = 9 + 3.0 * variant;
     for (int row = 0; row < kRows; ++row)
         for (int c = 0; c < kCols; ++c) {
@@ -106,12 +107,14 @@ inline std::vector<ProfilePanel> profilePanels(int nVariants) {
         panel.post.resize(vs.size());
         const double len = std::hypot(p.toX - p.fromX, p.toY - p.fromY);
         for (double s = 0; s <= len + 1e-9; s += 5.0) {
-            const double x = p.fromX + (p.toX - p.fromX) * s / len, y = p.fromY + (p.toY - p.fromY) * s / len;
+            const double x = p.fromX + (p.toX - p.fromX) * s / len,
+                         y = p.fromY + (p.toY - p.fromY) * s / len;
             panel.distance.push_back(s);
             panel.pre.push_back(chuteZ(x, y));
             for (std::size_t v = 0; v < vs.size(); ++v) {
                 const auto& t = vs[v].thickness;
-                const int c = std::clamp(int(x / kCell), 0, kCols - 1), r = std::clamp(int((kRows * kCell - y) / kCell), 0, kRows - 1);
+                const int c = std::clamp(int(x / kCell), 0, kCols - 1),
+                          r = std::clamp(int((kRows * kCell - y) / kCell), 0, kRows - 1);
                 panel.post[v].push_back(chuteZ(x, y) + t.at(c, r));
             }
         }
@@ -153,7 +156,8 @@ inline ParticleFrame frameAt(const Particles& p, double t) {
     for (std::size_t i = 0; i < p.start.size(); ++i) {
         const double jitter = std::sin(12.9898 * double(i)) * 0.5 + 0.5;
         const double s = travelled(p.part[i], t, jitter);
-        const double ds = (travelled(p.part[i], t + 0.05, jitter) - travelled(p.part[i], t - 0.05, jitter)) / 0.1;
+        const double ds =
+            (travelled(p.part[i], t + 0.05, jitter) - travelled(p.part[i], t - 0.05, jitter)) / 0.1;
         const double x = p.start[i].x() - s, y = 350 + (p.start[i].y() - 350) * (1 + s / 900.0);
         const double dydt = (p.start[i].y() - 350) * ds / 900.0;
         f.position.emplace_back(x, y, chuteZ(x, y) + 2.0);

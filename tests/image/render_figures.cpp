@@ -24,13 +24,17 @@
 namespace rockslide {
 namespace {
 
-const std::filesystem::path kBaselines = std::filesystem::path(ROCKSLIDE_SOURCE_DIR) / "tests/image/baselines";
-const std::filesystem::path kOutput = std::filesystem::path(ROCKSLIDE_BINARY_DIR) / "image-test-output";
+const std::filesystem::path kBaselines =
+    std::filesystem::path(ROCKSLIDE_SOURCE_DIR) / "tests/image/baselines";
+const std::filesystem::path kOutput =
+    std::filesystem::path(ROCKSLIDE_BINARY_DIR) / "image-test-output";
 
 constexpr ImageTolerance kFlat{4, 0.01};
 constexpr ImageTolerance k3d{4, 0.03};
 
-FigureOptions small(const std::string& title = "") { return {800, 600, title}; }
+FigureOptions small(const std::string& title = "") {
+    return {800, 600, title};
+}
 
 template <class F>
 RgbImage timed(const std::string& name, F&& render) {
@@ -103,13 +107,15 @@ TEST(RenderFigures, SpeedPanels) {
 
 TEST(RenderFigures, MonitorVelocity) {
     const auto img = timed("fig14_monitor_velocity", [] {
-        return renderMonitorVelocity(synthetic::monitors(), small("Fig. 14  Velocity of the monitoring points"));
+        return renderMonitorVelocity(synthetic::monitors(),
+                                     small("Fig. 14  Velocity of the monitoring points"));
     });
     expectMatches("fig14_monitor_velocity", img, kFlat);
 }
 
 TEST(RenderFigures, BrokenBonds) {
-    const auto img = timed("fig15_broken_bonds", [] { return renderBrokenBonds(synthetic::bonds(), small()); });
+    const auto img =
+        timed("fig15_broken_bonds", [] { return renderBrokenBonds(synthetic::bonds(), small()); });
     expectMatches("fig15_broken_bonds", img, kFlat);
 }
 
@@ -126,7 +132,8 @@ TEST(RenderFigures, ToleranceCatchesChangedTitle) {
     const auto a = renderBrokenBonds(synthetic::bonds(), small("Broken parallel bonds"));
     const auto b = renderBrokenBonds(synthetic::bonds(), small("Broken parallel bondz"));
     const ImageDifference d = compareImages(a, b, kFlat.channelThreshold);
-    std::printf("one changed letter: %ld pixels (%.4f %%) differ\n", d.differentPixels, d.differentPercent);
+    std::printf("one changed letter: %ld pixels (%.4f %%) differ\n", d.differentPixels,
+                d.differentPercent);
     EXPECT_GT(d.differentPixels, 0);
     EXPECT_FALSE(d.within(kFlat)) << d.differentPercent << " % differ";
 }

@@ -38,13 +38,17 @@ std::size_t count(const std::string& s, const std::string& what) {
 TEST(Animation, WritesStampedFramesAndSkipsMp4WithoutFfmpeg) {
     const auto dir = scratch("anim");
     const auto p = synthetic::particles();
-    std::vector<ParticleFrame> frames = {synthetic::frameAt(p, 0), synthetic::frameAt(p, 10), synthetic::frameAt(p, 20)};
+    std::vector<ParticleFrame> frames = {synthetic::frameAt(p, 0), synthetic::frameAt(p, 10),
+                                         synthetic::frameAt(p, 20)};
     const std::string savedPath = std::getenv("PATH") ? std::getenv("PATH") : "";
     setenv("PATH", (dir / "nothing-here").c_str(), 1);  // no ffmpeg on this PATH
     std::size_t calls = 0;
-    const auto r = writeAnimation(dir / "frames", dir / "run.mp4", synthetic::dem(), frames, 40.0, 10.0,
-                                  {320, 240, ""}, {{"rockslide_stage", "render"}},
-                                  [&](std::size_t done, std::size_t total) { ++calls; EXPECT_EQ(total, 3u); });
+    const auto r = writeAnimation(dir / "frames", dir / "run.mp4", synthetic::dem(), frames, 40.0,
+                                  10.0, {320, 240, ""}, {{"rockslide_stage", "render"}},
+                                  [&](std::size_t done, std::size_t total) {
+                                      ++calls;
+                                      EXPECT_EQ(total, 3u);
+                                  });
     setenv("PATH", savedPath.c_str(), 1);
     ASSERT_EQ(r.frames.size(), 3u);
     EXPECT_EQ(calls, 3u);
@@ -75,14 +79,18 @@ TEST(Paraview, SeriesHasOneFilePerSnapshotAndAPvd) {
     EXPECT_NE(pvd.find("timestep=\"115\""), std::string::npos);
     EXPECT_NE(pvd.find("file=\"particles_0006.vtp\""), std::string::npos);
     const std::string vtp = slurp(dir / "particles_0000.vtp");
-    EXPECT_NE(vtp.find("NumberOfPoints=\"" + std::to_string(p.part.size()) + "\""), std::string::npos);
-    for (const char* a : {"Name=\"radius\"", "Name=\"part\"", "Name=\"velocity\"", "Name=\"speed\""})
+    EXPECT_NE(vtp.find("NumberOfPoints=\"" + std::to_string(p.part.size()) + "\""),
+              std::string::npos);
+    for (const char* a :
+         {"Name=\"radius\"", "Name=\"part\"", "Name=\"velocity\"", "Name=\"speed\""})
         EXPECT_NE(vtp.find(a), std::string::npos) << a;
     // Bonds: all intact at 5 and 10 s, the breaking half gone from 15 s on.
     const std::size_t nb = bonds.pairs.size(), broken = (nb + 1) / 2;
-    EXPECT_NE(slurp(dir / "bonds_0000.vtp").find("NumberOfLines=\"" + std::to_string(nb) + "\""), std::string::npos);
-    EXPECT_NE(slurp(dir / "bonds_0002.vtp").find("NumberOfLines=\"" + std::to_string(nb - broken) + "\""),
+    EXPECT_NE(slurp(dir / "bonds_0000.vtp").find("NumberOfLines=\"" + std::to_string(nb) + "\""),
               std::string::npos);
+    EXPECT_NE(
+        slurp(dir / "bonds_0002.vtp").find("NumberOfLines=\"" + std::to_string(nb - broken) + "\""),
+        std::string::npos);
     EXPECT_EQ(count(slurp(out.bondSeries), "<DataSet"), frames.size());
 }
 
@@ -91,11 +99,13 @@ TEST(Paraview, TerrainAndBadInput) {
     const auto mesh = synthetic::mesh();
     writeTerrainVtp(dir / "terrain.vtp", mesh);
     const std::string vtp = slurp(dir / "terrain.vtp");
-    EXPECT_NE(vtp.find("NumberOfPolys=\"" + std::to_string(mesh.triangles.size()) + "\""), std::string::npos);
+    EXPECT_NE(vtp.find("NumberOfPolys=\"" + std::to_string(mesh.triangles.size()) + "\""),
+              std::string::npos);
     EXPECT_NE(vtp.find("Name=\"surface_id\""), std::string::npos);
     EXPECT_THROW(writeTerrainVtp(dir / "empty.vtp", TriMesh{}), Error);
     ParticleAttributes wrong{{1.0, 2.0}, {1}};
-    EXPECT_THROW(writeParaviewSeries(dir, wrong, {synthetic::frameAt(synthetic::particles(), 0)}), Error);
+    EXPECT_THROW(writeParaviewSeries(dir, wrong, {synthetic::frameAt(synthetic::particles(), 0)}),
+                 Error);
 }
 
 }  // namespace

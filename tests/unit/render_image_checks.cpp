@@ -41,9 +41,9 @@ RgbImage gradient(int w, int h) {
 
 TEST(ImageCompare, CountsPixelsAboveTheChannelThreshold) {
     RgbImage a = gradient(40, 30), b = a;
-    b.pixel(3, 4)[1] += 2;   // within a threshold of 2
-    b.pixel(5, 6)[2] += 3;   // above it
-    b.pixel(7, 8)[0] = 0;    // far above
+    b.pixel(3, 4)[1] += 2;  // within a threshold of 2
+    b.pixel(5, 6)[2] += 3;  // above it
+    b.pixel(7, 8)[0] = 0;   // far above
     const auto d = compareImages(a, b, 2);
     EXPECT_TRUE(d.sameSize);
     EXPECT_EQ(d.differentPixels, 2);
@@ -118,14 +118,18 @@ TEST(Fonts, TextRendersThroughFreeType) {
 TEST(PngFile, RoundTripKeepsPixelsAndProvenance) {
     const auto dir = scratch("png");
     const auto img = gradient(64, 32);
-    writePng(dir / "a.png", img, {{"rockslide_stage", "render"}, {"rockslide_config_hash", "abc123"}});
+    writePng(dir / "a.png", img,
+             {{"rockslide_stage", "render"}, {"rockslide_config_hash", "abc123"}});
     EXPECT_EQ(readPng(dir / "a.png").rgb, img.rgb);
     const auto text = readPngText(dir / "a.png");
     EXPECT_EQ(text.at("rockslide_stage"), "render");
     EXPECT_EQ(text.at("rockslide_config_hash"), "abc123");
     // Atomic: no temporary file left next to it.
     int files = 0;
-    for (const auto& e : fs::directory_iterator(dir)) { (void)e; ++files; }
+    for (const auto& e : fs::directory_iterator(dir)) {
+        (void)e;
+        ++files;
+    }
     EXPECT_EQ(files, 1);
 }
 
@@ -152,14 +156,15 @@ TEST(PngFile, CorruptInputThrowsIoErrorNamingTheFile) {
 }
 
 class Baselines : public ::testing::Test {
-protected:
+  protected:
     void SetUp() override { unsetenv("ROCKSLIDE_UPDATE_BASELINES"); }
     void TearDown() override { unsetenv("ROCKSLIDE_UPDATE_BASELINES"); }
 };
 
 TEST_F(Baselines, MissingBaselineFailsAndWritesACandidate) {
     const auto dir = scratch("missing");
-    const auto r = checkAgainstBaselines("fig", gradient(32, 32), dir / "base", dir / "out", {2, 0});
+    const auto r =
+        checkAgainstBaselines("fig", gradient(32, 32), dir / "base", dir / "out", {2, 0});
     EXPECT_FALSE(r.passed);
     EXPECT_TRUE(fs::exists(dir / "out/fig.png"));
     EXPECT_FALSE(fs::exists(dir / "base/fig.png"));  // never created on its own
@@ -171,7 +176,8 @@ TEST_F(Baselines, AlternateBaselineIsAccepted) {
     for (auto& v : other.rgb) v = static_cast<std::uint8_t>(255 - v);
     writePng(dir / "base/fig.png", other);
     writePng(dir / "base/fig_1.png", gradient(32, 32));
-    const auto r = checkAgainstBaselines("fig", gradient(32, 32), dir / "base", dir / "out", {2, 0});
+    const auto r =
+        checkAgainstBaselines("fig", gradient(32, 32), dir / "base", dir / "out", {2, 0});
     EXPECT_TRUE(r.passed) << r.message;
     EXPECT_EQ(r.bestBaseline.filename(), "fig_1.png");
     EXPECT_FALSE(fs::exists(dir / "out/fig.diff.png"));
@@ -195,10 +201,12 @@ TEST_F(Baselines, FailureWritesTestAndDiffImages) {
 TEST_F(Baselines, UpdateOnlyWhenExplicitlyRequested) {
     const auto dir = scratch("update");
     setenv("ROCKSLIDE_UPDATE_BASELINES", "yes", 1);  // not "1": ignored
-    EXPECT_FALSE(checkAgainstBaselines("fig", gradient(32, 32), dir / "base", dir / "out", {2, 0}).passed);
+    EXPECT_FALSE(
+        checkAgainstBaselines("fig", gradient(32, 32), dir / "base", dir / "out", {2, 0}).passed);
     EXPECT_FALSE(fs::exists(dir / "base/fig.png"));
     setenv("ROCKSLIDE_UPDATE_BASELINES", "1", 1);
-    EXPECT_TRUE(checkAgainstBaselines("fig", gradient(32, 32), dir / "base", dir / "out", {2, 0}).passed);
+    EXPECT_TRUE(
+        checkAgainstBaselines("fig", gradient(32, 32), dir / "base", dir / "out", {2, 0}).passed);
     EXPECT_EQ(readPng(dir / "base/fig.png").rgb, gradient(32, 32).rgb);
 }
 
@@ -216,7 +224,8 @@ TEST(FigureInput, BadInputIsRejectedWithAReason) {
     EXPECT_THROW(renderMonitorVelocity(m, {400, 300, ""}), Error);
     const auto p = synthetic::particles();
     std::vector<int> shortParts(p.part.begin(), p.part.end() - 1);
-    EXPECT_THROW(renderPartPositions(dem, shortParts, synthetic::paperFrames(p), {400, 300, ""}), Error);
+    EXPECT_THROW(renderPartPositions(dem, shortParts, synthetic::paperFrames(p), {400, 300, ""}),
+                 Error);
 }
 
 }  // namespace

@@ -28,7 +28,8 @@ namespace fs = std::filesystem;
 constexpr double kOx = 500000.0, kOy = 3500000.0;  // the local frame's origin in EPSG:32648
 
 Raster inCrs(const Raster& local) {
-    Raster r(local.cols(), local.rows(), local.originX() + kOx, local.originY() + kOy, local.cellSize());
+    Raster r(local.cols(), local.rows(), local.originX() + kOx, local.originY() + kOy,
+             local.cellSize());
     r.data() = local.data();
     r.setEpsg(32648);
     return r;
@@ -42,7 +43,8 @@ struct Upstream {
 Upstream writeUpstream(const fs::path& root) {
     fs::remove_all(root);
     Upstream u{root, {}};
-    for (const char* s : {"terrain.ingest", "terrain.site", "terrain.mesh", "simulate", "analyse"}) {
+    for (const char* s :
+         {"terrain.ingest", "terrain.site", "terrain.mesh", "simulate", "analyse"}) {
         u.dirs[s] = root / s;
         fs::create_directories(root / s);
     }
@@ -51,9 +53,12 @@ Upstream writeUpstream(const fs::path& root) {
     byte.type = RasterType::Byte;
     byte.nodata = 255;
     writeGeoTiff(inCrs(synthetic::parts()), u.dirs["terrain.site"] / "source_parts.tif", byte);
-    nlohmann::json site = {{"kind", "chute"}, {"epsg", 32648}, {"profiles", nlohmann::json::array()}};
+    nlohmann::json site = {
+        {"kind", "chute"}, {"epsg", 32648}, {"profiles", nlohmann::json::array()}};
     for (const auto& p : synthetic::profiles())
-        site["profiles"].push_back({{"name", p.name}, {"from", {p.fromX + kOx, p.fromY + kOy}}, {"to", {p.toX + kOx, p.toY + kOy}}});
+        site["profiles"].push_back({{"name", p.name},
+                                    {"from", {p.fromX + kOx, p.fromY + kOy}},
+                                    {"to", {p.toX + kOx, p.toY + kOy}}});
     writeFileAtomic(u.dirs["terrain.site"] / "site.json", site.dump());
 
     const TriMesh mesh = synthetic::mesh();
@@ -107,7 +112,8 @@ Upstream writeUpstream(const fs::path& root) {
         h.write("/bonds/break_time", breaks);
     }
     writeGeoTiff(inCrs(synthetic::thickness(1)), u.dirs["analyse"] / "deposit_thickness.tif");
-    writeFileAtomic(u.dirs["analyse"] / "metrics.json", R"({"runout_m": 612.4, "fall_height_m": 150.0})");
+    writeFileAtomic(u.dirs["analyse"] / "metrics.json",
+                    R"({"runout_m": 612.4, "fall_height_m": 150.0})");
     {
         Hdf5File h(u.dirs["analyse"] / "profiles.h5", Hdf5File::Mode::Create);
         const auto panels = synthetic::profilePanels(1);
@@ -138,17 +144,21 @@ TEST(RenderStage, RendersEveryFigureFromContractFiles) {
     const Upstream u = writeUpstream(root / "in");
     fs::remove_all(root / "out");
     fs::create_directories(root / "out");
-    const Options opts = renderOptions({{"width_px", 800}, {"height_px", 600}, {"animation_width_px", 400},
-                                        {"animation_stride", 3}, {"paraview_stride", 2}, {"variant_label", "friction 0.2"}});
+    const Options opts = renderOptions({{"width_px", 800},
+                                        {"height_px", 600},
+                                        {"animation_width_px", 400},
+                                        {"animation_stride", 3},
+                                        {"paraview_stride", 2},
+                                        {"variant_label", "friction 0.2"}});
     Provenance prov;
     prov.stage = "render";
     prov.stageKey = "testkey";
     StageContext ctx(opts, root / "out", u.dirs, root / "scratch", prov, 1);
     RenderStage().run(ctx);
 
-    for (const char* f : {"fig05_source_parts.png", "fig06_deposit_map.png", "fig06_deposit_3d.png", "fig07_profiles.png",
-                          "fig12_positions.png", "fig13_velocity.png", "fig14_monitor_velocity.png",
-                          "fig15_broken_bonds.png"}) {
+    for (const char* f : {"fig05_source_parts.png", "fig06_deposit_map.png", "fig06_deposit_3d.png",
+                          "fig07_profiles.png", "fig12_positions.png", "fig13_velocity.png",
+                          "fig14_monitor_velocity.png", "fig15_broken_bonds.png"}) {
         SCOPED_TRACE(f);
         ASSERT_TRUE(fs::exists(root / "out" / f));
         const RgbImage img = readPng(root / "out" / f);
