@@ -11,6 +11,7 @@
 #include "pipeline/Registry.hpp"
 #include "pipeline/Runner.hpp"
 #include "stages/StageList.hpp"
+#include "stages/analyse/Sweep.hpp"
 
 namespace {
 using namespace rockslide;
@@ -69,6 +70,26 @@ int main(int argc, char** argv) {
 
     app.add_subcommand("stages", "List every stage and its options with units and help");
 
+    std::string sweepFile;
+    int sweepThreads = 0;
+    auto* sweep = app.add_subcommand("sweep", "Run a parameter sweep (the paper's Table 4) and write table4.{md,csv}");
+    sweep->add_option("sweep_file", sweepFile, "Sweep file, e.g. configs/sweep-table4.yaml")->required();
+    sweep->add_option("--threads", sweepThreads, "Threads per run (0: the config's)");
+
+    std::string baConfig;
+    rockslide::BackAnalysisOptions ba;
+    auto* back = app.add_subcommand("backanalyse", "Find the wall friction whose run-out matches a field value");
+    back->add_option("config", baConfig, "Pipeline config")->required();
+    back->add_option("--target-runout", ba.targetRunout, "Field run-out (m)")->check(CLI::PositiveNumber);
+    back->add_option("--lower", ba.lower, "Lower friction of the bracket");
+    back->add_option("--upper", ba.upper, "Upper friction of the bracket");
+    back->add_option("--tolerance-m", ba.runoutTolerance, "Stop when the run-out is this close (m)");
+    back->add_option("--max-runs", ba.maxRuns, "Most pipeline runs");
+    back->add_option("--runout-field", ba.runoutField, "metrics.json field compared (path_runout_m or runout_m)");
+    back->add_option("--set", ba.baseOverrides, "Override an option of every run: key.path=value");
+    int baThreads = 0;
+    back->add_option("--threads", baThreads, "Threads per run (0: the config's)");
+
     auto* bench = app.add_subcommand("bench", "Engine benchmarks");
     auto* avalanche = bench->add_subcommand("avalanche", "The peer scenario of the shared avalanche-bench");
     int benchThreads = 1;
@@ -88,6 +109,16 @@ int main(int argc, char** argv) {
         if (app.got_subcommand("stages")) {
             printStages(registry);
             return 0;
+        }
+        if (sweep->parsed()) {
+            const auto result = rockslide::runTable4(sweepFile, registry, sweepThreads);
+            std::cout << rockslide::table4Markdown(result);
+            return 0;
+        }
+        if (back->parsed()) {
+            const auto result = rockslide::runBackAnalysis(baConfig, registry, ba, baThreads);
+            std::cout << result.markdown();
+            return result.converged ? 0 : 3;
         }
         if (avalanche->parsed()) {
             const auto r = rockslide::dem::bench::runAvalanche(benchData, benchThreads, benchSteps);

@@ -1,0 +1,44 @@
+# The Wenjiagou rock avalanche (2008, Mianzhu, Sichuan): the paper's best fit on the embedded
+# reconstructed terrain. Run with:  rockslide run configs/wenjiagou.yaml
+# Every option and its unit: rockslide stages. Values not given take the stage's default,
+# which is the paper's value where the paper gives one (site/wenjiagou.md).
+run: wenjiagou
+output_dir: outputs
+threads: 2
+stages: [terrain.site, terrain.ingest, terrain.mesh, terrain.products, source, simulate, analyse, render]
+
+terrain:
+  site:
+    kind: wenjiagou          # the embedded reconstruction (no copy of the real DEM exists here)
+  ingest:
+    dem: site                # a user with the real GeoTIFF writes its path here; nothing else changes
+    max_resolution_m: 30
+  mesh:
+    target_triangles: 13146  # as in the paper
+
+source:
+  particle_count: 12500      # 23 million m3 in the paper
+  radius_ratio: 1.66
+
+simulate:
+  end_time_s: 115
+  release_times_s: [0, 5, 10]          # parts I, II, III start 5 s apart
+  # Table 3 (Shi 2014), the paper's X/Y/Z; +Y points along frame_y_azimuth_deg, +X 90 deg
+  # clockwise from it, Z up.
+  initial_velocity_1: [-0.15, 0.18, -0.18]
+  initial_velocity_2: [-0.26, 0.22, -0.26]
+  initial_velocity_3: [-0.36, 0.21, -0.31]
+  frame_y_azimuth_deg: 320             # the dip direction of the slip plane
+  contact_normal_stiffness_n_per_m: 2.0e11   # 2e8 kN/m (best fit)
+  contact_shear_stiffness_n_per_m: 2.0e11
+  ball_friction: 0.35
+  wall_friction: 0.2                   # best fit
+  pb_radius_multiplier: 0.5
+  pb_normal_stiffness_n_per_m3: 1.6e10
+  pb_shear_stiffness_n_per_m3: 1.6e10
+  pb_tensile_strength_pa: 2.0e6        # best fit 2 MPa
+  pb_shear_strength_pa: 2.0e6
+  snapshot_interval_s: 1.0
+
+render:
+  snapshot_times_s: [5, 10, 15, 30, 40, 70, 115]
