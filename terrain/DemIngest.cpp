@@ -275,7 +275,8 @@ Raster ingestDem(const std::filesystem::path& file, const DemIngestOptions& opt,
         if (std::abs(wgt[1] + wgt[5]) > 1e-6 * wgt[1])
             throw IoError(f, "reprojection gave non-square cells", "set " + key + ".resolution_m");
         dem = Raster(nc, nr, wgt[0], wgt[3], wgt[1]);
-        warped->GetRasterBand(1)->RasterIO(GF_Read, 0, 0, nc, nr, dem.data().data(), nc, nr, GDT_Float64, 0, 0, nullptr);
+        if (warped->GetRasterBand(1)->RasterIO(GF_Read, 0, 0, nc, nr, dem.data().data(), nc, nr, GDT_Float64, 0, 0, nullptr) != CE_None)
+            throw IoError(f, "reading the reprojected DEM failed: " + gdal::takeLastError(), "reproject the DEM in a GIS first");
         dem.setCrsWkt(wktOf(dst));
         dem.setEpsg(epsgOf(dst));
         rep.reprojected = true;

@@ -57,7 +57,7 @@ PlaneFit fitPlane(const Raster& dem, const Raster& mask) {
 }
 
 std::vector<ThalwegPoint> traceThalweg(const Raster& dem, const Polyline& path, double s0, double s1, double step,
-                                       double halfWidth, double sampleStep) {
+                                       double halfWidth, double sampleStep, double band) {
     std::vector<ThalwegPoint> out;
     const int n = static_cast<int>(std::round(halfWidth / sampleStep));
     std::vector<double> zs(2 * n + 1);
@@ -72,12 +72,20 @@ std::vector<ThalwegPoint> traceThalweg(const Raster& dem, const Polyline& path, 
             zs[k + n] = z;
             if (z < zmin) zmin = z;
         }
-        // Middle of the contiguous stretch around the first minimum within 0.5 m of it.
+        // Centroid of the channel below (minimum + band) around the lowest sample, weighted by
+        // depth below that level: sub-cell accurate for a symmetric bed, flat or V-shaped.
         int kmin = static_cast<int>(std::min_element(zs.begin(), zs.end()) - zs.begin());
+        const double level = zmin + band;
         int lo = kmin, hi = kmin;
-        while (lo > 0 && zs[lo - 1] <= zmin + 0.5) --lo;
-        while (hi < 2 * n && zs[hi + 1] <= zmin + 0.5) ++hi;
-        double d = ((lo + hi) / 2.0 - n) * sampleStep;
+        while (lo > 0 && zs[lo - 1] < level) --lo;
+        while (hi < 2 * n && zs[hi + 1] < level) ++hi;
+        double sw = 0, sd = 0;
+        for (int k = lo; k <= hi; ++k) {
+            double w = level - zs[k];
+            sw += w;
+            sd += w * (k - n) * sampleStep;
+        }
+        double d = sw > 0 ? sd / sw : (kmin - n) * sampleStep;
         ThalwegPoint tp;
         tp.x = p[0] + d * left[0];
         tp.y = p[1] + d * left[1];

@@ -23,10 +23,11 @@ struct ThalwegPoint {
     double offset = 0;    // signed distance from the reference path (left positive)
 };
 // For stations every `step` m on [s0, s1] of `path`, samples the DEM across the path
-// (+-halfWidth, every sampleStep m, bilinear) and takes the lowest point (the middle of the
-// stretch within 0.5 m of the minimum, so a flat bed gives its centre).
+// (+-halfWidth, every sampleStep m, bilinear) and takes the lowest line: the depth-weighted
+// centroid of the channel within `band` m of the lowest sample (sub-cell accurate for a
+// symmetric bed, flat or V-shaped, where the bare minimum would snap to cell centres).
 std::vector<ThalwegPoint> traceThalweg(const Raster& dem, const Polyline& path, double s0, double s1, double step,
-                                       double halfWidth, double sampleStep = 5.0);
+                                       double halfWidth, double sampleStep = 5.0, double band = 8.0);
 
 struct LineFit {
     Point2 point;      // centroid

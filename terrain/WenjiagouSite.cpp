@@ -135,16 +135,42 @@ SiteData WenjiagouSite::generate() const {
     const Point2 crown{p.crownX, p.crownY};
     const double tanDip = std::tan(p.dipDeg * kRad);
     const double totalArea = p.partAreasM2[0] + p.partAreasM2[1] + p.partAreasM2[2];
-    // Plan length so that the three parts tile the trapezoid exactly (widths are as given).
-    const double Lp = totalArea / (0.5 * (p.toeWidthM + p.crownWidthM));
-    auto width = [&](double u) { return p.crownWidthM + (p.toeWidthM - p.crownWidthM) * u / Lp; };
-    // Area measured from the toe: A(s) = toe*s + (crown-toe)/(2 Lp) s^2.
-    auto sFromToe = [&](double area) {
-        double a = (p.crownWidthM - p.toeWidthM) / (2 * Lp), b = p.toeWidthM;
-        return std::abs(a) < 1e-12 ? area / b : (-b + std::sqrt(b * b + 4 * a * area)) / (2 * a);
+    // Plan length so that the three parts tile the trapezoid exactly (widths are as given),
+    // then calibrated on the grid: the length whose cell-centre footprint has the total area,
+    // and the two scarps placed between cells so each part's raster area is its own (within a
+    // cell). Measured areas of the raster are what the simulation sees.
+    const double cellArea = p.resolutionM * p.resolutionM;
+    std::vector<Point2> centres;  // cell centres in (u, v) around the source
+    for (int r = 0; r < rows; ++r)
+        for (int c = 0; c < cols; ++c) {
+            Point2 q{(c + 0.5) * p.resolutionM - crown[0], Hh - (r + 0.5) * p.resolutionM - crown[1]};
+            double u = dot(q, eu), v = dot(q, ev);
+            if (u >= -p.resolutionM && u <= 2 * p.crownWidthM && std::abs(v) <= p.crownWidthM) centres.push_back({u, v});
+        }
+    auto widthFor = [&](double u, double L) { return p.crownWidthM + (p.toeWidthM - p.crownWidthM) * u / L; };
+    auto footprint = [&](double L) {
+        std::vector<double> us;
+        for (const auto& q : centres)
+            if (q[0] >= 0 && q[0] <= L && std::abs(q[1]) <= 0.5 * widthFor(q[0], L)) us.push_back(q[0]);
+        return us;
     };
-    const double u1 = Lp - sFromToe(p.partAreasM2[0]);                     // I: [u1, Lp]
-    const double u2 = Lp - sFromToe(p.partAreasM2[0] + p.partAreasM2[1]);  // II: [u2, u1], III: [0, u2]
+    const double L0 = totalArea / (0.5 * (p.toeWidthM + p.crownWidthM));
+    double Lp = L0, bestMiss = 1e300;
+    for (double L = 0.97 * L0; L <= 1.03 * L0; L += 0.25) {
+        double miss = std::abs(footprint(L).size() * cellArea - totalArea) + 1e-6 * std::abs(L - L0);
+        if (miss < bestMiss) {
+            bestMiss = miss;
+            Lp = L;
+        }
+    }
+    auto width = [&](double u) { return widthFor(u, Lp); };
+    std::vector<double> us = footprint(Lp);
+    std::sort(us.begin(), us.end(), std::greater<>());  // toe first
+    const std::size_t n1 = static_cast<std::size_t>(std::lround(p.partAreasM2[0] / cellArea));
+    const std::size_t n2 = n1 + static_cast<std::size_t>(std::lround(p.partAreasM2[1] / cellArea));
+    if (us.size() < n2 + 1) throw ConfigError("", "terrain.site.resolution_m", "too coarse to resolve the three source parts");
+    const double u1 = 0.5 * (us[n1 - 1] + us[n1]);  // I: [u1, Lp]
+    const double u2 = 0.5 * (us[n2 - 1] + us[n2]);  // II: [u2, u1], III: [0, u2]
     const double edgeStep = p.thicknessMinM / std::cos(p.dipDeg * kRad);
     const double uBench = Lp + p.slipPlaneBeyondToeM;
     const double uHanjia = Lp + p.slideToHanjiaM;
@@ -352,7 +378,6 @@ SiteData WenjiagouSite::generate() const {
         sp.polygonAreaM2 = polygonArea(sp.polygon);
         sp.releaseTimeS = p.releaseTimesS[part - 1];
         sp.initialVelocity = p.initialVelocities[part - 1];
-        const double cellArea = p.resolutionM * p.resolutionM;
         for (std::size_t i = 0; i < site.parts.data().size(); ++i)
             if (static_cast<int>(site.parts.data()[i]) == part) {
                 sp.rasterAreaM2 += cellArea;

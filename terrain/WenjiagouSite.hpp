@@ -50,7 +50,7 @@ struct WenjiagouParams {
     // Valley legs.
     double leg3AzimuthDeg = 230.0, leg3LengthM = 730.0;
     double leg4AzimuthDeg = 310.0, leg4LengthM = 180.0;
-    double leg5AzimuthDeg = 282.0;  // after the collision with the northern slope, on to the exit
+    double leg5AzimuthDeg = 290.0;  // after the collision with the northern slope, on to the exit
     double leg6AzimuthDeg = 266.0, leg6LengthM = 420.0;
     double pathLengthM = 4170.0, pathDropM = 1360.0;
     double steepReachM = 400.0, steepGradient = 0.34;  // below the cliff (> 300 permil)

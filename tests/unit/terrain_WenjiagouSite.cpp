@@ -136,9 +136,9 @@ TEST(TerrainWenjiagouSite, SourcePartsAreasVolumeThicknessAndShape) {
         }
     std::cout << "part areas " << area[1] << " " << area[2] << " " << area[3] << " volume " << volume << " normal thickness "
               << tmin << ".." << tmax << "\n";
-    EXPECT_NEAR(area[1], 172000, 0.02 * 172000);
-    EXPECT_NEAR(area[2], 269000, 0.02 * 269000);
-    EXPECT_NEAR(area[3], 155000, 0.02 * 155000);
+    EXPECT_NEAR(area[1], 172000, 0.01 * 172000);
+    EXPECT_NEAR(area[2], 269000, 0.01 * 269000);
+    EXPECT_NEAR(area[3], 155000, 0.01 * 155000);
     EXPECT_GE(volume, 23.0e6);
     EXPECT_LE(volume, 27.5e6);
     EXPECT_GE(tmin, 25.0 - 0.1);
@@ -247,7 +247,13 @@ TEST(TerrainWenjiagouSite, ThalwegBendsSegmentsGullyAndGradients) {
     LineFit l3 = fitLine(thalwegXY(t, S[2] + 60, S[3] - 60));
     LineFit l4 = fitLine(thalwegXY(t, S[3] + 50, S[4] - 50));
     LineFit l5 = fitLine(thalwegXY(t, S[4] + 60, S[5] - 60));
-    LineFit l6 = fitLine(thalwegXY(t, S[5] + 60, S[6]));
+    // The last reach is fitted over a longer baseline: the valley runs on at 266 deg past the
+    // path's end to the river, and grid aliasing wanders the traced line by +-4 m (period ~300 m).
+    std::vector<Point2> ext = p.path.points();
+    Point2 d6 = directionOfAzimuth(azimuthDeg(ext[5], ext[6]));
+    ext.push_back({ext[6][0] + 150 * d6[0], ext[6][1] + 150 * d6[1]});
+    Polyline extended(ext);
+    LineFit l6 = fitLine(thalwegXY(traceThalweg(p.dem, extended, S[5] + 60, S[6] + 150, 10.0, 150.0, 2.5), S[5] + 60, S[6] + 150));
     Point2 foot = p.path.pointAt(sFoot);
     double along = (foot[0] - l3.point[0]) * l3.direction[0] + (foot[1] - l3.point[1]) * l3.direction[1];
     Point2 cb{l3.point[0] + along * l3.direction[0], l3.point[1] + along * l3.direction[1]};
