@@ -1,13 +1,13 @@
 #include "pipeline/Errors.hpp"
 #include "pipeline/Hdf5File.hpp"
-#include "terrain/AtomicOutput.hpp"
+#include "pipeline/AtomicFile.hpp"
 #include "terrain/MeshIo.hpp"
 
 namespace rockslide {
 
 void writeMeshHdf5(const TinResult& tin, const std::filesystem::path& path, const MeshFileInfo& info) {
     const auto& m = tin.mesh;
-    AtomicOutput out(path);
+    AtomicPath out(path);
     {
         Hdf5File f(out.tempPath(), Hdf5File::Mode::Create);
         std::vector<double> v;

@@ -4,7 +4,7 @@
 #include <fmt/format.h>
 
 #include "pipeline/Errors.hpp"
-#include "terrain/AtomicOutput.hpp"
+#include "pipeline/AtomicFile.hpp"
 #include "terrain/MeshIo.hpp"
 
 namespace rockslide {
@@ -49,7 +49,7 @@ void writeMeshVtp(const TinResult& tin, const std::filesystem::path& path, const
     o << "\n</DataArray>\n</Polys>\n<CellData Scalars=\"surface_id\">\n<DataArray type=\"Int32\" Name=\"surface_id\" format=\"ascii\">\n";
     for (std::size_t k = 0; k < m.surfaceIds.size(); ++k) o << m.surfaceIds[k] << (k % 32 == 31 ? '\n' : ' ');
     o << "\n</DataArray>\n</CellData>\n</Piece>\n</PolyData>\n</VTKFile>\n";
-    writeTextAtomic(path, o.str());
+    writeFileAtomic(path, o.str());
 }
 
 }  // namespace rockslide

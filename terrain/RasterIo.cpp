@@ -8,7 +8,7 @@
 #include <memory>
 
 #include "pipeline/Errors.hpp"
-#include "terrain/AtomicOutput.hpp"
+#include "pipeline/AtomicFile.hpp"
 #include "terrain/GdalSupport.hpp"
 
 namespace rockslide {
@@ -74,7 +74,7 @@ void writeGeoTiff(const Raster& raster, const std::filesystem::path& path, const
     if (!options.unit.empty()) band->SetUnitType(options.unit.c_str());
     for (const auto& [k, v] : options.metadata) ds->SetMetadataItem(k.c_str(), v.c_str());
 
-    AtomicOutput out(path);
+    AtomicPath out(path);
     char** co = nullptr;
     co = CSLSetNameValue(co, "COMPRESS", "DEFLATE");
     co = CSLSetNameValue(co, "TILED", "YES");
@@ -163,7 +163,7 @@ void writePolygonsGpkg(const std::vector<PolygonFeature>& features, int epsg, co
     gdal::ensureInitialised();
     GDALDriver* drv = GetGDALDriverManager()->GetDriverByName("GPKG");
     if (!drv) throw IoError(path.string(), "GDAL lacks the GPKG driver", "install libgdal with GeoPackage support");
-    AtomicOutput out(path);
+    AtomicPath out(path);
     {
         DatasetPtr ds(drv->Create(out.tempPath().c_str(), 0, 0, 0, GDT_Unknown, nullptr));
         if (!ds) throw IoError(path.string(), "cannot create the GeoPackage: " + gdal::takeLastError());

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "terrain/AtomicOutput.hpp"
+#include "pipeline/AtomicFile.hpp"
 #include "terrain/RasterIo.hpp"
 #include "terrain/TriMesh.hpp"
 
@@ -108,7 +108,7 @@ void writeSite(const SiteData& site, const std::filesystem::path& folder, const 
     for (int i = 0; i < kSurfaceIdCount; ++i)
         byte.metadata["rockslide_surface_id_" + std::to_string(i)] = surfaceIdName(static_cast<SurfaceId>(i));
     writeGeoTiff(site.surfaceClass, folder / "surface_ids.tif", byte);
-    writeTextAtomic(folder / "source_parts.geojson", sourcePartsGeoJson(site.sourceParts, site.epsg, provenanceJson));
+    writeFileAtomic(folder / "source_parts.geojson", sourcePartsGeoJson(site.sourceParts, site.epsg, provenanceJson));
 
     nlohmann::json j;
     j["kind"] = site.kind;
@@ -141,7 +141,7 @@ void writeSite(const SiteData& site, const std::filesystem::path& folder, const 
     j["parameters"] = site.parameters;
     j["constraints"] = site.constraints;
     if (!provenanceJson.is_null()) j["provenance"] = provenanceJson;
-    writeTextAtomic(folder / "site.json", j.dump(1));
+    writeFileAtomic(folder / "site.json", j.dump(1));
 }
 
 }  // namespace rockslide

@@ -363,7 +363,7 @@ SiteData WenjiagouSite::generate() const {
     // --- Outputs in CRS coordinates.
     auto toCrs = [&](const Point2& q) { return Point2{q[0] + originX, q[1] + originY}; };
     for (const auto& q : pathLocal) site.path.push_back(toCrs(q));
-    site.crown = {toCrs(crown)[0], toCrs(crown)[1], site.dem.sample(toCrs(crown)[0], toCrs(crown)[1])};
+    site.crown = {toCrs(crown)[0], toCrs(crown)[1], p.crownZ};  // the slip surface at the rear edge
     const double uRange[4] = {0.0, u2, u1, Lp};
     const char* names[3] = {"I", "II", "III"};
     for (int part = 1; part <= 3; ++part) {
