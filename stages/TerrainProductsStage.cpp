@@ -59,7 +59,8 @@ void TerrainProductsStage::run(StageContext& ctx) const {
         PolygonFeature pf;
         for (const auto& q : f.at("geometry").at("coordinates").at(0)) pf.ring.push_back({q[0].get<double>(), q[1].get<double>()});
         for (const auto& [k, v] : f.at("properties").items()) {
-            if (v.is_number()) pf.numbers[k] = v.get<double>();
+            if (v.is_number_integer()) pf.integers[k] = v.get<long long>();
+            else if (v.is_number()) pf.numbers[k] = v.get<double>();
             if (v.is_string()) pf.strings[k] = v.get<std::string>();
         }
         features.push_back(pf);

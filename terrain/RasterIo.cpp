@@ -172,18 +172,20 @@ void writePolygonsGpkg(const std::vector<PolygonFeature>& features, int epsg, co
         srs.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
         OGRLayer* layer = ds->CreateLayer(layerName.c_str(), &srs, wkbPolygon, nullptr);
         if (!layer) throw IoError(path.string(), "cannot create layer " + layerName + ": " + gdal::takeLastError());
-        std::map<std::string, bool> fields;
+        std::map<std::string, OGRFieldType> fields;
         for (const auto& f : features) {
-            for (const auto& [k, v] : f.numbers) fields[k] = true;
-            for (const auto& [k, v] : f.strings) fields[k] = false;
+            for (const auto& [k, v] : f.numbers) fields[k] = OFTReal;
+            for (const auto& [k, v] : f.integers) fields[k] = OFTInteger64;
+            for (const auto& [k, v] : f.strings) fields[k] = OFTString;
         }
-        for (const auto& [name, numeric] : fields) {
-            OGRFieldDefn def(name.c_str(), numeric ? OFTReal : OFTString);
+        for (const auto& [name, type] : fields) {
+            OGRFieldDefn def(name.c_str(), type);
             layer->CreateField(&def);
         }
         for (const auto& f : features) {
             OGRFeature feat(layer->GetLayerDefn());
             for (const auto& [k, v] : f.numbers) feat.SetField(k.c_str(), v);
+            for (const auto& [k, v] : f.integers) feat.SetField(k.c_str(), static_cast<GIntBig>(v));
             for (const auto& [k, v] : f.strings) feat.SetField(k.c_str(), v.c_str());
             OGRLinearRing ring;
             for (const auto& p : f.ring) ring.addPoint(p[0], p[1]);

@@ -44,6 +44,7 @@ std::vector<std::array<double, 2>> transformPoints(const std::vector<std::array<
 struct PolygonFeature {
     std::vector<std::array<double, 2>> ring;
     std::map<std::string, double> numbers;
+    std::map<std::string, long long> integers;
     std::map<std::string, std::string> strings;
 };
 
