@@ -69,7 +69,6 @@ void TerrainMeshStage::run(StageContext& ctx) const {
         opt.corridorBufferM = o.number("corridor_buffer_m");
         opt.corridorMaxErrorM = o.number("corridor_max_error_m");
     }
-    ctx.progress().begin("meshing", 1, "mesh");
     auto t0 = std::chrono::steady_clock::now();
     TinResult tin = meshDemGreedy(dem, opt);
     double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -77,7 +76,6 @@ void TerrainMeshStage::run(StageContext& ctx) const {
         assignSurfaceIds(tin, readRaster(ctx.inputDir("terrain.site") / "surface_ids.tif"));
     else
         assignSurfaceIdsBySlope(tin, o.number("steep_slope_deg"));
-    ctx.progress().end();
 
     MeshFileInfo info;
     info.epsg = dem.epsg();
