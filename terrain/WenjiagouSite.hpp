@@ -16,6 +16,19 @@
 // the source length plus 690 m to the Hanjia plane, 290 deg over the cliff, 230 deg for 730 m,
 // 310 deg for 180 m, on to the exit (270 deg), 266 deg for 420 m into the deposit zone. The leg
 // to the exit takes the length that makes the whole path 4170 m.
+//
+// Readings where the numbers do not fit together as stated:
+//  - the source trapezoid has the stated plan widths (450 m at the head = the toe, NW; 1080 m at
+//    the trailing edge = the crown, SE) and the length that makes the three parts (596,000 m^2)
+//    tile it: 781 m in plan = 921 m along the 32 deg slip plane (960 m - 4 %);
+//  - part I is at the toe (released first), III at the crown (it "creates the upper scarp");
+//    the scarps are the part boundaries, placed between grid cells so each part's raster area
+//    matches the paper within a cell;
+//  - thickness 25-35 m is normal to the slip plane (vertical 29.5-41.3 m in the raster);
+//    otherwise 596,000 m^2 could not hold 23-27.5 million m^3;
+//  - the crown's DEM elevation (the slip plane at the rear edge) is 2260 m, the path ends at
+//    900 m on the Mianyuan's bank: drop 1360 m; the river surface is a flat 883 m channel;
+//  - the anchor point 31 33'04.7"N 104 06'58.5"E is the domain's centre.
 #include <array>
 
 #include "terrain/SiteData.hpp"
