@@ -72,6 +72,7 @@ struct Leg {
     double length, sStart;
     CrossSection cross;
     double headSlope, tailSlope;
+    double leftCliffLength = 0, leftCliffSlope = 0;  // a cliff on the left bank near the head
 };
 
 // Piecewise-linear bed elevation against arc length.
@@ -234,6 +235,12 @@ SiteData WenjiagouSite::generate() const {
         sAcc += l.length;
         l.cross = i >= 4 ? deposit : (i == 0 ? notch : gully);
         l.headSlope = (i == 1) ? 8.0 : tanSide;  // a steep head below the cliff keeps the bench
+        if (i == 1) {
+            // The reach below the cliff has the Hanjia bench on its left: that bank stays a cliff
+            // for its first stretch, so the bench drops toward 290 deg, not into this reach.
+            l.leftCliffLength = 150.0;
+            l.leftCliffSlope = p.cliffNotchWallSlope;
+        }
         l.tailSlope = tanSide;
         legs.push_back(l);
     }
@@ -281,7 +288,12 @@ SiteData WenjiagouSite::generate() const {
         dist = std::abs(dot(d, l.normal));
         double tc = std::clamp(t, 0.0, l.length);
         double s = l.sStart + tc;
-        double z = bed(s) + l.cross.height(dist, s);
+        double h = l.cross.height(dist, s);
+        if (l.leftCliffLength > 0 && t < l.leftCliffLength && dot(d, l.normal) > 0) {
+            double w = 1.0 - std::max(0.0, t) / l.leftCliffLength;
+            h = std::max(h, w * l.leftCliffSlope * std::max(0.0, dist - l.cross.bedHalfWidth));
+        }
+        double z = bed(s) + h;
         if (t < 0) z += l.headSlope * (-t);
         if (t > l.length) z += l.tailSlope * (t - l.length);
         return z;

@@ -218,6 +218,24 @@ TEST(TerrainWenjiagouSite, HanjiaBenchOppositeMountainsideAndCliff) {
     }
     drop = p.dem.sample(h[0], h[1]) - p.dem.sample(p.path.points()[2][0], p.path.points()[2][1]);
     double legAz = azimuthDeg(p.path.points()[1], p.path.points()[2]);
+    // Direction the mass leaves the bench by: from the cliff edge (where the path first drops
+    // steeper than 30 deg), the azimuth of the deepest descent over half the cliff's run.
+    double sEdge = s0;
+    while (sEdge < s1 && (p.dem.sample(p.path.pointAt(sEdge)[0], p.path.pointAt(sEdge)[1]) -
+                          p.dem.sample(p.path.pointAt(sEdge + 20)[0], p.path.pointAt(sEdge + 20)[1])) / 20 < std::tan(30 * M_PI / 180))
+        sEdge += 5;
+    Point2 edge = p.path.pointAt(sEdge);
+    double cliffAz = 0, deepest = -1e9;
+    for (double az = 180; az <= 360; az += 1) {
+        Point2 d = directionOfAzimuth(az);
+        double r = 0.5 * (s1 - sEdge);
+        double dz = p.dem.sample(edge[0], edge[1]) - p.dem.sample(edge[0] + r * d[0], edge[1] + r * d[1]);
+        if (dz > deepest) {
+            deepest = dz;
+            cliffAz = az;
+        }
+    }
+    std::cout << "cliff fall line " << cliffAz << " deg; ";
     std::cout << "bench slope " << benchSlope << " deg, opposite rise " << rise << " m, cliff steepest "
               << std::atan(steepest) * 180 / M_PI << " deg, drop " << drop << " m, leg " << legAz << " deg\n";
     EXPECT_LT(benchSlope, 10.0);
@@ -225,6 +243,7 @@ TEST(TerrainWenjiagouSite, HanjiaBenchOppositeMountainsideAndCliff) {
     EXPECT_GT(std::atan(steepest) * 180 / M_PI, 45.0);
     EXPECT_GT(drop, 200.0);
     EXPECT_NEAR(legAz, 290.0, 1.0);
+    EXPECT_LT(angleDiff(cliffAz, 290.0), 10.0);
 }
 
 TEST(TerrainWenjiagouSite, ThalwegBendsSegmentsGullyAndGradients) {
