@@ -136,9 +136,9 @@ TEST(TerrainWenjiagouSite, SourcePartsAreasVolumeThicknessAndShape) {
         }
     std::cout << "part areas " << area[1] << " " << area[2] << " " << area[3] << " volume " << volume << " normal thickness "
               << tmin << ".." << tmax << "\n";
-    EXPECT_NEAR(area[1], 172000, 0.02 * 172000);
-    EXPECT_NEAR(area[2], 269000, 0.02 * 269000);
-    EXPECT_NEAR(area[3], 155000, 0.02 * 155000);
+    EXPECT_NEAR(area[1], 172000, 0.01 * 172000);
+    EXPECT_NEAR(area[2], 269000, 0.01 * 269000);
+    EXPECT_NEAR(area[3], 155000, 0.01 * 155000);
     EXPECT_GE(volume, 23.0e6);
     EXPECT_LE(volume, 27.5e6);
     EXPECT_GE(tmin, 25.0 - 0.1);
@@ -218,6 +218,24 @@ TEST(TerrainWenjiagouSite, HanjiaBenchOppositeMountainsideAndCliff) {
     }
     drop = p.dem.sample(h[0], h[1]) - p.dem.sample(p.path.points()[2][0], p.path.points()[2][1]);
     double legAz = azimuthDeg(p.path.points()[1], p.path.points()[2]);
+    // Direction the mass leaves the bench by: from the cliff edge (where the path first drops
+    // steeper than 30 deg), the azimuth of the deepest descent over half the cliff's run.
+    double sEdge = s0;
+    while (sEdge < s1 && (p.dem.sample(p.path.pointAt(sEdge)[0], p.path.pointAt(sEdge)[1]) -
+                          p.dem.sample(p.path.pointAt(sEdge + 20)[0], p.path.pointAt(sEdge + 20)[1])) / 20 < std::tan(30 * M_PI / 180))
+        sEdge += 5;
+    Point2 edge = p.path.pointAt(sEdge);
+    double cliffAz = 0, deepest = -1e9;
+    for (double az = 180; az <= 360; az += 1) {
+        Point2 d = directionOfAzimuth(az);
+        double r = 0.5 * (s1 - sEdge);
+        double dz = p.dem.sample(edge[0], edge[1]) - p.dem.sample(edge[0] + r * d[0], edge[1] + r * d[1]);
+        if (dz > deepest) {
+            deepest = dz;
+            cliffAz = az;
+        }
+    }
+    std::cout << "cliff fall line " << cliffAz << " deg; ";
     std::cout << "bench slope " << benchSlope << " deg, opposite rise " << rise << " m, cliff steepest "
               << std::atan(steepest) * 180 / M_PI << " deg, drop " << drop << " m, leg " << legAz << " deg\n";
     EXPECT_LT(benchSlope, 10.0);
@@ -225,6 +243,7 @@ TEST(TerrainWenjiagouSite, HanjiaBenchOppositeMountainsideAndCliff) {
     EXPECT_GT(std::atan(steepest) * 180 / M_PI, 45.0);
     EXPECT_GT(drop, 200.0);
     EXPECT_NEAR(legAz, 290.0, 1.0);
+    EXPECT_LT(angleDiff(cliffAz, 290.0), 10.0);
 }
 
 TEST(TerrainWenjiagouSite, ThalwegBendsSegmentsGullyAndGradients) {
@@ -247,7 +266,13 @@ TEST(TerrainWenjiagouSite, ThalwegBendsSegmentsGullyAndGradients) {
     LineFit l3 = fitLine(thalwegXY(t, S[2] + 60, S[3] - 60));
     LineFit l4 = fitLine(thalwegXY(t, S[3] + 50, S[4] - 50));
     LineFit l5 = fitLine(thalwegXY(t, S[4] + 60, S[5] - 60));
-    LineFit l6 = fitLine(thalwegXY(t, S[5] + 60, S[6]));
+    // The last reach is fitted over a longer baseline: the valley runs on at 266 deg past the
+    // path's end to the river, and grid aliasing wanders the traced line by +-4 m (period ~300 m).
+    std::vector<Point2> ext = p.path.points();
+    Point2 d6 = directionOfAzimuth(azimuthDeg(ext[5], ext[6]));
+    ext.push_back({ext[6][0] + 150 * d6[0], ext[6][1] + 150 * d6[1]});
+    Polyline extended(ext);
+    LineFit l6 = fitLine(thalwegXY(traceThalweg(p.dem, extended, S[5] + 60, S[6] + 150, 10.0, 150.0, 2.5), S[5] + 60, S[6] + 150));
     Point2 foot = p.path.pointAt(sFoot);
     double along = (foot[0] - l3.point[0]) * l3.direction[0] + (foot[1] - l3.point[1]) * l3.direction[1];
     Point2 cb{l3.point[0] + along * l3.direction[0], l3.point[1] + along * l3.direction[1]};
