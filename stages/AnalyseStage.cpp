@@ -207,6 +207,8 @@ void AnalyseStage::run(StageContext& ctx) const {
         in.series.meanSpeed = sim.readDoubles("/series/mean_speed");
         if (sim.exists("/series/front_position"))
             in.series.frontPosition = sim.readDoubles("/series/front_position");
+        if (sim.exists("/series/part_speed_p95"))
+            in.series.partSpeedP95 = sim.readDoubles("/series/part_speed_p95");
         in.series.monitorPart = sim.readInts("/monitors/part");
         in.series.monitorVelocity = sim.readDoubles("/series/monitor_velocity");
     }

@@ -160,7 +160,8 @@ nlohmann::json AnalysisProducts::metrics(const AnalysisOptions& o) const {
         {"deposit_volume_m3", "sum of bulk thickness times cell area"},
         {"duration_s", "time after which the mean particle speed stays below stop_speed_m_s"},
         {"part_stop_time_s",
-         "time after which the mean speed of the part's monitoring points stays below "
+         "motion.parts.*.stop_time_s: time after which the part's 95th-percentile particle speed "
+         "(/series/part_speed_p95; else the mean speed of its monitoring points) stays below "
          "stop_speed_m_s"},
         {"peak_speed_m_s", "maximum of /series/max_speed"}};
     return m;

@@ -82,8 +82,24 @@ MotionMetrics computeMotion(const SimulationSeries& s, double stopSpeed) {
                 p.peakDownVz = std::max(p.peakDownVz, -v[2]);
             }
         }
-        p.stopTime = settleTime(s.time, mean, stopSpeed);
+        p.monitorStopTime = settleTime(s.time, mean, stopSpeed);
+        p.p95StopTime = std::numeric_limits<double>::quiet_NaN();
+        p.stopTime = p.monitorStopTime;
         m.parts[part] = p;
+    }
+    if (!s.partSpeedP95.empty()) {
+        if (s.partSpeedP95.size() != T * 3)
+            throw Error("simulation.h5: /series/part_speed_p95 must be T x 3 (T = " +
+                        std::to_string(T) + ")");
+        for (int part = 1; part <= 3; ++part) {
+            std::vector<double> col(T);
+            for (std::size_t t = 0; t < T; ++t) col[t] = s.partSpeedP95[t * 3 + (part - 1)];
+            auto [it, inserted] = m.parts.try_emplace(part);
+            if (inserted) it->second.monitorStopTime = std::numeric_limits<double>::quiet_NaN();
+            it->second.p95StopTime = settleTime(s.time, col, stopSpeed);
+            it->second.stopTime = it->second.p95StopTime;
+            it->second.stopFromP95 = true;
+        }
     }
     return m;
 }
@@ -93,6 +109,9 @@ nlohmann::json MotionMetrics::toJson() const {
     for (const auto& [id, p] : this->parts)
         parts[partName(id)] = {{"monitors", p.monitors},
                                {"stop_time_s", num(p.stopTime)},
+                               {"stop_time_from", p.stopFromP95 ? "part_speed_p95" : "monitors"},
+                               {"monitor_stop_time_s", num(p.monitorStopTime)},
+                               {"p95_stop_time_s", num(p.p95StopTime)},
                                {"peak_monitor_speed_m_s", p.peakSpeed},
                                {"peak_monitor_speed_time_s", p.peakTime},
                                {"peak_abs_vx_m_s", p.peakAbsVx},

@@ -44,6 +44,23 @@ TEST(MotionMetrics, PeaksDurationAndPartStops) {
     EXPECT_NEAR(p1.stopTime, 15.9, 1e-9);
     EXPECT_NEAR(m.parts.at(2).stopTime, 5.0, 1e-9);
     EXPECT_DOUBLE_EQ(m.parts.at(2).peakDownVz, 20.0);
+    EXPECT_TRUE(std::isnan(p1.p95StopTime));
+
+    // With the per-part 95th-percentile series the stop time comes from it: part I's p95 is
+    // 3 m/s until 12 s, part II 0.5 (always below), part III 2 m/s until 18 s.
+    for (int k = 0; k < T; ++k) {
+        const double t = 0.1 * k;
+        for (double v : {t < 12 ? 3.0 : 0.2, 0.5, t < 18 ? 2.0 : 0.0}) s.partSpeedP95.push_back(v);
+    }
+    const MotionMetrics q = computeMotion(s, 1.0);
+    ASSERT_EQ(q.parts.size(), 3u);
+    EXPECT_NEAR(q.parts.at(1).stopTime, 12.0, 1e-9);
+    EXPECT_NEAR(q.parts.at(1).monitorStopTime, 15.9, 1e-9);
+    EXPECT_NEAR(q.parts.at(2).stopTime, 0.0, 1e-9);
+    EXPECT_NEAR(q.parts.at(3).stopTime, 18.0, 1e-9);
+    EXPECT_TRUE(std::isnan(q.parts.at(3).monitorStopTime));
+    s.partSpeedP95.pop_back();
+    EXPECT_THROW(computeMotion(s, 1.0), std::exception);
 }
 
 TEST(MotionMetrics, NotSettledIsNaNAndBadShapesThrow) {
