@@ -4,6 +4,7 @@
 // particles in the simulation's local frame), with a scale bar, a north arrow and a legend.
 // Each builder returns the image; PNG writing and provenance are the caller's (writePng).
 // Throws rockslide::Error on empty/inconsistent input or when the render comes out blank.
+#include <array>
 #include <string>
 #include <vector>
 
@@ -63,10 +64,13 @@ struct BondSeries {
     double totalBonds = 0;  // for the percentage axis note; 0 = unknown
 };
 
-// Fig. 5: source parts I/II/III (red/green/purple) and the profile lines over a hillshade.
-// `parts` holds the part id per cell (0 = none) on any grid covering the DEM.
+// Fig. 5: source parts I/II/III (red/green/purple), the profile lines and the travel path
+// (crown -> deposit; may be empty) over a hillshade. `parts` holds the part id per cell
+// (0 = none) on any grid covering the DEM.
 RgbImage renderSourcePartsMap(const Raster& dem, const Raster& parts,
-                              const std::vector<ProfileTrack>& profiles, const FigureOptions& opt);
+                              const std::vector<ProfileTrack>& profiles,
+                              const std::vector<std::array<double, 2>>& path,
+                              const FigureOptions& opt);
 
 // Fig. 6/8/10 (plan): one panel per variant, deposit thickness over the hillshade with
 // thickness contours every `contourInterval` m (0 = chosen from the thickest deposit).

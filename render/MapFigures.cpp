@@ -166,7 +166,9 @@ double speedOf(const ParticleFrame& f, std::size_t k) {
 }  // namespace
 
 RgbImage renderSourcePartsMap(const Raster& dem, const Raster& parts,
-                              const std::vector<ProfileTrack>& profiles, const FigureOptions& opt) {
+                              const std::vector<ProfileTrack>& profiles,
+                              const std::vector<std::array<double, 2>>& path,
+                              const FigureOptions& opt) {
     const std::string what = "Fig. 5 (source parts)";
     requireDem(dem, what);
     if (parts.cols() == 0) throw Error(what + ": the source-parts raster is empty");
@@ -203,6 +205,29 @@ RgbImage renderSourcePartsMap(const Raster& dem, const Raster& parts,
     const std::array<double, 4> vp{0.0, 0.0, kSideStrip, kTitleStrip};
     auto ren = addRenderer(win, vp[0], vp[1], vp[2], vp[3]);
     addPlanBase(ren, dem, colours, true);
+
+    // The travel path, under the profile lines.
+    const Rgb pathColour{0.08, 0.30, 0.75};
+    if (path.size() >= 2) {
+        vtkNew<vtkPoints> pts;
+        vtkNew<vtkCellArray> line;
+        line->InsertNextCell(static_cast<vtkIdType>(path.size()));
+        for (std::size_t i = 0; i < path.size(); ++i) {
+            pts->InsertNextPoint(path[i][0], path[i][1], 4);
+            line->InsertCellPoint(static_cast<vtkIdType>(i));
+        }
+        vtkNew<vtkPolyData> pd;
+        pd->SetPoints(pts);
+        pd->SetLines(line);
+        vtkNew<vtkPolyDataMapper> mapper;
+        mapper->SetInputData(pd);
+        vtkNew<vtkActor> actor;
+        actor->SetMapper(mapper);
+        actor->GetProperty()->SetColor(pathColour.r, pathColour.g, pathColour.b);
+        actor->GetProperty()->SetLineWidth(static_cast<float>(2.5 * opt.height / 1200.0 + 0.5));
+        actor->GetProperty()->LightingOff();
+        ren->AddActor(actor);
+    }
 
     // Profile lines with their end labels (I and I' for "I-I'").
     const int fs = fontPx(opt.height, 22);
@@ -248,7 +273,10 @@ RgbImage renderSourcePartsMap(const Raster& dem, const Raster& parts,
     addText(frame, "Source", kSideStrip + 0.01, 0.86, lfs, true, 0);
     addLegend(frame, legend, kSideStrip + 0.01, 0.84, lfs, opt.height);
     addText(frame, "\xe2\x80\x94  profile line", kSideStrip + 0.01, 0.62, lfs, false, 0);
-    addText(frame, elevationContourNote(dem), kSideStrip + 0.01, 0.57, fontPx(opt.height, 18),
+    if (path.size() >= 2)
+        addText(frame, "\xe2\x80\x94  travel path", kSideStrip + 0.01, 0.585, lfs, false, 0,
+                pathColour);
+    addText(frame, elevationContourNote(dem), kSideStrip + 0.01, 0.54, fontPx(opt.height, 18),
             false, 0);
     RgbImage img = ctx.capture();
     requireRendered(img, what);

@@ -164,6 +164,19 @@ std::vector<ProfileTrack> readProfileTracks(const fs::path& siteJson, double ox,
     return out;
 }
 
+std::vector<std::array<double, 2>> readPath(const fs::path& siteJson, double ox, double oy) {
+    const auto j = readJson(siteJson);
+    std::vector<std::array<double, 2>> out;
+    if (!j.contains("path")) return out;
+    try {
+        for (const auto& p : j.at("path"))
+            out.push_back({p.at(0).get<double>() - ox, p.at(1).get<double>() - oy});
+    } catch (const nlohmann::json::exception& e) {
+        throw IoError(siteJson.string(), std::string("path: ") + e.what());
+    }
+    return out;
+}
+
 struct ProfileSet {
     std::vector<std::string> names;
     std::vector<std::vector<double>> distance, pre, post;
@@ -395,7 +408,7 @@ void RenderStage::run(StageContext& ctx) const {
         const auto tracks = readProfileTracks(siteDir / "site.json", ox, oy);
         timed("fig05", "fig05_source_parts.png", [&] {
             return renderSourcePartsMap(
-                dem, parts, tracks,
+                dem, parts, tracks, readPath(siteDir / "site.json", ox, oy),
                 {fig.width, fig.height, "Source parts I, II, III and profile lines"});
         });
         tick("fig05");

@@ -57,6 +57,11 @@ inline std::vector<ProfileTrack> profiles() {
     return out;
 }
 
+// The chute's thalweg from the crown (east) to the run-out (west), along the channel.
+inline std::vector<std::array<double, 2>> path() {
+    return {{945, 350}, {800, 352}, {600, 350}, {400, 345}, {250, 350}, {120, 352}};
+}
+
 // Deposit of variant i (0 = lowest friction, longest run-out): a mound in the run-out zone.
 inline Raster thickness(int variant) {
     Raster r(kCols, kRows, 0.0, kRows * kCell, kCell);

@@ -57,6 +57,7 @@ void expectMatches(const std::string& name, const RgbImage& img, const ImageTole
 TEST(RenderFigures, SourcePartsMap) {
     const auto img = timed("fig05_source_parts", [] {
         return renderSourcePartsMap(synthetic::dem(), synthetic::parts(), synthetic::profiles(),
+                                    synthetic::path(),
                                     small("Fig. 5  Source parts and profile lines"));
     });
     expectMatches("fig05_source_parts", img, kFlat);
