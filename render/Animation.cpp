@@ -18,7 +18,7 @@ std::filesystem::path findOnPath(const std::string& program) {
     std::string dir;
     while (std::getline(ss, dir, ':')) {
         if (dir.empty()) continue;
-        const auto p = std::filesystem::path(dir) / program;
+        auto p = std::filesystem::path(dir) / program;
         if (::access(p.c_str(), X_OK) == 0) return p;
     }
     return {};
@@ -29,6 +29,7 @@ namespace {
 // Runs a program without a shell (no quoting issues with paths); returns its exit status.
 int runProgram(const std::vector<std::string>& args) {
     std::vector<char*> argv;
+    argv.reserve(args.size() + 1);
     for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
     argv.push_back(nullptr);
     const pid_t pid = ::fork();

@@ -117,7 +117,7 @@ Simulation readSimulation(const fs::path& file) {
         s.bonds.brokenByPart = h.readDoubles("/series/broken_bonds_by_part");
     if (h.exists("/bonds/pairs")) {
         const auto pairs = h.readInts("/bonds/pairs");
-        s.bonds.totalBonds = double(pairs.size() / 2);
+        s.bonds.totalBonds = static_cast<double>(pairs.size()) / 2.0;  // B x 2
         if (h.exists("/bonds/break_time")) {
             s.network.breakTime = h.readDoubles("/bonds/break_time");
             for (std::size_t b = 0; b + 1 < pairs.size(); b += 2)
