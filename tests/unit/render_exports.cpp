@@ -63,6 +63,34 @@ TEST(Animation, WritesStampedFramesAndSkipsMp4WithoutFfmpeg) {
     EXPECT_NE(readPng(r.frames[0]).rgb, readPng(r.frames[2]).rgb);
 }
 
+// The MP4 wiring, with a stand-in ffmpeg on PATH that checks its arguments and writes the
+// output file it is given (the real encoder is not installed on the build machines).
+TEST(Animation, EncodesMp4WhenFfmpegIsOnPath) {
+    const auto dir = scratch("anim-mp4");
+    fs::create_directories(dir / "bin");
+    {
+        std::ofstream f(dir / "bin/ffmpeg");
+        f << "#!/bin/sh\n"
+             "for a; do last=$a; done\n"
+             "case \"$*\" in *frame_%04d.png*libx264*yuv420p*) ;; *) exit 3;; esac\n"
+             "echo fake > \"$last\"\n";
+    }
+    fs::permissions(dir / "bin/ffmpeg", fs::perms::owner_all);
+    const std::string savedPath = std::getenv("PATH") ? std::getenv("PATH") : "";
+    setenv("PATH", ((dir / "bin").string() + ":/bin:/usr/bin").c_str(), 1);
+    const auto p = synthetic::particles();
+    const auto r = writeAnimation(dir / "frames", dir / "run.mp4", synthetic::dem(),
+                                  {synthetic::frameAt(p, 0), synthetic::frameAt(p, 10)}, 40.0, 10.0,
+                                  {320, 240, ""}, {});
+    setenv("PATH", savedPath.c_str(), 1);
+    EXPECT_EQ(r.mp4, dir / "run.mp4") << r.note;
+    EXPECT_EQ(slurp(dir / "run.mp4"), "fake\n");
+    int temps = 0;
+    for (const auto& e : fs::directory_iterator(dir))
+        if (e.path().filename().string().find(".tmp") != std::string::npos) ++temps;
+    EXPECT_EQ(temps, 0);
+}
+
 TEST(Paraview, SeriesHasOneFilePerSnapshotAndAPvd) {
     const auto dir = scratch("pv");
     const auto p = synthetic::particles();
