@@ -177,6 +177,16 @@ std::vector<std::array<double, 2>> readPath(const fs::path& siteJson, double ox,
     return out;
 }
 
+// A single-map figure as tall as the DEM's shape needs (the map takes 80 % of the width and
+// 93 % of the height, see render/MapFigures.cpp), so a wide valley does not float in white;
+// never taller than `maxHeight` nor flatter than half the width. Even, for video encoders.
+int singleMapHeight(const Raster& dem, int width, int maxHeight) {
+    const double aspect = (dem.maxX() - dem.minX()) / (dem.maxY() - dem.minY());
+    const double h = 1.1 * 0.80 * width / aspect / 0.93;
+    const int out = int(std::clamp(h, 0.5 * width, double(maxHeight)));
+    return out - out % 2;
+}
+
 struct ProfileSet {
     std::vector<std::string> names;
     std::vector<std::vector<double>> distance, pre, post;
@@ -407,9 +417,9 @@ void RenderStage::run(StageContext& ctx) const {
         const Raster parts = readLocalRaster(siteDir / "source_parts.tif", ox, oy);
         const auto tracks = readProfileTracks(siteDir / "site.json", ox, oy);
         timed("fig05", "fig05_source_parts.png", [&] {
-            return renderSourcePartsMap(
-                dem, parts, tracks, readPath(siteDir / "site.json", ox, oy),
-                {fig.width, fig.height, "Source parts I, II, III and profile lines"});
+            return renderSourcePartsMap(dem, parts, tracks, readPath(siteDir / "site.json", ox, oy),
+                                        {fig.width, singleMapHeight(dem, fig.width, fig.height),
+                                         "Source parts I, II, III and profile lines"});
         });
         tick("fig05");
     }
@@ -528,9 +538,10 @@ void RenderStage::run(StageContext& ctx) const {
         const auto t0 = std::chrono::steady_clock::now();
         const int w = int(o.integer("animation_width_px"));
         const auto frames = stride(sim.snapshots, o.integer("animation_stride"));
-        const auto r = writeAnimation(
-            ctx.output("frames"), o.flag("mp4") ? ctx.output("animation.mp4") : fs::path(), dem,
-            frames, speedMax, o.number("animation_fps"), {w, w * 3 / 4, ""}, stamp);
+        const auto r = writeAnimation(ctx.output("frames"),
+                                      o.flag("mp4") ? ctx.output("animation.mp4") : fs::path(), dem,
+                                      frames, speedMax, o.number("animation_fps"),
+                                      {w, singleMapHeight(dem, w, w * 3 / 4), ""}, stamp);
         const double s =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         report["figures"]["animation"] = {

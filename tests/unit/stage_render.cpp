@@ -55,6 +55,8 @@ Upstream writeUpstream(const fs::path& root) {
     writeGeoTiff(inCrs(synthetic::parts()), u.dirs["terrain.site"] / "source_parts.tif", byte);
     nlohmann::json site = {
         {"kind", "chute"}, {"epsg", 32648}, {"profiles", nlohmann::json::array()}};
+    site["path"] = nlohmann::json::array();
+    for (const auto& q : synthetic::path()) site["path"].push_back({q[0] + kOx, q[1] + kOy});
     for (const auto& p : synthetic::profiles())
         site["profiles"].push_back({{"name", p.name},
                                     {"from", {p.fromX + kOx, p.fromY + kOy}},
@@ -165,6 +167,17 @@ TEST(RenderStage, RendersEveryFigureFromContractFiles) {
         EXPECT_EQ(img.width, 800);
         EXPECT_NO_THROW(requireRendered(img, f));
         EXPECT_EQ(readPngText(root / "out" / f).at("rockslide_stage_key"), "testkey");
+    }
+    // site.json's path is drawn on Fig. 5 (dark blue), in the right place: along y = 350 m.
+    {
+        const RgbImage f5 = readPng(root / "out/fig05_source_parts.png");
+        long blue = 0;
+        for (int y = 0; y < f5.height; ++y)
+            for (int x = 0; x < f5.width * 3 / 4; ++x) {
+                const auto* q = f5.pixel(x, y);
+                if (q[2] > 150 && q[0] < 60 && q[1] < 110) ++blue;
+            }
+        EXPECT_GT(blue, 300);
     }
     // 13 snapshots (0..60 s every 5 s), every 3rd animated: 0, 15, 30, 45, 60 s.
     EXPECT_TRUE(fs::exists(root / "out/frames/frame_0004.png"));
