@@ -95,7 +95,8 @@ struct ChartFigure {
     vtkNew<vtkChartMatrix> matrix;
     int cols, rows;
 
-    ChartFigure(const FigureOptions& opt, int c, int r, const std::string& title)
+    ChartFigure(const FigureOptions& opt, int c, int r, const std::string& title,
+                const std::string& subtitle = "")
         : ctx(opt.width, opt.height), cols(c), rows(r) {
         view->SetRenderWindow(windowOf(ctx));
         view->GetRenderer()->SetBackground(1, 1, 1);
@@ -105,8 +106,12 @@ struct ChartFigure {
         matrix->SetBorders(int(150 * s), int(110 * s), int(50 * s), int(130 * s));
         matrix->SetGutter(vtkVector2f(float(170 * s), float((r > 2 ? 120 : 150) * s)));
         view->GetScene()->AddItem(matrix);
-        addText(view->GetRenderer(), title, 0.5, 1.0 - 40.0 * s / opt.height,
-                fontPx(opt.height, 30), true, 1);
+        // Title 40 px (at 1200 px) below the top edge; the subtitle under it.
+        addText(view->GetRenderer(), title, 0.5, 1.0 - 40.0 / 1200.0, fontPx(opt.height, 30), true,
+                1);
+        if (!subtitle.empty())
+            addText(view->GetRenderer(), subtitle, 0.5, 1.0 - 78.0 / 1200.0, fontPx(opt.height, 20),
+                    false, 1);
     }
     // Reading order, top-left first.
     vtkChartXY* chart(int i) {
@@ -198,7 +203,8 @@ RgbImage renderMonitorVelocity(const MonitorSeries& s, const FigureOptions& opt)
                     hi[c] = std::max(hi[c], v);
                 }
             }
-    ChartFigure fig(opt, 3, 3, opt.title.empty() ? "Velocity of the monitoring points" : opt.title);
+    ChartFigure fig(opt, 3, 3, opt.title.empty() ? "Velocity of the monitoring points" : opt.title,
+                    s.frameNote);
     const char* comp[3] = {"X", "Y", "Z"};
     const int fs = fontPx(opt.height, 18);
     for (int part = 1; part <= 3; ++part) {

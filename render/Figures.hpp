@@ -54,6 +54,7 @@ struct MonitorSeries {
     std::vector<double> time;
     std::vector<int> part;
     std::vector<double> velocity;
+    std::string frameNote;  // what X, Y, Z mean, shown under the title (empty: nothing)
 };
 
 // Broken parallel bonds against time: total (T) and, optionally, by part (T x 3).

@@ -74,7 +74,7 @@ struct Simulation {
     BondNetwork network;
 };
 
-Simulation readSimulation(const fs::path& file) {
+Simulation readSimulation(const fs::path& file, bool paperFrame) {
     Hdf5File h(file, Hdf5File::Mode::ReadOnly);
     Simulation s;
     for (const char* a : {"origin_x", "origin_y"})
@@ -110,7 +110,21 @@ Simulation readSimulation(const fs::path& file) {
     s.monitors.time = require(h, "/series/time");
     const auto mpart = requireInts(h, "/monitors/part");
     s.monitors.part.assign(mpart.begin(), mpart.end());
-    s.monitors.velocity = require(h, "/series/monitor_velocity");
+    // The paper's Fig. 14 plots X/Y/Z in its own frame (+Y down the 320 deg dip direction);
+    // simulate writes both that and east/north/up.
+    if (paperFrame && h.exists("/series/monitor_velocity_paper")) {
+        s.monitors.velocity = h.readDoubles("/series/monitor_velocity_paper");
+        const double az = h.hasAttribute("/", "frame_y_azimuth_deg")
+                              ? h.numberAttribute("/", "frame_y_azimuth_deg")
+                              : std::nan("");
+        s.monitors.frameNote =
+            "Paper frame: +Y toward azimuth " +
+            (std::isfinite(az) ? std::to_string(std::lround(az)) : std::string("?")) +
+            "\xc2\xb0, +X 90\xc2\xb0 clockwise from it, Z up";
+    } else {
+        s.monitors.velocity = require(h, "/series/monitor_velocity");
+        s.monitors.frameNote = "X east, Y north, Z up";
+    }
     s.bonds.time = s.monitors.time;
     s.bonds.broken = require(h, "/series/broken_bonds");
     if (h.exists("/series/broken_bonds_by_part"))
@@ -326,6 +340,11 @@ void RenderStage::declareOptions(OptionSet& o) const {
         .defaultValue(960)
         .min(320)
         .max(4000);
+    o.add("monitor_frame", OptionType::String,
+          "axes of Fig. 14: paper (the paper's X/Y/Z, /series/monitor_velocity_paper) or local "
+          "(east/north/up)")
+        .defaultValue("paper")
+        .choices({"paper", "local"});
     o.add("mp4", OptionType::Bool, "also encode the frames as MP4 when ffmpeg is on PATH")
         .defaultValue(true);
     o.add("paraview_stride", OptionType::Integer, "export every n-th snapshot to ParaView")
@@ -393,7 +412,8 @@ void RenderStage::run(StageContext& ctx) const {
 
     const fs::path simDir = ctx.inputDir("simulate"), analyseDir = ctx.inputDir("analyse");
     const fs::path siteDir = ctx.inputDir("terrain.site");
-    const Simulation sim = readSimulation(simDir / "simulation.h5");
+    const Simulation sim =
+        readSimulation(simDir / "simulation.h5", o.string("monitor_frame") == "paper");
     const double ox = sim.originX, oy = sim.originY;
     const Raster dem = readLocalRaster(ctx.inputDir("terrain.ingest") / "dem.tif", ox, oy);
     const auto variants = variantsOf(o, analyseDir);

@@ -108,8 +108,9 @@ TEST(RenderFigures, SpeedPanels) {
 
 TEST(RenderFigures, MonitorVelocity) {
     const auto img = timed("fig14_monitor_velocity", [] {
-        return renderMonitorVelocity(synthetic::monitors(),
-                                     small("Fig. 14  Velocity of the monitoring points"));
+        MonitorSeries m = synthetic::monitors();
+        m.frameNote = "X east, Y north, Z up";
+        return renderMonitorVelocity(m, small("Fig. 14  Velocity of the monitoring points"));
     });
     expectMatches("fig14_monitor_velocity", img, kFlat);
 }

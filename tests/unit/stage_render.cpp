@@ -101,6 +101,16 @@ Upstream writeUpstream(const fs::path& root) {
         const auto b = synthetic::bonds();
         h.write("/series/time", m.time);
         h.write("/series/monitor_velocity", m.velocity, {m.time.size(), m.part.size(), 3});
+        // The paper's frame: +Y toward azimuth 320 deg, +X 90 deg clockwise from it.
+        const double a = 320.0 * M_PI / 180.0;
+        std::vector<double> paper;
+        for (std::size_t i = 0; i < m.velocity.size(); i += 3) {
+            const double vx = m.velocity[i], vy = m.velocity[i + 1];
+            paper.insert(paper.end(), {vx * std::cos(a) - vy * std::sin(a),
+                                       vx * std::sin(a) + vy * std::cos(a), m.velocity[i + 2]});
+        }
+        h.write("/series/monitor_velocity_paper", paper, {m.time.size(), m.part.size(), 3});
+        h.setAttribute("/", "frame_y_azimuth_deg", 320.0);
         h.write("/monitors/part", std::vector<std::int32_t>(m.part.begin(), m.part.end()));
         h.write("/series/broken_bonds", b.broken);
         h.write("/series/broken_bonds_by_part", b.brokenByPart, {b.time.size(), 3});
