@@ -91,8 +91,22 @@ std::string timeLabel(double t) {
     return "t = " + formatNumber(t, std::abs(t - std::round(t)) < 1e-6 ? 0 : 1) + " s";
 }
 
-int panelColumns(int n) {
-    return n <= 1 ? 1 : (n <= 4 ? 2 : (n <= 9 ? 3 : 4));
+// The column count that draws the map largest: each panel keeps ~15 % of its height for its
+// label, and the map must fit both ways.
+int panelColumns(int n, const Extent& e, const FigureOptions& opt) {
+    const double W = kSideStrip * opt.width, H = kTitleStrip * opt.height;
+    int best = 1;
+    double bestScale = 0;
+    for (int cols = 1; cols <= n; ++cols) {
+        const int rows = (n + cols - 1) / cols;
+        const double scale =
+            std::min(W / cols / (e.maxX - e.minX), 0.85 * H / rows / (e.maxY - e.minY));
+        if (scale > bestScale * 1.0001) {
+            bestScale = scale;
+            best = cols;
+        }
+    }
+    return best;
 }
 
 void requireFrame(const ParticleFrame& f, const std::string& what) {
@@ -133,7 +147,7 @@ RgbImage particlePanels(const Raster& dem, const std::vector<ParticleFrame>& fra
     const auto base = hillshadeColours(hillshade(dem));
     const Extent e = rasterExtent(dem);
     const int n = int(frames.size());
-    const auto vps = panelGrid(n, panelColumns(n), 0.0, 0.0, kSideStrip, kTitleStrip);
+    const auto vps = panelGrid(n, panelColumns(n, e, opt), 0.0, 0.0, kSideStrip, kTitleStrip);
     for (int i = 0; i < n; ++i) {
         auto ren = addRenderer(win, vps[i][0], vps[i][1], vps[i][2], vps[i][3]);
         addPlanBase(ren, dem, base, false);
@@ -313,7 +327,7 @@ RgbImage renderDepositMaps(const Raster& dem, const std::vector<DepositVariant>&
     const auto shade = hillshadeColours(hillshade(dem));
     const Extent e = rasterExtent(dem);
     const int n = int(variants.size());
-    const auto vps = panelGrid(n, panelColumns(n), 0.0, 0.0, kSideStrip, kTitleStrip);
+    const auto vps = panelGrid(n, panelColumns(n, e, opt), 0.0, 0.0, kSideStrip, kTitleStrip);
     for (int i = 0; i < n; ++i) {
         const auto& v = variants[i];
         auto colours = shade;
