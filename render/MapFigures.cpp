@@ -91,8 +91,22 @@ std::string timeLabel(double t) {
     return "t = " + formatNumber(t, std::abs(t - std::round(t)) < 1e-6 ? 0 : 1) + " s";
 }
 
-int panelColumns(int n) {
-    return n <= 1 ? 1 : (n <= 4 ? 2 : (n <= 9 ? 3 : 4));
+// The column count that draws the map largest: each panel keeps ~15 % of its height for its
+// label, and the map must fit both ways.
+int panelColumns(int n, const Extent& e, const FigureOptions& opt) {
+    const double W = kSideStrip * opt.width, H = kTitleStrip * opt.height;
+    int best = 1;
+    double bestScale = 0;
+    for (int cols = 1; cols <= n; ++cols) {
+        const int rows = (n + cols - 1) / cols;
+        const double scale =
+            std::min(W / cols / (e.maxX - e.minX), 0.85 * H / rows / (e.maxY - e.minY));
+        if (scale > bestScale * 1.0001) {
+            bestScale = scale;
+            best = cols;
+        }
+    }
+    return best;
 }
 
 void requireFrame(const ParticleFrame& f, const std::string& what) {
@@ -133,7 +147,7 @@ RgbImage particlePanels(const Raster& dem, const std::vector<ParticleFrame>& fra
     const auto base = hillshadeColours(hillshade(dem));
     const Extent e = rasterExtent(dem);
     const int n = int(frames.size());
-    const auto vps = panelGrid(n, panelColumns(n), 0.0, 0.0, kSideStrip, kTitleStrip);
+    const auto vps = panelGrid(n, panelColumns(n, e, opt), 0.0, 0.0, kSideStrip, kTitleStrip);
     for (int i = 0; i < n; ++i) {
         auto ren = addRenderer(win, vps[i][0], vps[i][1], vps[i][2], vps[i][3]);
         addPlanBase(ren, dem, base, false);
@@ -166,7 +180,9 @@ double speedOf(const ParticleFrame& f, std::size_t k) {
 }  // namespace
 
 RgbImage renderSourcePartsMap(const Raster& dem, const Raster& parts,
-                              const std::vector<ProfileTrack>& profiles, const FigureOptions& opt) {
+                              const std::vector<ProfileTrack>& profiles,
+                              const std::vector<std::array<double, 2>>& path,
+                              const FigureOptions& opt) {
     const std::string what = "Fig. 5 (source parts)";
     requireDem(dem, what);
     if (parts.cols() == 0) throw Error(what + ": the source-parts raster is empty");
@@ -203,6 +219,29 @@ RgbImage renderSourcePartsMap(const Raster& dem, const Raster& parts,
     const std::array<double, 4> vp{0.0, 0.0, kSideStrip, kTitleStrip};
     auto ren = addRenderer(win, vp[0], vp[1], vp[2], vp[3]);
     addPlanBase(ren, dem, colours, true);
+
+    // The travel path, under the profile lines.
+    const Rgb pathColour{0.08, 0.30, 0.75};
+    if (path.size() >= 2) {
+        vtkNew<vtkPoints> pts;
+        vtkNew<vtkCellArray> line;
+        line->InsertNextCell(static_cast<vtkIdType>(path.size()));
+        for (std::size_t i = 0; i < path.size(); ++i) {
+            pts->InsertNextPoint(path[i][0], path[i][1], 4);
+            line->InsertCellPoint(static_cast<vtkIdType>(i));
+        }
+        vtkNew<vtkPolyData> pd;
+        pd->SetPoints(pts);
+        pd->SetLines(line);
+        vtkNew<vtkPolyDataMapper> mapper;
+        mapper->SetInputData(pd);
+        vtkNew<vtkActor> actor;
+        actor->SetMapper(mapper);
+        actor->GetProperty()->SetColor(pathColour.r, pathColour.g, pathColour.b);
+        actor->GetProperty()->SetLineWidth(static_cast<float>(2.5 * opt.height / 1200.0 + 0.5));
+        actor->GetProperty()->LightingOff();
+        ren->AddActor(actor);
+    }
 
     // Profile lines with their end labels (I and I' for "I-I'").
     const int fs = fontPx(opt.height, 22);
@@ -248,7 +287,10 @@ RgbImage renderSourcePartsMap(const Raster& dem, const Raster& parts,
     addText(frame, "Source", kSideStrip + 0.01, 0.86, lfs, true, 0);
     addLegend(frame, legend, kSideStrip + 0.01, 0.84, lfs, opt.height);
     addText(frame, "\xe2\x80\x94  profile line", kSideStrip + 0.01, 0.62, lfs, false, 0);
-    addText(frame, elevationContourNote(dem), kSideStrip + 0.01, 0.57, fontPx(opt.height, 18),
+    if (path.size() >= 2)
+        addText(frame, "\xe2\x80\x94  travel path", kSideStrip + 0.01, 0.585, lfs, false, 0,
+                pathColour);
+    addText(frame, elevationContourNote(dem), kSideStrip + 0.01, 0.54, fontPx(opt.height, 18),
             false, 0);
     RgbImage img = ctx.capture();
     requireRendered(img, what);
@@ -285,7 +327,7 @@ RgbImage renderDepositMaps(const Raster& dem, const std::vector<DepositVariant>&
     const auto shade = hillshadeColours(hillshade(dem));
     const Extent e = rasterExtent(dem);
     const int n = int(variants.size());
-    const auto vps = panelGrid(n, panelColumns(n), 0.0, 0.0, kSideStrip, kTitleStrip);
+    const auto vps = panelGrid(n, panelColumns(n, e, opt), 0.0, 0.0, kSideStrip, kTitleStrip);
     for (int i = 0; i < n; ++i) {
         const auto& v = variants[i];
         auto colours = shade;

@@ -74,7 +74,7 @@ struct Simulation {
     BondNetwork network;
 };
 
-Simulation readSimulation(const fs::path& file) {
+Simulation readSimulation(const fs::path& file, bool paperFrame) {
     Hdf5File h(file, Hdf5File::Mode::ReadOnly);
     Simulation s;
     for (const char* a : {"origin_x", "origin_y"})
@@ -110,14 +110,28 @@ Simulation readSimulation(const fs::path& file) {
     s.monitors.time = require(h, "/series/time");
     const auto mpart = requireInts(h, "/monitors/part");
     s.monitors.part.assign(mpart.begin(), mpart.end());
-    s.monitors.velocity = require(h, "/series/monitor_velocity");
+    // The paper's Fig. 14 plots X/Y/Z in its own frame (+Y down the 320 deg dip direction);
+    // simulate writes both that and east/north/up.
+    if (paperFrame && h.exists("/series/monitor_velocity_paper")) {
+        s.monitors.velocity = h.readDoubles("/series/monitor_velocity_paper");
+        const double az = h.hasAttribute("/", "frame_y_azimuth_deg")
+                              ? h.numberAttribute("/", "frame_y_azimuth_deg")
+                              : std::nan("");
+        s.monitors.frameNote =
+            "Paper frame: +Y toward azimuth " +
+            (std::isfinite(az) ? std::to_string(std::lround(az)) : std::string("?")) +
+            "\xc2\xb0, +X 90\xc2\xb0 clockwise from it, Z up";
+    } else {
+        s.monitors.velocity = require(h, "/series/monitor_velocity");
+        s.monitors.frameNote = "X east, Y north, Z up";
+    }
     s.bonds.time = s.monitors.time;
     s.bonds.broken = require(h, "/series/broken_bonds");
     if (h.exists("/series/broken_bonds_by_part"))
         s.bonds.brokenByPart = h.readDoubles("/series/broken_bonds_by_part");
     if (h.exists("/bonds/pairs")) {
         const auto pairs = h.readInts("/bonds/pairs");
-        s.bonds.totalBonds = double(pairs.size() / 2);
+        s.bonds.totalBonds = static_cast<double>(pairs.size()) / 2.0;  // B x 2
         if (h.exists("/bonds/break_time")) {
             s.network.breakTime = h.readDoubles("/bonds/break_time");
             for (std::size_t b = 0; b + 1 < pairs.size(); b += 2)
@@ -162,6 +176,29 @@ std::vector<ProfileTrack> readProfileTracks(const fs::path& siteJson, double ox,
         }
     }
     return out;
+}
+
+std::vector<std::array<double, 2>> readPath(const fs::path& siteJson, double ox, double oy) {
+    const auto j = readJson(siteJson);
+    std::vector<std::array<double, 2>> out;
+    if (!j.contains("path")) return out;
+    try {
+        for (const auto& p : j.at("path"))
+            out.push_back({p.at(0).get<double>() - ox, p.at(1).get<double>() - oy});
+    } catch (const nlohmann::json::exception& e) {
+        throw IoError(siteJson.string(), std::string("path: ") + e.what());
+    }
+    return out;
+}
+
+// A single-map figure as tall as the DEM's shape needs (the map takes 80 % of the width and
+// 93 % of the height, see render/MapFigures.cpp), so a wide valley does not float in white;
+// never taller than `maxHeight` nor flatter than half the width. Even, for video encoders.
+int singleMapHeight(const Raster& dem, int width, int maxHeight) {
+    const double aspect = (dem.maxX() - dem.minX()) / (dem.maxY() - dem.minY());
+    const double h = 1.1 * 0.80 * width / aspect / 0.93;
+    const int out = int(std::clamp(h, 0.5 * width, double(maxHeight)));
+    return out - out % 2;
 }
 
 struct ProfileSet {
@@ -303,6 +340,11 @@ void RenderStage::declareOptions(OptionSet& o) const {
         .defaultValue(960)
         .min(320)
         .max(4000);
+    o.add("monitor_frame", OptionType::String,
+          "axes of Fig. 14: paper (the paper's X/Y/Z, /series/monitor_velocity_paper) or local "
+          "(east/north/up)")
+        .defaultValue("paper")
+        .choices({"paper", "local"});
     o.add("mp4", OptionType::Bool, "also encode the frames as MP4 when ffmpeg is on PATH")
         .defaultValue(true);
     o.add("paraview_stride", OptionType::Integer, "export every n-th snapshot to ParaView")
@@ -370,7 +412,8 @@ void RenderStage::run(StageContext& ctx) const {
 
     const fs::path simDir = ctx.inputDir("simulate"), analyseDir = ctx.inputDir("analyse");
     const fs::path siteDir = ctx.inputDir("terrain.site");
-    const Simulation sim = readSimulation(simDir / "simulation.h5");
+    const Simulation sim =
+        readSimulation(simDir / "simulation.h5", o.string("monitor_frame") == "paper");
     const double ox = sim.originX, oy = sim.originY;
     const Raster dem = readLocalRaster(ctx.inputDir("terrain.ingest") / "dem.tif", ox, oy);
     const auto variants = variantsOf(o, analyseDir);
@@ -394,9 +437,9 @@ void RenderStage::run(StageContext& ctx) const {
         const Raster parts = readLocalRaster(siteDir / "source_parts.tif", ox, oy);
         const auto tracks = readProfileTracks(siteDir / "site.json", ox, oy);
         timed("fig05", "fig05_source_parts.png", [&] {
-            return renderSourcePartsMap(
-                dem, parts, tracks,
-                {fig.width, fig.height, "Source parts I, II, III and profile lines"});
+            return renderSourcePartsMap(dem, parts, tracks, readPath(siteDir / "site.json", ox, oy),
+                                        {fig.width, singleMapHeight(dem, fig.width, fig.height),
+                                         "Source parts I, II, III and profile lines"});
         });
         tick("fig05");
     }
@@ -515,9 +558,10 @@ void RenderStage::run(StageContext& ctx) const {
         const auto t0 = std::chrono::steady_clock::now();
         const int w = int(o.integer("animation_width_px"));
         const auto frames = stride(sim.snapshots, o.integer("animation_stride"));
-        const auto r = writeAnimation(
-            ctx.output("frames"), o.flag("mp4") ? ctx.output("animation.mp4") : fs::path(), dem,
-            frames, speedMax, o.number("animation_fps"), {w, w * 3 / 4, ""}, stamp);
+        const auto r = writeAnimation(ctx.output("frames"),
+                                      o.flag("mp4") ? ctx.output("animation.mp4") : fs::path(), dem,
+                                      frames, speedMax, o.number("animation_fps"),
+                                      {w, singleMapHeight(dem, w, w * 3 / 4), ""}, stamp);
         const double s =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         report["figures"]["animation"] = {

@@ -57,6 +57,7 @@ void expectMatches(const std::string& name, const RgbImage& img, const ImageTole
 TEST(RenderFigures, SourcePartsMap) {
     const auto img = timed("fig05_source_parts", [] {
         return renderSourcePartsMap(synthetic::dem(), synthetic::parts(), synthetic::profiles(),
+                                    synthetic::path(),
                                     small("Fig. 5  Source parts and profile lines"));
     });
     expectMatches("fig05_source_parts", img, kFlat);
@@ -107,8 +108,9 @@ TEST(RenderFigures, SpeedPanels) {
 
 TEST(RenderFigures, MonitorVelocity) {
     const auto img = timed("fig14_monitor_velocity", [] {
-        return renderMonitorVelocity(synthetic::monitors(),
-                                     small("Fig. 14  Velocity of the monitoring points"));
+        MonitorSeries m = synthetic::monitors();
+        m.frameNote = "X east, Y north, Z up";
+        return renderMonitorVelocity(m, small("Fig. 14  Velocity of the monitoring points"));
     });
     expectMatches("fig14_monitor_velocity", img, kFlat);
 }

@@ -55,6 +55,8 @@ Upstream writeUpstream(const fs::path& root) {
     writeGeoTiff(inCrs(synthetic::parts()), u.dirs["terrain.site"] / "source_parts.tif", byte);
     nlohmann::json site = {
         {"kind", "chute"}, {"epsg", 32648}, {"profiles", nlohmann::json::array()}};
+    site["path"] = nlohmann::json::array();
+    for (const auto& q : synthetic::path()) site["path"].push_back({q[0] + kOx, q[1] + kOy});
     for (const auto& p : synthetic::profiles())
         site["profiles"].push_back({{"name", p.name},
                                     {"from", {p.fromX + kOx, p.fromY + kOy}},
@@ -99,6 +101,16 @@ Upstream writeUpstream(const fs::path& root) {
         const auto b = synthetic::bonds();
         h.write("/series/time", m.time);
         h.write("/series/monitor_velocity", m.velocity, {m.time.size(), m.part.size(), 3});
+        // The paper's frame: +Y toward azimuth 320 deg, +X 90 deg clockwise from it.
+        const double a = 320.0 * M_PI / 180.0;
+        std::vector<double> paper;
+        for (std::size_t i = 0; i < m.velocity.size(); i += 3) {
+            const double vx = m.velocity[i], vy = m.velocity[i + 1];
+            paper.insert(paper.end(), {vx * std::cos(a) - vy * std::sin(a),
+                                       vx * std::sin(a) + vy * std::cos(a), m.velocity[i + 2]});
+        }
+        h.write("/series/monitor_velocity_paper", paper, {m.time.size(), m.part.size(), 3});
+        h.setAttribute("/", "frame_y_azimuth_deg", 320.0);
         h.write("/monitors/part", std::vector<std::int32_t>(m.part.begin(), m.part.end()));
         h.write("/series/broken_bonds", b.broken);
         h.write("/series/broken_bonds_by_part", b.brokenByPart, {b.time.size(), 3});
@@ -165,6 +177,17 @@ TEST(RenderStage, RendersEveryFigureFromContractFiles) {
         EXPECT_EQ(img.width, 800);
         EXPECT_NO_THROW(requireRendered(img, f));
         EXPECT_EQ(readPngText(root / "out" / f).at("rockslide_stage_key"), "testkey");
+    }
+    // site.json's path is drawn on Fig. 5 (dark blue), in the right place: along y = 350 m.
+    {
+        const RgbImage f5 = readPng(root / "out/fig05_source_parts.png");
+        long blue = 0;
+        for (int y = 0; y < f5.height; ++y)
+            for (int x = 0; x < f5.width * 3 / 4; ++x) {
+                const auto* q = f5.pixel(x, y);
+                if (q[2] > 150 && q[0] < 60 && q[1] < 110) ++blue;
+            }
+        EXPECT_GT(blue, 300);
     }
     // 13 snapshots (0..60 s every 5 s), every 3rd animated: 0, 15, 30, 45, 60 s.
     EXPECT_TRUE(fs::exists(root / "out/frames/frame_0004.png"));
