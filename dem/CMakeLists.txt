@@ -7,3 +7,6 @@ endif()
 add_library(rockslide_dem STATIC ${srcs})
 target_link_libraries(rockslide_dem PUBLIC rockslide_pipeline Eigen3::Eigen OpenMP::OpenMP_CXX)
 target_compile_options(rockslide_dem PRIVATE ${ROCKSLIDE_WARNINGS})
+# Mirrored pair arithmetic must stay exact (no fused multiply-add contraction): see
+# detail/SimulationImpl.hpp.
+target_compile_options(rockslide_dem PRIVATE -ffp-contract=off)

@@ -321,33 +321,52 @@ std::int64_t Simulation::run(std::int64_t steps, const StepCallback& callback, s
     const double half = 0.5 * dt;
     const auto n = static_cast<std::int64_t>(size());
     std::int64_t done = 0;
+    // The second kick of a step is deferred into the next step's first loop (one pass over the
+    // particles instead of two) unless full-step velocities are needed (guards, callback, end
+    // of run). The arithmetic is the same either way: v += h a; v += h a; x += dt v.
+    bool pendingKick = false;
     for (; done < steps; ++done) {
-        // First kick and drift, with the largest displacement since the last list build.
+        // (Deferred second kick,) first kick and drift, with the largest displacement since the
+        // last list build.
         double maxDisp2 = 0.0;
+        const bool pend = pendingKick;
 #pragma omp parallel for num_threads(nt) schedule(static) reduction(max : maxDisp2)
         for (std::int64_t i = 0; i < n; ++i) {
             const std::uint8_t fl = m_flags[i];
             if (fl & FlagFixed) continue;
-            m_v[i] += half * m_invM[i] * m_f[i];
+            const double hm = half * m_invM[i];
+            if (pend) m_v[i] += hm * m_f[i];
+            m_v[i] += hm * m_f[i];
             m_x[i] += dt * m_v[i];
-            if (!(fl & FlagRotationLocked)) m_w[i] += half * m_invI[i] * m_t[i];
+            if (!(fl & FlagRotationLocked)) {
+                const double hi = half * m_invI[i];
+                if (pend) m_w[i] += hi * m_t[i];
+                m_w[i] += hi * m_t[i];
+            }
             maxDisp2 = std::max(maxDisp2, (m_x[i] - s.xRef[i]).squaredNorm());
         }
-        if (!s.listsValid || maxDisp2 > 0.25 * s.skin * s.skin) s.listsValid = false;
+        pendingKick = false;
+        if (maxDisp2 > 0.25 * s.skin * s.skin) s.listsValid = false;
         s.ensureLists(*this, nt);
         s.computeForces(*this, nt, dt);
-        // Second kick.
-#pragma omp parallel for num_threads(nt) schedule(static)
-        for (std::int64_t i = 0; i < n; ++i) {
-            const std::uint8_t fl = m_flags[i];
-            if (fl & FlagFixed) continue;
-            m_v[i] += half * m_invM[i] * m_f[i];
-            if (!(fl & FlagRotationLocked)) m_w[i] += half * m_invI[i] * m_t[i];
-        }
         ++m_step;
         m_time += dt;
-        if (m_settings.guardInterval > 0 && m_step % m_settings.guardInterval == 0) checkGuards();
-        if (callback && every > 0 && m_step % every == 0) {
+        const bool guardDue = m_settings.guardInterval > 0 && m_step % m_settings.guardInterval == 0;
+        const bool callbackDue = callback && every > 0 && m_step % every == 0;
+        if (guardDue || callbackDue || done + 1 == steps) {
+            // Second kick now: full-step velocities.
+#pragma omp parallel for num_threads(nt) schedule(static)
+            for (std::int64_t i = 0; i < n; ++i) {
+                const std::uint8_t fl = m_flags[i];
+                if (fl & FlagFixed) continue;
+                m_v[i] += half * m_invM[i] * m_f[i];
+                if (!(fl & FlagRotationLocked)) m_w[i] += half * m_invI[i] * m_t[i];
+            }
+        } else {
+            pendingKick = true;
+        }
+        if (guardDue) checkGuards();
+        if (callbackDue) {
             if (!callback(*this)) {
                 ++done;
                 break;
@@ -431,6 +450,7 @@ std::vector<std::int32_t> Simulation::contactCounts() const {
     for (std::size_t i = 0; i + 1 < s.pairStart.size(); ++i)
         for (std::int32_t k = s.pairStart[i]; k < s.pairStart[i + 1]; ++k) {
             const std::int32_t j = s.pairJ[k];
+            if (j < static_cast<std::int32_t>(i)) continue;
             const double rs = m_r[i] + m_r[j];
             if ((m_x[i] - m_x[j]).squaredNorm() < rs * rs) {
                 ++count[i];
@@ -466,11 +486,9 @@ double Simulation::bytesPerParticle() const {
     bytes += 5.0 * sizeof(double) * m_r.capacity();
     bytes += 2.0 * sizeof(std::int32_t) * m_material.capacity() + m_flags.capacity();
     bytes += sizeof(Vec3) * s.xRef.capacity();
-    bytes += sizeof(std::int32_t) * (s.pairStart.capacity() + s.pairJ.capacity() +
-                                     s.revStart.capacity() + s.revPair.capacity());
+    bytes += sizeof(std::int32_t) * (s.pairStart.capacity() + s.pairJ.capacity());
     bytes += sizeof(std::uint16_t) * s.pairLaw.capacity() + s.pairTouch.capacity();
-    bytes += sizeof(Vec3) * (s.pairShear.capacity() + s.pairF.capacity() + s.pairC.capacity());
-    bytes += sizeof(double) * s.pairH.capacity();
+    bytes += sizeof(Vec3) * s.pairShear.capacity();
     bytes += sizeof(std::int32_t) * (s.wallStart.capacity() + s.wallTri.capacity());
     bytes += sizeof(Vec3) * (s.slotNormal.capacity() + s.slotShear.capacity()) + s.slotCount.capacity();
     bytes += sizeof(std::int32_t) * (s.cellStart.capacity() + s.cellParticles.capacity());

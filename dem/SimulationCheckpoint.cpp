@@ -93,7 +93,7 @@ void Simulation::saveCheckpoint(const std::filesystem::path& path) const {
     w.pod(static_cast<std::uint8_t>(s.forcesValid));
     w.pod(s.skin);
     w.vec(s.xRef); w.vec(s.pairStart); w.vec(s.pairJ); w.vec(s.pairLaw); w.vec(s.pairShear);
-    w.vec(s.revStart); w.vec(s.revPair);
+    w.vec(s.pairTouch);
     w.vec(s.wallStart); w.vec(s.wallTri);
     w.vec(s.slotNormal); w.vec(s.slotShear); w.vec(s.slotEnergy); w.vec(s.slotCount);
     w.pod(s.dissFriction);
@@ -165,7 +165,7 @@ void Simulation::loadCheckpoint(const std::filesystem::path& path) {
     r.pod(lv); r.pod(fv);
     r.pod(s.skin);
     r.vec(s.xRef); r.vec(s.pairStart); r.vec(s.pairJ); r.vec(s.pairLaw); r.vec(s.pairShear);
-    r.vec(s.revStart); r.vec(s.revPair);
+    r.vec(s.pairTouch);
     r.vec(s.wallStart); r.vec(s.wallTri);
     r.vec(s.slotNormal); r.vec(s.slotShear); r.vec(s.slotEnergy); r.vec(s.slotCount);
     r.pod(s.dissFriction);
@@ -178,11 +178,6 @@ void Simulation::loadCheckpoint(const std::filesystem::path& path) {
         std::istringstream ms(r.str());
         mod->load(ms);
     }
-    const std::size_t np = s.pairJ.size();
-    s.pairF.assign(np, Vec3::Zero());
-    s.pairC.assign(np, Vec3::Zero());
-    s.pairH.assign(np, 0.0);
-    s.pairTouch.assign(np, 0);
     s.prepared = false;
     prepare();  // timestep from the loaded particles
     s.listsValid = lv != 0;

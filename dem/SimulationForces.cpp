@@ -1,7 +1,8 @@
-// Force evaluation: particle-particle contacts (per pair, into pair-indexed arrays), then one
-// pass per particle that sums its pairs in a fixed order, adds gravity and wall contacts; then
-// the modules; then local damping. Every sum has an order independent of the thread count, so
-// results are bit-identical for any number of threads.
+// Force evaluation: one pass per particle over its full neighbour list (each pair evaluated
+// from both sides with mirrored arithmetic, so the two forces are exact negatives), gravity and
+// wall contacts; then the modules; then local damping. A particle's sum runs in a fixed order
+// and only it is written, so results are bit-identical for any number of threads, with no
+// atomics, no reduction and no write to another particle.
 //
 // Contact law (per pair, n from j to i, overlap delta = r_i + r_j - |x_i - x_j|):
 //   normal   Fn = Fe(delta) - c_n v_n,  linear Fe = kn delta, Hertz Fe = 4/3 E* sqrt(R*) delta^1.5
@@ -77,57 +78,6 @@ inline void contactForce(const CompiledLaw& law, const Vec3& n, double delta, do
     nxFt = n.cross(ft);
 }
 
-template <bool Hertz, bool Mixed>
-void pairLoop(Simulation::Impl& s, std::span<const Vec3> x, std::span<const Vec3> v,
-              std::span<const Vec3> w, std::span<const double> r, std::span<const double> m,
-              double dt, int nt) {
-    const auto n = static_cast<std::int64_t>(x.size());
-    const std::int64_t nb = (n + kBlock - 1) / kBlock;
-#pragma omp parallel for num_threads(nt) schedule(dynamic, 1)
-    for (std::int64_t b = 0; b < nb; ++b) {
-        Tally tally;
-        const std::int64_t iEnd = std::min(n, (b + 1) * kBlock);
-        for (std::int64_t i = b * kBlock; i < iEnd; ++i) {
-            const Vec3 xi = x[i], vi = v[i], wi = w[i];
-            const double ri = r[i], mi = m[i];
-            for (std::int32_t k = s.pairStart[i]; k < s.pairStart[i + 1]; ++k) {
-                const std::int32_t j = s.pairJ[k];
-                const Vec3 d = xi - x[j];
-                const double rs = ri + r[j];
-                const double d2 = d.squaredNorm();
-                if (d2 >= rs * rs) {
-                    s.pairTouch[k] = 0;
-                    s.pairShear[k].setZero();
-                    continue;
-                }
-                const double dist = std::sqrt(d2);
-                const Vec3 nrm = dist > 0.0 ? Vec3(d / dist) : Vec3(0.0, 0.0, 1.0);
-                const double delta = rs - dist;
-                const double h = 0.5 * delta;
-                const Vec3 vrel = vi - v[j] - ((ri - h) * wi + (r[j] - h) * w[j]).cross(nrm);
-                const double meff = mi * m[j] / (mi + m[j]);
-                const double rEff = ri * r[j] / rs;
-                const CompiledLaw& law = s.compiled[s.pairLaw[k]];
-                if constexpr (Mixed) {
-                    if (law.hertz)
-                        contactForce<true>(law, nrm, delta, rEff, meff, vrel, dt, s.pairShear[k],
-                                           s.pairF[k], s.pairC[k], tally);
-                    else
-                        contactForce<false>(law, nrm, delta, rEff, meff, vrel, dt, s.pairShear[k],
-                                            s.pairF[k], s.pairC[k], tally);
-                } else {
-                    contactForce<Hertz>(law, nrm, delta, rEff, meff, vrel, dt, s.pairShear[k],
-                                        s.pairF[k], s.pairC[k], tally);
-                }
-                s.pairH[k] = h;
-                s.pairTouch[k] = 1;
-            }
-        }
-        s.blockFriction[b] = tally.friction;
-        s.blockDamping[b] = tally.damping;
-    }
-}
-
 // A candidate wall contact of one sphere.
 struct WallHit {
     Vec3 point;     // closest point on the wall
@@ -155,51 +105,58 @@ double springEnergy(const CompiledLaw& law, double delta, double rEff, const Vec
 
 }  // namespace
 
-void Simulation::Impl::computeForces(Simulation& sim, int nt, double stepDt) {
+template <bool Hertz, bool Mixed>
+void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt) {
     const auto n = static_cast<std::int64_t>(sim.size());
-    const double dt = stepDt;
     const std::int64_t nb = (n + kBlock - 1) / kBlock;
-    blockFriction.assign(static_cast<std::size_t>(nb), 0.0);
-    blockDamping.assign(static_cast<std::size_t>(nb), 0.0);
-
-    // Pass 1: pair forces. One kernel per model combination, chosen outside the loop.
-    bool anyHertz = false, anyLinear = false;
-    for (std::size_t k = 0; k < compiled.size(); ++k)
-        if (lawSet[k]) (compiled[k].hertz ? anyHertz : anyLinear) = true;
-    if (anyHertz && anyLinear)
-        pairLoop<false, true>(*this, sim.m_x, sim.m_v, sim.m_w, sim.m_r, sim.m_m, dt, nt);
-    else if (anyHertz)
-        pairLoop<true, false>(*this, sim.m_x, sim.m_v, sim.m_w, sim.m_r, sim.m_m, dt, nt);
-    else
-        pairLoop<false, false>(*this, sim.m_x, sim.m_v, sim.m_w, sim.m_r, sim.m_m, dt, nt);
-    for (std::int64_t b = 0; b < nb; ++b) {
-        dissFriction += blockFriction[b];
-        dissDamping += blockDamping[b];
-    }
-
-    // Pass 2: per particle, fixed order: gravity, own pairs, reverse pairs, walls.
     const Vec3 g = sim.m_settings.gravity;
     const WallMesh& mesh = sim.m_mesh;
     const int nPlanes = static_cast<int>(planes.size());
 #pragma omp parallel for num_threads(nt) schedule(dynamic, 1)
     for (std::int64_t b = 0; b < nb; ++b) {
-        Tally tally;
+        Tally tally, pairTally;  // pairs are seen twice: their tallies count half
         const std::int64_t iEnd = std::min(n, (b + 1) * kBlock);
         WallHit hits[kMaxHits];
         for (std::int64_t i = b * kBlock; i < iEnd; ++i) {
             const double ri = sim.m_r[i];
             Vec3 f = sim.m_m[i] * g;
             Vec3 t = Vec3::Zero();
+            const Vec3 xi = sim.m_x[i], vi = sim.m_v[i], wi = sim.m_w[i];
+            const double mi = sim.m_m[i];
             for (std::int32_t k = pairStart[i]; k < pairStart[i + 1]; ++k) {
-                if (!pairTouch[k]) continue;
-                f += pairF[k];
-                t -= (ri - pairH[k]) * pairC[k];
-            }
-            for (std::int32_t q = revStart[i]; q < revStart[i + 1]; ++q) {
-                const std::int32_t k = revPair[q];
-                if (!pairTouch[k]) continue;
-                f -= pairF[k];
-                t -= (ri - pairH[k]) * pairC[k];
+                const std::int32_t j = pairJ[k];
+                const Vec3 d = xi - sim.m_x[j];
+                const double rj = sim.m_r[j];
+                const double rs = ri + rj;
+                const double d2 = d.squaredNorm();
+                if (d2 >= rs * rs) {
+                    if (pairTouch[k]) {
+                        pairTouch[k] = 0;
+                        pairShear[k].setZero();
+                    }
+                    continue;
+                }
+                const double dist = std::sqrt(d2);
+                const Vec3 nrm = dist > 0.0 ? Vec3(d / dist) : Vec3(0.0, 0.0, (i < j) ? 1.0 : -1.0);
+                const double delta = rs - dist;
+                const double h = 0.5 * delta;
+                const Vec3 vrel = (vi - sim.m_v[j]) - ((ri - h) * wi + (rj - h) * sim.m_w[j]).cross(nrm);
+                const double mj = sim.m_m[j];
+                const double meff = mi * mj / (mi + mj);
+                const double rEff = ri * rj / rs;
+                const CompiledLaw& law = compiled[pairLaw[k]];
+                Vec3 force, nxFt;
+                if constexpr (Mixed) {
+                    if (law.hertz)
+                        contactForce<true>(law, nrm, delta, rEff, meff, vrel, dt, pairShear[k], force, nxFt, pairTally);
+                    else
+                        contactForce<false>(law, nrm, delta, rEff, meff, vrel, dt, pairShear[k], force, nxFt, pairTally);
+                } else {
+                    contactForce<Hertz>(law, nrm, delta, rEff, meff, vrel, dt, pairShear[k], force, nxFt, pairTally);
+                }
+                pairTouch[k] = 1;
+                f += force;
+                t -= (ri - h) * nxFt;
             }
 
             // Walls: collect touching features.
@@ -279,8 +236,6 @@ void Simulation::Impl::computeForces(Simulation& sim, int nt, double stepDt) {
                 oldS[a] = slotShear[i * kWallSlots + a];
             }
             int nNew = 0;
-            const Vec3 vi = sim.m_v[i], wi = sim.m_w[i];
-            const double mi = sim.m_m[i];
             for (int h = 0; h < nh; ++h) {
                 const WallHit& hit = hits[h];
                 int best = -1;
@@ -317,9 +272,27 @@ void Simulation::Impl::computeForces(Simulation& sim, int nt, double stepDt) {
             sim.m_f[i] = f;
             sim.m_t[i] = t;
         }
-        blockFriction[b] = tally.friction;
-        blockDamping[b] = tally.damping;
+        blockFriction[b] = tally.friction + 0.5 * pairTally.friction;
+        blockDamping[b] = tally.damping + 0.5 * pairTally.damping;
     }
+}
+
+void Simulation::Impl::computeForces(Simulation& sim, int nt, double stepDt) {
+    const auto n = static_cast<std::int64_t>(sim.size());
+    const double dt = stepDt;
+    const std::int64_t nb = (n + kBlock - 1) / kBlock;
+    blockFriction.assign(static_cast<std::size_t>(nb), 0.0);
+    blockDamping.assign(static_cast<std::size_t>(nb), 0.0);
+    // One kernel per model combination, chosen here, outside the loops.
+    bool anyHertz = false, anyLinear = false;
+    for (std::size_t k = 0; k < compiled.size(); ++k)
+        if (lawSet[k]) (compiled[k].hertz ? anyHertz : anyLinear) = true;
+    if (anyHertz && anyLinear)
+        forcePass<false, true>(sim, nt, dt);
+    else if (anyHertz)
+        forcePass<true, false>(sim, nt, dt);
+    else
+        forcePass<false, false>(sim, nt, dt);
     for (std::int64_t b = 0; b < nb; ++b) {
         dissFriction += blockFriction[b];
         dissDamping += blockDamping[b];
@@ -377,6 +350,7 @@ double Simulation::Impl::elasticEnergy(const Simulation& sim) const {
     for (std::int64_t i = 0; i < n; ++i) {
         for (std::int32_t k = pairStart[i]; k < pairStart[i + 1]; ++k) {
             const std::int32_t j = pairJ[k];
+            if (j < i) continue;
             const double rs = sim.m_r[i] + sim.m_r[j];
             const double dist = (sim.m_x[i] - sim.m_x[j]).norm();
             if (dist >= rs) continue;

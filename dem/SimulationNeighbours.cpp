@@ -245,13 +245,14 @@ void Simulation::Impl::ensureLists(Simulation& sim, int nt) {
     // Keep the old list to carry tangential histories over.
     std::vector<std::int32_t> oldStart = std::move(pairStart), oldJ = std::move(pairJ);
     std::vector<Vec3> oldShear = std::move(pairShear);
+    std::vector<std::uint8_t> oldTouch = std::move(pairTouch);
     const auto& x = sim.m_x;
     const auto& r = sim.m_r;
     detail::buildCsr(n, nt, pairStart, pairJ, [&](std::int64_t i, std::vector<std::int32_t>& out) {
         const Vec3 xi = x[i];
         const double ri = r[i] + skin;
         grid.forNeighbours(xi, [&](std::int32_t j) {
-            if (j <= i) return;
+            if (j == i) return;
             const double cut = ri + r[j];
             if ((x[j] - xi).squaredNorm() < cut * cut) out.push_back(j);
         });
@@ -260,9 +261,6 @@ void Simulation::Impl::ensureLists(Simulation& sim, int nt) {
     const std::size_t np = pairJ.size();
     pairShear.assign(np, Vec3::Zero());
     pairLaw.resize(np);
-    pairF.resize(np);
-    pairC.resize(np);
-    pairH.resize(np);
     pairTouch.assign(np, 0);
     const auto oldN = static_cast<std::int64_t>(oldStart.empty() ? 0 : oldStart.size() - 1);
 #pragma omp parallel for num_threads(nt) schedule(dynamic, 256)
@@ -274,17 +272,11 @@ void Simulation::Impl::ensureLists(Simulation& sim, int nt) {
             const std::int32_t j = pairJ[k];
             pairLaw[k] = static_cast<std::uint16_t>(mi * nMaterials + sim.m_material[j]);
             while (ko < koEnd && oldJ[ko] < j) ++ko;
-            if (ko < koEnd && oldJ[ko] == j) pairShear[k] = oldShear[ko];
+            if (ko < koEnd && oldJ[ko] == j) {
+                pairShear[k] = oldShear[ko];
+                pairTouch[k] = oldTouch[ko];
+            }
         }
-    }
-    // Reverse index: for each particle, the pairs where it is j (ascending pair index).
-    revStart.assign(static_cast<std::size_t>(n + 1), 0);
-    for (std::size_t k = 0; k < np; ++k) ++revStart[pairJ[k] + 1];
-    for (std::int64_t i = 0; i < n; ++i) revStart[i + 1] += revStart[i];
-    revPair.resize(np);
-    {
-        std::vector<std::int32_t> fill(revStart.begin(), revStart.end() - 1);
-        for (std::size_t k = 0; k < np; ++k) revPair[fill[pairJ[k]]++] = static_cast<std::int32_t>(k);
     }
 
     // Wall candidates.

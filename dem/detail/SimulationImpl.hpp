@@ -60,18 +60,19 @@ struct Simulation::Impl {
     bool prepared = false;
     double dt = 0.0;
 
-    // Neighbour list (half list, i < j, j ascending per i) and per-pair state.
+    // Neighbour list: a FULL list (each pair appears as (i, j) and (j, i), j ascending per i),
+    // so one pass per particle computes its forces with no reduction and no write to another
+    // particle. Both copies of a pair are evaluated with mirrored arithmetic (x_j - x_i is the
+    // exact negation of x_i - x_j, + and * commute exactly in IEEE 754), so the two forces are
+    // exact negatives and the two shear histories stay exact negatives of each other:
+    // Newton's third law holds bit for bit, results are independent of the thread count.
     bool listsValid = false;
     double skin = 0.0;
     std::vector<Vec3> xRef;  // positions at the last build
     std::vector<std::int32_t> pairStart, pairJ;
     std::vector<std::uint16_t> pairLaw;
-    std::vector<Vec3> pairShear;  // incremental shear force (history)
-    // Per-step outputs of the pair kernel, reduced per particle in a fixed order.
-    std::vector<Vec3> pairF, pairC;  // force on i; n x Ft
-    std::vector<double> pairH;       // half overlap (lever arm r - h)
+    std::vector<Vec3> pairShear;  // incremental shear force on i (history)
     std::vector<std::uint8_t> pairTouch;
-    std::vector<std::int32_t> revStart, revPair;  // pairs where the particle is j
 
     // Wall candidates (CSR per particle) and history slots.
     std::vector<std::int32_t> wallStart, wallTri;
@@ -92,6 +93,8 @@ struct Simulation::Impl {
     // Zeroes forces and torques, adds gravity, contacts, walls, modules, local damping.
     // stepDt: the time since the last evaluation (shear increments, dissipation); 0 at start.
     void computeForces(Simulation& sim, int nt, double stepDt);
+    template <bool Hertz, bool Mixed>
+    void forcePass(Simulation& sim, int nt, double dt);
     double elasticEnergy(const Simulation& sim) const;
 };
 
