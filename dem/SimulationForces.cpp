@@ -46,15 +46,18 @@ inline void contactForce(const CompiledLaw& law, const Vec3& n, double delta, do
         kn = law.kn;
         kt = law.ks;
     }
-    const double cn = law.cSqrtN * std::sqrt(meff * kn) + law.cMassN * meff;
+    const double cn = (law.cSqrtN != 0.0 ? law.cSqrtN * std::sqrt(meff * kn) : 0.0) + law.cMassN * meff;
     const double fn = fe - cn * vn;
     // Keep the shear force in the current tangent plane (rigid rotation of the contact).
     Vec3 fs = shear;
     const double fs2 = fs.squaredNorm();
     if (fs2 > 0.0) {
-        fs -= fs.dot(n) * n;
-        const double p2 = fs.squaredNorm();
-        if (p2 > 0.0) fs *= std::sqrt(fs2 / p2);
+        const double fsn = fs.dot(n);
+        if (fsn != 0.0) {
+            fs -= fsn * n;
+            const double p2 = fs2 - fsn * fsn;  // |fs - (fs.n) n|^2 for a unit n
+            if (p2 > 0.0) fs *= std::sqrt(fs2 / p2);
+        }
     }
     fs -= (kt * dt) * vt;
     const double lim = law.mu * std::abs(fn);
@@ -69,7 +72,7 @@ inline void contactForce(const CompiledLaw& law, const Vec3& n, double delta, do
         if (kt > 0.0) tally.friction -= (lim * lim - fs2) / (2.0 * kt);
         tally.damping += cn * vn * vn * dt;
     } else {
-        const double ct = law.cSqrtT * std::sqrt(meff * kt) + law.cMassT * meff;
+        const double ct = (law.cSqrtT != 0.0 ? law.cSqrtT * std::sqrt(meff * kt) : 0.0) + law.cMassT * meff;
         ft = fs - ct * vt;
         tally.damping += (cn * vn * vn + ct * vt.squaredNorm()) * dt;
     }
@@ -125,8 +128,9 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt) {
             const double mi = sim.m_m[i];
             for (std::int32_t k = pairStart[i]; k < pairStart[i + 1]; ++k) {
                 const std::int32_t j = pairJ[k];
-                const Vec3 d = xi - sim.m_x[j];
-                const double rj = sim.m_r[j];
+                const Packed& pj = packed[j];
+                const Vec3 d = xi - Vec3(pj.x, pj.y, pj.z);
+                const double rj = pj.r;
                 const double rs = ri + rj;
                 const double d2 = d.squaredNorm();
                 if (d2 >= rs * rs) {
@@ -137,11 +141,12 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt) {
                     continue;
                 }
                 const double dist = std::sqrt(d2);
-                const Vec3 nrm = dist > 0.0 ? Vec3(d / dist) : Vec3(0.0, 0.0, (i < j) ? 1.0 : -1.0);
+                const Vec3 nrm = dist > 0.0 ? Vec3(d * (1.0 / dist)) : Vec3(0.0, 0.0, (i < j) ? 1.0 : -1.0);
                 const double delta = rs - dist;
                 const double h = 0.5 * delta;
-                const Vec3 vrel = (vi - sim.m_v[j]) - ((ri - h) * wi + (rj - h) * sim.m_w[j]).cross(nrm);
-                const double mj = sim.m_m[j];
+                const Vec3 vrel = (vi - Vec3(pj.vx, pj.vy, pj.vz)) -
+                                  ((ri - h) * wi + (rj - h) * Vec3(pj.wx, pj.wy, pj.wz)).cross(nrm);
+                const double mj = pj.m;
                 const double meff = mi * mj / (mi + mj);
                 const double rEff = ri * rj / rs;
                 const CompiledLaw& law = compiled[pairLaw[k]];
@@ -283,6 +288,12 @@ void Simulation::Impl::computeForces(Simulation& sim, int nt, double stepDt) {
     const std::int64_t nb = (n + kBlock - 1) / kBlock;
     blockFriction.assign(static_cast<std::size_t>(nb), 0.0);
     blockDamping.assign(static_cast<std::size_t>(nb), 0.0);
+    packed.resize(static_cast<std::size_t>(n));
+#pragma omp parallel for num_threads(nt) schedule(static)
+    for (std::int64_t i = 0; i < n; ++i) {
+        const Vec3 &x = sim.m_x[i], &v = sim.m_v[i], &w = sim.m_w[i];
+        packed[i] = {x.x(), x.y(), x.z(), sim.m_r[i], v.x(), v.y(), v.z(), sim.m_m[i], w.x(), w.y(), w.z(), 0.0};
+    }
     // One kernel per model combination, chosen here, outside the loops.
     bool anyHertz = false, anyLinear = false;
     for (std::size_t k = 0; k < compiled.size(); ++k)

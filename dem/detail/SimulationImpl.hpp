@@ -73,6 +73,13 @@ struct Simulation::Impl {
     std::vector<std::uint16_t> pairLaw;
     std::vector<Vec3> pairShear;  // incremental shear force on i (history)
     std::vector<std::uint8_t> pairTouch;
+    // What the pair kernel reads of a neighbour, packed in one 96-byte record (position,
+    // radius, velocity, mass, angular velocity): one or two cache lines per neighbour instead
+    // of five arrays. Refreshed from the public arrays at each force evaluation.
+    struct Packed {
+        double x, y, z, r, vx, vy, vz, m, wx, wy, wz, pad;
+    };
+    std::vector<Packed> packed;
 
     // Wall candidates (CSR per particle) and history slots.
     std::vector<std::int32_t> wallStart, wallTri;

@@ -1,0 +1,241 @@
+// Simulation: bit-identical results for any thread count, checkpoint/resume bit-identity,
+// guard rails, neighbour pairs, fixed particles, missing laws.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include "dem/Simulation.hpp"
+#include "pipeline/Errors.hpp"
+
+using namespace rockslide;
+using namespace rockslide::dem;
+
+namespace {
+
+// A small avalanche: 3000 polydisperse spheres falling onto a bumpy triangulated slope with
+// side planes; linear contacts, friction, damping: all code paths (pairs, faces, edges,
+// vertices, planes, rebuilds).
+std::unique_ptr<Simulation> makeAvalanche(int threads) {
+    SimulationSettings s;
+    s.threads = threads;
+    s.timestepSafety = 0.2;
+    s.guardInterval = 10;
+    auto sim = std::make_unique<Simulation>(s);
+    ContactLaw law = ContactLaw::linear(1e5, 5e4, 0.4, 0.3);
+    ContactLaw wall = ContactLaw::linear(1e5, 5e4, 0.3, 0.3);
+    sim->setContactLaw(0, 0, law);
+    sim->setContactLaw(0, 1, wall);
+    sim->setContactLaw(0, 2, wall);
+    WallMesh m;
+    const int nx = 30, ny = 10;
+    for (int j = 0; j <= ny; ++j)
+        for (int i = 0; i <= nx; ++i)
+            m.vertices.emplace_back(i * 0.2, j * 0.2, -0.35 * i * 0.2 + 0.03 * std::sin(i * 1.3 + j * 0.7));
+    for (int j = 0; j < ny; ++j)
+        for (int i = 0; i < nx; ++i) {
+            const int a = j * (nx + 1) + i;
+            m.triangles.push_back({a, a + 1, a + nx + 2});
+            m.triangles.push_back({a, a + nx + 2, a + nx + 1});
+            m.surfaceIds.push_back(i < 15 ? 0 : 1);
+            m.surfaceIds.push_back(i < 15 ? 0 : 1);
+        }
+    sim->setWallMesh(m);
+    sim->setSurfaceMaterial(0, 1);
+    sim->setSurfaceMaterial(1, 2);
+    sim->addPlane(Vec3(0, 0, 0), Vec3(0, 1, 0), 1);
+    sim->addPlane(Vec3(0, 2, 0), Vec3(0, -1, 0), 1);
+    // A dense two-layer block just above the slope, thrown down onto it.
+    std::mt19937_64 rng(42);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    for (int layer = 0; layer < 2; ++layer)
+        for (int iy = 0; iy < 50; ++iy)
+            for (int ix = 0; ix < 31; ++ix) {
+                const double x = 0.1 + 0.036 * ix + 0.018 * layer, y = 0.05 + 0.036 * iy;
+                const Vec3 p(x, y, -0.35 * x + 0.06 + 0.034 * layer);
+                const auto id = sim->addParticle(p, 0.014 + 0.006 * u(rng), 2600.0);
+                sim->velocities()[id] = Vec3(0.5, 0.0, -2.0);
+            }
+    return sim;
+}
+
+bool bitEqual(std::span<const Vec3> a, std::span<const Vec3> b) {
+    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Vec3)) == 0;
+}
+
+}  // namespace
+
+TEST(Simulation, ResultsIdenticalForAnyThreadCount) {
+    auto a = makeAvalanche(1);
+    auto b = makeAvalanche(2);
+    auto c = makeAvalanche(3);
+    for (auto* s : {a.get(), b.get(), c.get()}) s->run(400);
+    ASSERT_GT(a->coordinationNumber(), 0.25);  // a contact phase was reached
+    ASSERT_GT(a->wallContactCount(), 100u);
+    EXPECT_TRUE(bitEqual(a->positions(), b->positions()));
+    EXPECT_TRUE(bitEqual(a->positions(), c->positions()));
+    EXPECT_TRUE(bitEqual(a->velocities(), b->velocities()));
+    EXPECT_TRUE(bitEqual(a->angularVelocities(), c->angularVelocities()));
+    EXPECT_EQ(a->energy().dissipatedFriction, c->energy().dissipatedFriction);
+    EXPECT_EQ(a->energy().dissipatedDamping, b->energy().dissipatedDamping);
+}
+
+TEST(Simulation, NewtonsThirdLawIsExact) {
+    auto a = makeAvalanche(2);
+    a->settings().gravity = Vec3::Zero();
+    a->run(0);
+    // Without walls and gravity the pair forces sum to zero bit for bit: drop the walls by
+    // checking a wall-free copy.
+    Simulation free(a->settings());
+    free.setContactLaw(0, 0, *a->contactLaw(0, 0));
+    for (std::size_t i = 0; i < a->size(); ++i) {
+        free.addParticle(Vec3(i % 20, (i / 20) % 20, i / 400) * 0.035, 0.018, 2600.0);
+        free.velocities()[i] = Vec3(std::sin(i), std::cos(3.0 * i), std::sin(7.0 * i)) * 0.5;
+    }
+    free.run(0);
+    ASSERT_GT(free.coordinationNumber(), 0.5);
+    free.run(200);
+    Vec3 momentum = Vec3::Zero();
+    for (std::size_t i = 0; i < free.size(); ++i) momentum += free.masses()[i] * free.velocities()[i];
+    Vec3 initial = Vec3::Zero();
+    double scale = 0.0;  // sum of |m v|: the size of the rounding of the momentum sum
+    for (std::size_t i = 0; i < free.size(); ++i) {
+        initial += free.masses()[i] * Vec3(std::sin(i), std::cos(3.0 * i), std::sin(7.0 * i)) * 0.5;
+        scale += free.masses()[i] * free.velocities()[i].norm();
+    }
+    EXPECT_LT((momentum - initial).norm(), 1e-13 * scale);
+}
+
+TEST(Simulation, CheckpointResumeIsBitIdentical) {
+    const auto dir = std::filesystem::temp_directory_path() / "rockslide_dem_ckpt_test";
+    std::filesystem::create_directories(dir);
+    const auto file = dir / "state.ckpt";
+    auto ref = makeAvalanche(2);
+    ref->run(600);
+    auto first = makeAvalanche(2);
+    first->run(250);
+    first->saveCheckpoint(file);
+    EXPECT_FALSE(std::filesystem::exists(file.string() + ".tmp"));
+    auto resumed = makeAvalanche(1);  // a fresh simulation, other thread count
+    resumed->loadCheckpoint(file);
+    EXPECT_EQ(resumed->step(), 250);
+    resumed->run(350);
+    EXPECT_EQ(resumed->step(), ref->step());
+    EXPECT_EQ(resumed->time(), ref->time());
+    EXPECT_TRUE(bitEqual(resumed->positions(), ref->positions()));
+    EXPECT_TRUE(bitEqual(resumed->velocities(), ref->velocities()));
+    EXPECT_TRUE(bitEqual(resumed->angularVelocities(), ref->angularVelocities()));
+    EXPECT_EQ(resumed->energy().total(), ref->energy().total());
+    EXPECT_EQ(resumed->neighbourRebuilds(), ref->neighbourRebuilds());
+    // A corrupt file is refused, naming the file.
+    {
+        std::string bytes;
+        {
+            std::ifstream in(file, std::ios::binary);
+            bytes.assign(std::istreambuf_iterator<char>(in), {});
+        }
+        bytes[bytes.size() / 2] ^= 0x5a;
+        std::ofstream(dir / "bad.ckpt", std::ios::binary) << bytes;
+        auto other = makeAvalanche(1);
+        EXPECT_THROW(other->loadCheckpoint(dir / "bad.ckpt"), IoError);
+    }
+    std::filesystem::remove_all(dir);
+}
+
+TEST(Simulation, GuardRailsNameStepAndParticle) {
+    {  // runaway speed
+        SimulationSettings s;
+        s.maxSpeed = 5.0;
+        s.guardInterval = 1;
+        Simulation sim(s);
+        sim.setContactLaw(0, 0, ContactLaw::linear(1e5, 1e5, 0.5));
+        sim.addParticle(Vec3(0, 0, 0), 0.01, 2500);
+        sim.addParticle(Vec3(1, 0, 0), 0.01, 2500);
+        try {
+            sim.run(100000);
+            FAIL() << "no error";
+        } catch (const SimulationError& e) {
+            EXPECT_GE(e.particle(), 0);
+            EXPECT_GT(e.step(), 0);
+            EXPECT_NE(std::string(e.what()).find("runaway speed"), std::string::npos);
+        }
+    }
+    {  // lost particle
+        SimulationSettings s;
+        s.domainMin = Vec3(-1, -1, -1);
+        s.domainMax = Vec3(1, 1, 1);
+        s.guardInterval = 1;
+        Simulation sim(s);
+        sim.setContactLaw(0, 0, ContactLaw::linear(1e5, 1e5, 0.5));
+        sim.addParticle(Vec3(0, 0, 0), 0.01, 2500);
+        sim.addParticle(Vec3(0.5, 0, 0), 0.01, 2500);
+        try {
+            sim.run(100000);
+            FAIL() << "no error";
+        } catch (const SimulationError& e) {
+            EXPECT_EQ(e.particle(), 0);  // both fall; the lower index is reported first
+            EXPECT_NE(std::string(e.what()).find("lost"), std::string::npos);
+        }
+        // Freeze policy: counted, not an error.
+        Simulation sim2(s);
+        sim2.settings().lostPolicy = LostPolicy::Freeze;
+        sim2.setContactLaw(0, 0, ContactLaw::linear(1e5, 1e5, 0.5));
+        sim2.addParticle(Vec3(0, 0, 0), 0.01, 2500);
+        sim2.run(10000);
+        EXPECT_EQ(sim2.lostCount(), 1u);
+        EXPECT_TRUE(sim2.isLost(0));
+    }
+    {  // NaN
+        Simulation sim;
+        sim.settings().guardInterval = 1;
+        sim.setContactLaw(0, 0, ContactLaw::linear(1e5, 1e5, 0.5));
+        sim.addParticle(Vec3(0, 0, 0), 0.01, 2500);
+        sim.velocities()[0] = Vec3(std::nan(""), 0, 0);
+        EXPECT_THROW(sim.run(10), SimulationError);
+    }
+    {  // timestep above the critical one
+        SimulationSettings s;
+        s.timestep = 1.0;
+        Simulation sim(s);
+        sim.setContactLaw(0, 0, ContactLaw::linear(1e5, 1e5, 0.5));
+        sim.addParticle(Vec3(0, 0, 0), 0.01, 2500);
+        try {
+            sim.run(1);
+            FAIL() << "no error";
+        } catch (const SimulationError& e) {
+            EXPECT_NE(std::string(e.what()).find("critical"), std::string::npos);
+        }
+    }
+    {  // missing law
+        Simulation sim;
+        sim.setContactLaw(0, 0, ContactLaw::linear(1e5, 1e5, 0.5));
+        sim.addParticle(Vec3(0, 0, 0), 0.01, 2500, 0);
+        sim.addParticle(Vec3(1, 0, 0), 0.01, 2500, 1);
+        EXPECT_THROW(sim.run(1), SimulationError);
+        EXPECT_THROW(sim.setContactLaw(0, 1, ContactLaw::linear(-1, 1, 0.5)), ConfigError);
+    }
+}
+
+TEST(Simulation, FixedParticlesHoldAndNeighbourPairs) {
+    Simulation sim;
+    sim.setContactLaw(0, 0, ContactLaw::linear(1e5, 1e5, 0.5, 0.5));
+    sim.addParticle(Vec3(0, 0, 0), 0.01, 2500, 0, 7);
+    sim.addParticle(Vec3(0.0205, 0, 0), 0.01, 2500, 0, 7);
+    sim.addParticle(Vec3(0.05, 0, 0), 0.01, 2500, 0, 8);
+    const auto pairs = sim.neighbourPairs(0.001);
+    ASSERT_EQ(pairs.size(), 1u);
+    EXPECT_EQ(pairs[0], std::make_pair(0, 1));
+    EXPECT_EQ(sim.neighbourPairs(0.01).size(), 2u);
+    sim.setGroupFixed(7, true);
+    sim.run(1000);
+    EXPECT_EQ(sim.positions()[0], Vec3(0, 0, 0));
+    EXPECT_EQ(sim.positions()[1], Vec3(0.0205, 0, 0));
+    EXPECT_LT(sim.positions()[2].z(), -0.01);  // group 8 falls
+    sim.setGroupFixed(7, false);
+    sim.run(100);
+    EXPECT_LT(sim.positions()[0].z(), 0.0);
+}
