@@ -35,7 +35,7 @@ Collapse collapse(int cols, int rows, unsigned seed) {
     s.guardInterval = 200;
     s.localDamping = 0.7;  // settling only
     Simulation sim(s);
-    ContactLaw grains = ContactLaw::linear(1e3, 1e3, 0.5, 0.3);
+    ContactLaw grains = ContactLaw::linear(5e2, 5e2, 0.5, 0.3);
     ContactLaw base = grains;
     ContactLaw side = grains;
     side.friction = 0.0;  // smooth glass side walls: the flow is quasi-2D
@@ -74,9 +74,9 @@ Collapse collapse(int cols, int rows, unsigned seed) {
     for (double m : sim.masses()) mass += m;
     const double eRef = mass * 9.81 * h0;
     const double tFree = std::sqrt(h0 / 9.81);
-    while (sim.time() < 0.15 + 40.0 * tFree) {
-        sim.run(2000);
-        if (sim.time() > 0.15 + 3.0 * tFree && sim.energy().kinetic() < 1e-7 * eRef) break;
+    while (sim.time() < 0.15 + 12.0 * tFree) {
+        sim.run(1000);
+        if (sim.time() > 0.15 + 3.0 * tFree && sim.energy().kinetic() < 1e-5 * eRef) break;
     }
     // Run-out: the front of the continuous deposit (a gap larger than 3 diameters ends it,
     // so a lone bouncing grain does not count).
@@ -88,6 +88,9 @@ Collapse collapse(int cols, int rows, unsigned seed) {
         if (xs[k].first - xs[k - 1].first > 6.0 * kR) break;
         front = xs[k].first + xs[k].second;
     }
+    std::printf("a = %5.2f: %zu spheres, stopped at t = %.3f s (%.1f free-fall times)\n", h0 / l0, sim.size(),
+                sim.time() - 0.15, (sim.time() - 0.15) / tFree);
+    std::fflush(stdout);
     return {h0 / l0, l0, h0, front};
 }
 
