@@ -4,11 +4,19 @@
 #include <cstdlib>
 #include <exception>
 #include <string>
+#include <unistd.h>
 
 #include "dem/bench/AvalancheScenario.hpp"
 
 int main(int argc, char** argv) {
     using namespace rockslide::dem;
+    // On a shared, oversubscribed machine spinning OpenMP threads wait a whole time slice at
+    // each barrier (measured: 2 threads > 10x slower). libgomp reads OMP_WAIT_POLICY when it
+    // loads, so set it to passive (unless the caller chose) and restart this executable.
+    if (!std::getenv("OMP_WAIT_POLICY")) {
+        setenv("OMP_WAIT_POLICY", "passive", 1);
+        execv("/proc/self/exe", argv);  // returns only on failure: go on with the default
+    }
     if (argc < 2 || std::string(argv[1]) != "avalanche") {
         std::fprintf(stderr, "usage: rockslide-bench avalanche --threads T [--steps N] [--data DIR] [--skin S] [--resume CKPT] [--save CKPT]\n");
         return 2;
@@ -45,6 +53,7 @@ int main(int argc, char** argv) {
         std::printf("particles=%zu steps=%lld loop_time_s=%.3f rebuilds=%lld Z=%.3f bytes_per_particle=%.0f\n",
                     r.particles, static_cast<long long>(r.steps), r.loopSeconds,
                     static_cast<long long>(r.rebuilds), r.coordinationNumber, r.bytesPerParticle);
+        std::printf("omp_wait_policy=%s\n", std::getenv("OMP_WAIT_POLICY") ? std::getenv("OMP_WAIT_POLICY") : "default");
         std::printf("mean_downslope_velocity_m_s=%.3f (peers at step 20000: 31.2)\n", r.meanDownslopeVelocity);
         std::printf("avalanche-bench threads=%d particle_steps_per_s=%.4g\n", r.threads, r.particleStepsPerSecond);
     } catch (const std::exception& e) {

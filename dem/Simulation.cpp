@@ -492,6 +492,7 @@ double Simulation::bytesPerParticle() const {
     bytes += sizeof(std::int32_t) * (s.wallStart.capacity() + s.wallTri.capacity());
     bytes += sizeof(Vec3) * (s.slotNormal.capacity() + s.slotShear.capacity()) + s.slotCount.capacity();
     bytes += sizeof(std::int32_t) * (s.cellStart.capacity() + s.cellParticles.capacity());
+    bytes += sizeof(Impl::Packed) * s.packed.capacity();
     return bytes / n;
 }
 
