@@ -37,7 +37,7 @@ void CalibrateUcsStage::declareOptions(OptionSet& o) const {
         .min(0.0, true);
     o.add("strain_per_crossing", OptionType::Number,
           "loading rate: axial strain per bar-wave crossing of the sample (smaller = more quasi-static)")
-        .unit("1").defaultValue(5e-5).min(1e-7).max(1e-3);
+        .unit("1").defaultValue(1e-4).min(1e-7).max(1e-3);
     o.add("calibrate", OptionType::Bool, "search micro-parameters matching the targets").defaultValue(true);
     o.add("target_youngs_modulus_pa", OptionType::Number, "lab E (limestone: 71.70 GPa)").unit("Pa")
         .defaultValue(71.70e9).min(0.0, true);

@@ -8,6 +8,8 @@
 #include <limits>
 #include <numbers>
 #include <sstream>
+#include <cstdio>
+#include <cstdlib>
 
 #include <nlohmann/json.hpp>
 
@@ -449,9 +451,10 @@ void SimulateStage::run(StageContext& ctx) const {
     double nextCkpt = (std::floor(sim.time() / dtCkpt) + 1) * dtCkpt;
     bool stoppedEarly = false;
     while (sim.time() < endTime - 1e-9) {
-        const double target = std::min(endTime, s.time.back() + dtSeries);
-        // Releases fall on series boundaries (configured times are multiples of the interval
-        // in practice; otherwise the release happens at the first boundary after it).
+        // Series samples on the fixed grid k * interval (not last time + interval), so a run
+        // resumed from a checkpoint, or one with another end time, steps identically.
+        // Releases fall on these boundaries (the first boundary at or after the release time).
+        const double target = std::min(endTime, static_cast<double>(s.time.size()) * dtSeries);
         sim.runUntil(target);
         releaseDue();
         record();

@@ -11,12 +11,7 @@
 #include "pipeline/Hdf5File.hpp"
 #include "pipeline/Log.hpp"
 #include "pipeline/StageContext.hpp"
-// terrain/RasterIo.hpp (readRaster) comes from the terrain branch; until it is merged the
-// stage compiles and reports what is missing when run.
-#if __has_include("terrain/RasterIo.hpp")
 #include "terrain/RasterIo.hpp"
-#define ROCKSLIDE_HAVE_RASTER_IO 1
-#endif
 
 namespace rockslide {
 
@@ -34,9 +29,6 @@ void SourceStage::declareOptions(OptionSet& o) const {
 }
 
 void SourceStage::run(StageContext& ctx) const {
-#ifndef ROCKSLIDE_HAVE_RASTER_IO
-    throw Error("source: this build lacks terrain/RasterIo.hpp (merge the terrain branch)");
-#else
     const Options& opt = ctx.options();
     const auto siteDir = ctx.inputDir("terrain.site");
     const auto ingestDir = ctx.inputDir("terrain.ingest");
@@ -46,7 +38,7 @@ void SourceStage::run(StageContext& ctx) const {
     // The local frame's origin: the DEM's south-west corner (CONTRACTS.md).
     const double originX = dem.minX(), originY = dem.minY();
 
-    // The source grid: the site rasters' cells with a part, cropped with a one-cell margin,
+    // The source grid: the site rasters' cells with a part, cropped with a margin,
     // slip-surface elevation sampled from the DEM.
     int c0 = thick.cols(), c1 = -1, r0 = thick.rows(), r1 = -1;
     for (int r = 0; r < parts.rows(); ++r)
@@ -62,10 +54,13 @@ void SourceStage::run(StageContext& ctx) const {
     if (c1 < 0)
         throw IoError((siteDir / "source_parts.tif").string(), "no cell has a part id and a thickness > 0",
                       "check terrain.site's source outputs");
-    c0 = std::max(0, c0 - 1);
-    r0 = std::max(0, r0 - 1);
-    c1 = std::min(parts.cols() - 1, c1 + 1);
-    r1 = std::min(parts.rows() - 1, r1 + 1);
+    // Three cells of margin: the slip-surface normal is a central difference one cell wide,
+    // and the grid clamps at its border (a one-cell margin tilted the normal at the outline).
+    const int margin = 3;
+    c0 = std::max(0, c0 - margin);
+    r0 = std::max(0, r0 - margin);
+    c1 = std::min(parts.cols() - 1, c1 + margin);
+    r1 = std::min(parts.rows() - 1, r1 + margin);
     dem::SourceGrid grid;
     grid.cols = c1 - c0 + 1;
     grid.rows = r1 - r0 + 1;
@@ -151,7 +146,6 @@ void SourceStage::run(StageContext& ctx) const {
     ctx.summary()["solid_volume_m3"] = pack.solidVolume;
     log::info("source: {} particles, {} bonds, porosity {:.3f}, coordination {:.2f}, solid {:.3g} m3", n,
               pack.bonds.size(), pack.porosity, pack.coordinationNumber, pack.solidVolume);
-#endif
 }
 
 }  // namespace rockslide

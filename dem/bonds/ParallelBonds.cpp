@@ -255,8 +255,9 @@ double ParallelBonds::elasticEnergy() const {
 double ParallelBonds::maxParticleStiffness(const double* radius, std::size_t particleCount) const {
     std::vector<double> trans(particleCount, 0.0), rot(particleCount, 0.0);
     const double kn = m_params.normalStiffness, ks = m_params.shearStiffness;
+    // Broken bonds count too: the stiffness (hence the engine's timestep) must not depend on
+    // the history, or a run resumed from a checkpoint would step differently.
     for (const BondState& s : m_bonds) {
-        if (s.mode != BondMode::Intact) continue;
         const Section sec = section(s.radius);
         const double kt = std::max(kn, ks) * sec.area;
         trans[s.a] += kt;

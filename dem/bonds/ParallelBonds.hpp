@@ -64,7 +64,7 @@ public:
     // Energy released by broken bonds (their stored elastic energy at the break), J.
     double releasedEnergy() const { return m_releasedEnergy; }
     // Largest, over particles, sum of the translational-equivalent stiffness (N/m) of the
-    // particle's intact bonds: max(kn A, ks A) for translation and, for rotation of a sphere
+    // particle's bonds, broken or not (so it is constant over a run): max(kn A, ks A) for translation and, for rotation of a sphere
     // (inertia 0.4 m R^2), kn I / (0.4 R^2) + ks A R^2 / (0.4 R^2); the larger of the two.
     double maxParticleStiffness(const double* radius, std::size_t particleCount) const;
 

@@ -32,7 +32,7 @@ struct UcsSetup {
     double localDamping = 0.7;
     // Platen speed as a fraction of the estimated bar wave speed per step count: the loading
     // strain rate is strainRatePerCrossing / (H / c), i.e. strain per wave crossing time.
-    double strainPerCrossing = 2e-6;
+    double strainPerCrossing = 1e-4;
     double maxStrain = 0.05;        // stop (no failure) beyond this axial strain
     double postPeakDrop = 0.3;      // stop once the stress has fallen this far below the peak
     int threads = 1;

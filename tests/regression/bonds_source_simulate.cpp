@@ -1,0 +1,168 @@
+// The source and simulate stages end to end on a tiny synthetic site built in code: an
+// inclined plane (32 deg, dipping south) ending on a flat floor, a 3-part source block on it.
+// Checks the contract of source.h5 / simulation.h5 / summary.json, that the mass slides
+// downslope after its staged release, and that a run resumed from a checkpoint continues
+// bit-identically.
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "pipeline/AtomicFile.hpp"
+#include "pipeline/Hdf5File.hpp"
+#include "pipeline/OptionSpec.hpp"
+#include "pipeline/Options.hpp"
+#include "pipeline/StageContext.hpp"
+#include "stages/SimulateStage.hpp"
+#include "stages/SourceStage.hpp"
+#include "terrain/RasterIo.hpp"
+
+using namespace rockslide;
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kOriginX = 500000.0, kOriginY = 3490000.0;  // CRS south-west corner
+const double kTan = std::tan(32.0 * std::numbers::pi / 180.0);
+
+double ground(double x, double y) { return std::max(100.0, 100.0 + (y - 150.0) * kTan); }  // local
+
+Options defaults(const Stage& stage, const nlohmann::json& overrides) {
+    OptionSet set;
+    stage.declareOptions(set);
+    nlohmann::json j = nlohmann::json::object();
+    for (const auto& spec : set.specs()) j[spec.key()] = spec.defaultJson().value_or(nullptr);
+    for (auto& [k, v] : overrides.items()) j[k] = v;
+    return Options(stage.name(), j);
+}
+
+struct Site {
+    fs::path root;
+    std::map<std::string, fs::path> dirs;
+};
+
+Site makeSite() {
+    Site s;
+    s.root = fs::temp_directory_path() / "rockslide_bonds_e2e";
+    fs::remove_all(s.root);
+    for (const char* d : {"terrain.site", "terrain.ingest", "terrain.mesh"}) {
+        s.dirs[d] = s.root / d;
+        fs::create_directories(s.dirs[d]);
+    }
+    // 300 m x 400 m at 10 m; source block x in [100, 200], y in [250, 350], 20 m thick.
+    Raster dem(30, 40, kOriginX, kOriginY + 400.0, 10.0), thick = dem.likeThis(0.0), parts = dem.likeThis(0.0);
+    dem.setEpsg(32648);
+    dem.setCrsWkt(wktFromEpsg(32648));
+    thick.setEpsg(32648);
+    thick.setCrsWkt(dem.crsWkt());
+    parts.setEpsg(32648);
+    parts.setCrsWkt(dem.crsWkt());
+    for (int r = 0; r < dem.rows(); ++r)
+        for (int c = 0; c < dem.cols(); ++c) {
+            const double x = dem.cellCenterX(c) - kOriginX, y = dem.cellCenterY(r) - kOriginY;
+            dem.at(c, r) = ground(x, y);
+            if (x > 100 && x < 200 && y > 250 && y < 350) {
+                thick.at(c, r) = 20.0 / std::cos(32.0 * std::numbers::pi / 180.0);
+                parts.at(c, r) = y < 283 ? 1 : (y < 316 ? 2 : 3);
+            }
+        }
+    writeGeoTiff(dem, s.dirs["terrain.ingest"] / "dem.tif");
+    writeGeoTiff(thick, s.dirs["terrain.site"] / "source_thickness.tif");
+    GeoTiffOptions byte;
+    byte.type = RasterType::Byte;
+    byte.hasNodata = false;
+    writeGeoTiff(parts, s.dirs["terrain.site"] / "source_parts.tif", byte);
+    nlohmann::json site = {{"kind", "test"},
+                           {"epsg", 32648},
+                           {"path", {{kOriginX + 150, kOriginY + 350}, {kOriginX + 150, kOriginY + 0}}}};
+    writeFileAtomic(s.dirs["terrain.site"] / "site.json", site.dump());
+    // Wall mesh: the same ground on a 20 m grid, local frame.
+    std::vector<double> v;
+    std::vector<std::int32_t> t, ids;
+    const int n = 16, m = 21;
+    for (int j = 0; j < m; ++j)
+        for (int i = 0; i < n; ++i) {
+            v.push_back(i * 20.0);
+            v.push_back(j * 20.0);
+            v.push_back(ground(i * 20.0, j * 20.0));
+        }
+    for (int j = 0; j + 1 < m; ++j)
+        for (int i = 0; i + 1 < n; ++i) {
+            const int a = j * n + i, b = a + 1, c = a + n, d = c + 1;
+            t.insert(t.end(), {a, b, d, a, d, c});
+            ids.insert(ids.end(), {0, 0});
+        }
+    Hdf5File h5(s.dirs["terrain.mesh"] / "mesh.h5", Hdf5File::Mode::Create);
+    h5.write("mesh/vertices", v, {v.size() / 3, 3});
+    h5.write("mesh/triangles", t, {t.size() / 3, 3});
+    h5.write("mesh/surface_ids", ids);
+    return s;
+}
+
+void runStage(const Stage& stage, const Options& o, const fs::path& out, const fs::path& scratch,
+              const std::map<std::string, fs::path>& inputs) {
+    fs::create_directories(out);
+    fs::create_directories(scratch);
+    Provenance p;
+    p.stage = stage.name();
+    StageContext ctx(o, out, inputs, scratch, p, 1);
+    stage.run(ctx);
+}
+
+}  // namespace
+
+TEST(BondsStages, SourceThenSimulateWithResume) {
+    Site site = makeSite();
+    SourceStage source;
+    runStage(source, defaults(source, {{"particle_count", 250}, {"monitors", {2, 2, 3}}}), site.root / "source",
+             site.root / "scratch_source", site.dirs);
+    Hdf5File src(site.root / "source" / "source.h5", Hdf5File::Mode::ReadOnly);
+    ASSERT_EQ(src.dims("particles/position"), (std::vector<std::uint64_t>{250, 3}));
+    const double porosity = src.numberAttribute("/", "porosity");
+    EXPECT_GT(porosity, 0.3);
+    EXPECT_LT(porosity, 0.7);
+    EXPECT_NEAR(src.numberAttribute("/", "origin_x"), kOriginX, 1e-6);
+    const auto part = src.readInts("particles/part");
+    const auto pairs = src.readInts("bonds/pairs");
+    ASSERT_GT(pairs.size(), 250u);
+    for (std::size_t k = 0; k < pairs.size(); k += 2) ASSERT_EQ(part[pairs[k]], part[pairs[k + 1]]);
+
+    auto inputs = site.dirs;
+    inputs["source"] = site.root / "source";
+    SimulateStage sim;
+    const nlohmann::json common = {{"release_times_s", {0.0, 0.3, 0.6}}, {"snapshot_interval_s", 0.5},
+                                   {"checkpoint_interval_s", 0.5}, {"stop_kinetic_fraction", 0.0}};
+    nlohmann::json full = common;
+    full["end_time_s"] = 1.5;
+    runStage(sim, defaults(sim, full), site.root / "simA", site.root / "scratchA", inputs);
+    nlohmann::json part1 = common;
+    part1["end_time_s"] = 1.0;
+    runStage(sim, defaults(sim, part1), site.root / "simB1", site.root / "scratchB", inputs);
+    runStage(sim, defaults(sim, full), site.root / "simB2", site.root / "scratchB", inputs);  // resumes at 1 s
+
+    Hdf5File a(site.root / "simA" / "simulation.h5", Hdf5File::Mode::ReadOnly);
+    Hdf5File b(site.root / "simB2" / "simulation.h5", Hdf5File::Mode::ReadOnly);
+    const auto time = a.readDoubles("series/time");
+    ASSERT_EQ(time.size(), 16u);  // 0, 0.1, ..., 1.5
+    EXPECT_EQ(a.dims("series/monitor_velocity"), (std::vector<std::uint64_t>{16, 7, 3}));
+    EXPECT_EQ(a.dims("snapshots/position"), (std::vector<std::uint64_t>{4, 250, 3}));
+    EXPECT_EQ(a.readDoubles("series/time"), b.readDoubles("series/time"));
+    EXPECT_EQ(a.readDoubles("series/broken_bonds"), b.readDoubles("series/broken_bonds"));
+    EXPECT_EQ(a.readDoubles("snapshots/position"), b.readDoubles("snapshots/position"));
+    EXPECT_EQ(a.readDoubles("series/max_speed"), b.readDoubles("series/max_speed"));
+    // After release the mass accelerates downslope (towards -y) at most g (sin 32 - 0.2 cos 32).
+    const auto pos = a.readDoubles("snapshots/position");
+    double dy = 0.0;
+    for (std::size_t i = 0; i < 250; ++i) dy += (pos[3 * 250 * 3 + 3 * i + 1] - pos[3 * i + 1]) / 250.0;
+    EXPECT_LT(dy, -0.5);
+    EXPECT_GT(dy, -0.5 * 9.81 * 1.5 * 1.5);
+    const auto summary = nlohmann::json::parse(readFile(site.root / "simA" / "summary.json"));
+    for (const char* k : {"peak_speed_m_s", "peak_speed_time_s", "part_stop_time_s", "bonds_broken_fraction_20s",
+                          "particles_lost", "wall_time_s"})
+        EXPECT_TRUE(summary.contains(k)) << k;
+    EXPECT_EQ(summary["particles_lost"].get<int>(), 0);
+    EXPECT_GT(summary["peak_speed_m_s"].get<double>(), 0.5);
+    fs::remove_all(site.root);
+}
