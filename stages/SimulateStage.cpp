@@ -215,9 +215,12 @@ void SimulateStage::declareOptions(OptionSet& o) const {
 
 void SimulateStage::validate(const Options& options, Validator& v) const {
     const auto rel = options.numbers("release_times_s");
-    for (double t : rel)
-        if (t < 0 || t >= options.number("end_time_s"))
-            v.fail("release_times_s", "every release time must be in [0, end_time_s)");
+    // A release after end_time_s is allowed (a short run of the first part); the part then
+    // stays fixed. All three after the end would simulate nothing.
+    if (*std::min_element(rel.begin(), rel.end()) < 0)
+        v.fail("release_times_s", "release times must be >= 0");
+    if (*std::min_element(rel.begin(), rel.end()) >= options.number("end_time_s"))
+        v.fail("release_times_s", "no part is released before end_time_s", "lower a release time or raise end_time_s");
     if (options.number("snapshot_interval_s") < options.number("series_interval_s"))
         v.fail("snapshot_interval_s", "must not be shorter than series_interval_s");
 }
