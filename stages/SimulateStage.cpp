@@ -62,67 +62,6 @@ double projectOnPath(const std::vector<std::array<double, 2>>& path, const std::
     return s;
 }
 
-// Lifts each particle so it does not start inside the wall mesh: the mesh is a simplified
-// DEM, up to its vertical error away from the grid the source was packed on. Returns the
-// number lifted and the largest lift.
-std::pair<std::size_t, double> liftAboveMesh(std::vector<Vec3>& x, const std::vector<double>& r,
-                                             const dem::WallMesh& mesh) {
-    const double cell = 50.0;
-    double minX = 1e300, minY = 1e300, maxX = -1e300, maxY = -1e300;
-    for (const Vec3& v : mesh.vertices) {
-        minX = std::min(minX, v.x());
-        minY = std::min(minY, v.y());
-        maxX = std::max(maxX, v.x());
-        maxY = std::max(maxY, v.y());
-    }
-    const int nx = static_cast<int>((maxX - minX) / cell) + 1, ny = static_cast<int>((maxY - minY) / cell) + 1;
-    std::vector<std::vector<std::int32_t>> bins(static_cast<std::size_t>(nx) * ny);
-    for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
-        double lx = 1e300, ly = 1e300, hx = -1e300, hy = -1e300;
-        for (int k = 0; k < 3; ++k) {
-            const Vec3& v = mesh.vertices[mesh.triangles[t][k]];
-            lx = std::min(lx, v.x());
-            ly = std::min(ly, v.y());
-            hx = std::max(hx, v.x());
-            hy = std::max(hy, v.y());
-        }
-        for (int i = static_cast<int>((lx - minX) / cell); i <= static_cast<int>((hx - minX) / cell); ++i)
-            for (int j = static_cast<int>((ly - minY) / cell); j <= static_cast<int>((hy - minY) / cell); ++j)
-                bins[static_cast<std::size_t>(j) * nx + i].push_back(static_cast<std::int32_t>(t));
-    }
-    std::size_t lifted = 0;
-    double largest = 0.0;
-    for (std::size_t p = 0; p < x.size(); ++p) {
-        const int i = static_cast<int>((x[p].x() - minX) / cell), j = static_cast<int>((x[p].y() - minY) / cell);
-        if (i < 0 || j < 0 || i >= nx || j >= ny) continue;
-        double need = 0.0;
-        // Clearance along each nearby triangle's normal (plane distance), for triangles whose
-        // plan footprint holds the centre.
-        for (std::int32_t t : bins[static_cast<std::size_t>(j) * nx + i]) {
-            const Vec3& a = mesh.vertices[mesh.triangles[t][0]];
-            const Vec3& b = mesh.vertices[mesh.triangles[t][1]];
-            const Vec3& c = mesh.vertices[mesh.triangles[t][2]];
-            const double d = (b.x() - a.x()) * (c.y() - a.y()) - (c.x() - a.x()) * (b.y() - a.y());
-            if (std::abs(d) < 1e-12) continue;
-            const double u = ((b.x() - x[p].x()) * (c.y() - x[p].y()) - (c.x() - x[p].x()) * (b.y() - x[p].y())) / d;
-            const double v = ((c.x() - x[p].x()) * (a.y() - x[p].y()) - (a.x() - x[p].x()) * (c.y() - x[p].y())) / d;
-            if (u < -1e-9 || v < -1e-9 || u + v > 1 + 1e-9) continue;
-            Vec3 nrm = (b - a).cross(c - a).normalized();
-            if (nrm.z() < 0) nrm = -nrm;
-            const double zs = u * a.z() + v * b.z() + (1 - u - v) * c.z();
-            const double clearance = (x[p].z() - zs) * nrm.z();
-            const double margin = 1e-3 * r[p];
-            if (clearance < r[p] + margin) need = std::max(need, (r[p] + margin - clearance) / nrm.z());
-        }
-        if (need > 0) {
-            x[p].z() += need;
-            ++lifted;
-            largest = std::max(largest, need);
-        }
-    }
-    return {lifted, largest};
-}
-
 struct Series {
     std::vector<double> time, monitorVelocity, monitorVelocityPaper, broken, brokenByPart, kinetic, potential,
         elastic, friction, damping, maxSpeed, meanSpeed, front, partP95;
@@ -209,6 +148,9 @@ void SimulateStage::declareOptions(OptionSet& o) const {
     o.add("stop_kinetic_fraction", OptionType::Number,
           "after the last release, stop early when kinetic energy < this x its peak (0 = never)")
         .unit("1").defaultValue(1e-4).min(0.0).max(1.0);
+    o.add("settle_steps", OptionType::Integer,
+          "steepest-descent steps that push the packed spheres out of the wall mesh before bonding")
+        .defaultValue(1000).min(0);
     o.add("max_speed_m_s", OptionType::Number, "guard rail: a faster particle is an error").unit("m/s")
         .defaultValue(400.0).min(0.0, true);
 }
@@ -265,8 +207,6 @@ void SimulateStage::run(StageContext& ctx) const {
     for (std::size_t k = 1; k < path.size(); ++k)
         cum[k] = cum[k - 1] + std::hypot(path[k][0] - path[k - 1][0], path[k][1] - path[k - 1][1]);
 
-    const auto [lifted, maxLift] = liftAboveMesh(x, radius, mesh);
-    if (lifted) log::info("simulate: lifted {} particles out of the wall mesh (largest {:.2f} m)", lifted, maxLift);
 
     // --- the engine ---------------------------------------------------------------------------
     dem::SimulationSettings settings;
@@ -281,23 +221,53 @@ void SimulateStage::run(StageContext& ctx) const {
     }
     settings.domainMin = lo - Vec3(0, 0, 200);
     settings.domainMax = hi + Vec3(0, 0, 2000);
-    dem::Simulation sim(settings);
-    sim.reserve(n);
     const double density = opt.number("density");
-    for (std::size_t i = 0; i < n; ++i) sim.addParticle(x[i], radius[i], density, 0, part[i]);
     const double kn = opt.number("contact_normal_stiffness_n_per_m"), ks = opt.number("contact_shear_stiffness_n_per_m");
     const double e = opt.number("restitution");
-    sim.setContactLaw(0, 0, dem::ContactLaw::linear(kn, ks, opt.number("ball_friction"), e));
     const double wallMu = opt.number("wall_friction");
     const auto& bySurface = opt.raw("wall_friction_by_surface");
-    for (int sid = 0; sid < 7; ++sid) {
-        double mu = wallMu;
-        if (!bySurface.is_null() && bySurface.contains(std::to_string(sid)))
-            mu = bySurface[std::to_string(sid)].get<double>();
-        sim.setContactLaw(0, kWallMaterialBase + sid, dem::ContactLaw::linear(kn, ks, mu, e));
-        sim.setSurfaceMaterial(sid, kWallMaterialBase + sid);
+    auto build = [&](const std::vector<Vec3>& at) {
+        auto made = std::make_unique<dem::Simulation>(settings);
+        made->reserve(n);
+        for (std::size_t i = 0; i < n; ++i) made->addParticle(at[i], radius[i], density, 0, part[i]);
+        made->setContactLaw(0, 0, dem::ContactLaw::linear(kn, ks, opt.number("ball_friction"), e));
+        for (int sid = 0; sid < 7; ++sid) {
+            double mu = wallMu;
+            if (!bySurface.is_null() && bySurface.contains(std::to_string(sid)))
+                mu = bySurface[std::to_string(sid)].get<double>();
+            made->setContactLaw(0, kWallMaterialBase + sid, dem::ContactLaw::linear(kn, ks, mu, e));
+            made->setSurfaceMaterial(sid, kWallMaterialBase + sid);
+        }
+        made->setWallMesh(mesh);
+        return made;
+    };
+    // Settle the packed source into the wall mesh before the bonds exist: the pack was made on
+    // the DEM grid, the walls are a simplified TIN (and the pit walls of the removed source
+    // are steep), so some spheres start inside the walls. Steepest descent (velocities zeroed
+    // after every step, no bonds) pushes them out without launching them; the avalanche then
+    // starts at t = 0 in a fresh engine from the settled positions, with the bonds installed
+    // force-free on that geometry. Skipped on resume (the checkpoint holds the state).
+    const bool resuming = std::filesystem::exists(ctx.scratchDir() / "simulation.ckpt") &&
+                          std::filesystem::exists(ctx.scratchDir() / "recorder.bin");
+    double settleMove = 0.0;
+    const auto settleSteps = opt.integer("settle_steps");
+    if (!resuming && settleSteps > 0) {
+        auto settle = build(x);
+        settle->settings().maxSpeed = std::numeric_limits<double>::infinity();
+        for (std::int64_t k = 0; k < settleSteps; ++k) {
+            settle->run(1);
+            for (auto& v : settle->velocities()) v.setZero();
+            for (auto& w : settle->angularVelocities()) w.setZero();
+        }
+        for (std::size_t i = 0; i < n; ++i) {
+            settleMove = std::max(settleMove, (settle->positions()[i] - x[i]).norm());
+            x[i] = settle->positions()[i];
+        }
+        log::info("simulate: settled the source into the walls in {} steps (largest move {:.2f} m)", settleSteps,
+                  settleMove);
     }
-    sim.setWallMesh(mesh);
+    auto simHolder = build(x);
+    dem::Simulation& sim = *simHolder;
     dem::ParallelBondParams pb;
     pb.radiusMultiplier = opt.number("pb_radius_multiplier");
     pb.normalStiffness = opt.number("pb_normal_stiffness_n_per_m3");
@@ -553,7 +523,7 @@ void SimulateStage::run(StageContext& ctx) const {
         {"bonds_broken_tension", tension},
         {"bonds_broken_fraction_20s", bs.size() ? static_cast<double>(brokenBy20) / bs.size() : 0.0},
         {"particles_lost", sim.lostCount()},
-        {"particles_lifted_out_of_mesh", lifted},
+        {"settle_largest_move_m", settleMove},
         {"wall_time_s", wall},
         {"simulated_time_s", sim.time()},
         {"stopped_early", stoppedEarly},
