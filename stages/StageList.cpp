@@ -2,12 +2,13 @@
 
 #include <memory>
 
-#include "pipeline/Registry.hpp"
-#include "stages/CalibrateUcsStage.hpp"
+#include "stages/AnalyseStage.hpp"
+#include "stages/RenderStage.hpp"
 #include "stages/SimulateStage.hpp"
 #include "stages/SourceStage.hpp"
 #include "stages/TerrainIngestStage.hpp"
 #include "stages/TerrainMeshStage.hpp"
+#include "stages/TerrainProductsStage.hpp"
 #include "stages/TerrainSiteStage.hpp"
 
 namespace rockslide {
@@ -16,9 +17,11 @@ void registerStages(Registry& registry) {
     registry.add(std::make_unique<TerrainSiteStage>());
     registry.add(std::make_unique<TerrainIngestStage>());
     registry.add(std::make_unique<TerrainMeshStage>());
+    registry.add(std::make_unique<TerrainProductsStage>());
     registry.add(std::make_unique<SourceStage>());
     registry.add(std::make_unique<SimulateStage>());
-    registry.add(std::make_unique<CalibrateUcsStage>());
+    registry.add(std::make_unique<AnalyseStage>());
+    registry.add(std::make_unique<RenderStage>());
 }
 
 }  // namespace rockslide

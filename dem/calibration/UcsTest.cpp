@@ -125,15 +125,19 @@ UcsResult UcsTest::run() const {
         return z / static_cast<double>(ids.size());
     };
     const double gap0 = meanZ(top) - meanZ(bottom);
+    // The platen speed ramps up over the first chunks (a sudden start sends a stress wave that
+    // a small sample reads as an early peak), and the stop test waits for the ramp to end.
+    const int ramp = 25;
     for (int guard = 0; guard < 200000; ++guard) {
+        const double speedNow = speed * std::min(1.0, (guard + 1.0) / ramp);
         auto v = sim.velocities();
         auto w = sim.angularVelocities();
         for (auto i : top) {
-            v[i] = Vec3(0, 0, -0.5 * speed);
+            v[i] = Vec3(0, 0, -0.5 * speedNow);
             w[i].setZero();
         }
         for (auto i : bottom) {
-            v[i] = Vec3(0, 0, 0.5 * speed);
+            v[i] = Vec3(0, 0, 0.5 * speedNow);
             w[i].setZero();
         }
         sim.run(chunk);
@@ -155,7 +159,8 @@ UcsResult UcsTest::run() const {
             peak = stress;
             res.strainAtPeak = strain;
         }
-        if ((peak > 0 && stress < (1 - u.postPeakDrop) * peak && strain > res.strainAtPeak) || strain > u.maxStrain)
+        if ((guard > 2 * ramp && peak > 0 && stress < (1 - u.postPeakDrop) * peak && strain > res.strainAtPeak) ||
+            strain > u.maxStrain)
             break;
     }
     res.steps = sim.step();
