@@ -6,17 +6,12 @@
 #include <string>
 #include <unistd.h>
 
+#include "dem/OpenMpWaitPolicy.hpp"
 #include "dem/bench/AvalancheScenario.hpp"
 
 int main(int argc, char** argv) {
     using namespace rockslide::dem;
-    // On a shared, oversubscribed machine spinning OpenMP threads wait a whole time slice at
-    // each barrier (measured: 2 threads > 10x slower). libgomp reads OMP_WAIT_POLICY when it
-    // loads, so set it to passive (unless the caller chose) and restart this executable.
-    if (!std::getenv("OMP_WAIT_POLICY")) {
-        setenv("OMP_WAIT_POLICY", "passive", 1);
-        execv("/proc/self/exe", argv);  // returns only on failure: go on with the default
-    }
+    ensurePassiveOpenMpWait(argv);
     if (argc < 2 || std::string(argv[1]) != "avalanche") {
         std::fprintf(stderr, "usage: rockslide-bench avalanche --threads T [--steps N] [--data DIR] [--skin S] [--resume CKPT] [--save CKPT]\n");
         return 2;

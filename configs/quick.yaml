@@ -1,44 +1,22 @@
-# A reduced Wenjiagou run (about 2,000 particles) for trying things out quickly.
-# Same terrain and parameters as configs/wenjiagou.yaml. Run with:  rockslide run configs/quick.yaml
-# Every option and its unit: rockslide stages. Values not given take the stage's default,
-# which is the paper's value where the paper gives one (site/wenjiagou.md).
+# A quick look at the Wenjiagou avalanche for trying things out: the best-fit physics on the
+# embedded terrain with about 2,000 particles (larger spheres, same source volume) and the first
+# 5 s of motion, through every stage. The full event (configs/wenjiagou.yaml: 12,500 particles,
+# 115 s) takes hours on a 2-core machine (see README). Lengthen simulate.end_time_s to follow it
+# further (about 10 s of wall time per simulated second on a 2-core machine).
+# Run with:  rockslide run configs/quick.yaml
 run: wenjiagou-quick
-output_dir: outputs
+description: Wenjiagou, 2,000 particles, first 5 s, best-fit micro-parameters
 threads: 2
 stages: [terrain.site, terrain.ingest, terrain.mesh, terrain.products, source, simulate, analyse, render]
-
 terrain:
-  site:
-    kind: wenjiagou          # the embedded reconstruction (no copy of the real DEM exists here)
-  ingest:
-    dem: site                # a user with the real GeoTIFF writes its path here; nothing else changes
-    max_resolution_m: 30
-  mesh:
-    target_triangles: 13146  # as in the paper
-
+  site: {kind: wenjiagou}
+  ingest: {dem: site}
 source:
-  particle_count: 2000       # a reduced run for trying things out (same volume, larger spheres)
-  radius_ratio: 1.66
-
+  particle_count: 2000
 simulate:
-  end_time_s: 115
-  release_times_s: [0, 5, 10]          # parts I, II, III start 5 s apart
-  # Table 3 (Shi 2014), the paper's X/Y/Z; +Y points along frame_y_azimuth_deg, +X 90 deg
-  # clockwise from it, Z up.
-  initial_velocity_1: [-0.15, 0.18, -0.18]
-  initial_velocity_2: [-0.26, 0.22, -0.26]
-  initial_velocity_3: [-0.36, 0.21, -0.31]
-  frame_y_azimuth_deg: 320             # the dip direction of the slip plane
-  contact_normal_stiffness_n_per_m: 2.0e11   # 2e8 kN/m (best fit)
-  contact_shear_stiffness_n_per_m: 2.0e11
-  ball_friction: 0.35
-  wall_friction: 0.2                   # best fit
-  pb_radius_multiplier: 0.5
-  pb_normal_stiffness_n_per_m3: 1.6e10
-  pb_shear_stiffness_n_per_m3: 1.6e10
-  pb_tensile_strength_pa: 2.0e6        # best fit 2 MPa
-  pb_shear_strength_pa: 2.0e6
-  snapshot_interval_s: 1.0
-
+  end_time_s: 5
+  timestep_safety: 0.5       # stable: the critical step already sums every bond's stiffness
+  snapshot_interval_s: 1
+  checkpoint_interval_s: 5
 render:
-  snapshot_times_s: [5, 10, 15, 30, 40, 70, 115]
+  snapshot_times_s: [1, 2, 3, 4, 5]

@@ -39,6 +39,8 @@ simulate:
   pb_tensile_strength_pa: 2.0e6        # best fit 2 MPa
   pb_shear_strength_pa: 2.0e6
   snapshot_interval_s: 1.0
+  checkpoint_interval_s: 5.0          # a killed run resumes from the last one
+  timestep_safety: 0.5                 # of sqrt(m/k) with k summing every contact and bond spring
 
 render:
   snapshot_times_s: [5, 10, 15, 30, 40, 70, 115]

@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "stages/AnalyseStage.hpp"
+#include "stages/CalibrateUcsStage.hpp"
 #include "stages/RenderStage.hpp"
 #include "stages/SimulateStage.hpp"
 #include "stages/SourceStage.hpp"
@@ -22,6 +23,7 @@ void registerStages(Registry& registry) {
     registry.add(std::make_unique<SimulateStage>());
     registry.add(std::make_unique<AnalyseStage>());
     registry.add(std::make_unique<RenderStage>());
+    registry.add(std::make_unique<CalibrateUcsStage>());
 }
 
 }  // namespace rockslide

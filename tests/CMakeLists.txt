@@ -29,7 +29,9 @@ function(rockslide_add_tests label)
     target_compile_definitions(${exe} PRIVATE
       ROCKSLIDE_SOURCE_DIR="${CMAKE_SOURCE_DIR}" ROCKSLIDE_BINARY_DIR="${CMAKE_BINARY_DIR}"
       ROCKSLIDE_CLI="$<TARGET_FILE:rockslide>")
-    gtest_discover_tests(${exe} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60
+    # ctest -j2 runs two tests at once on two cores: spinning OpenMP barriers would then cost
+    # a time slice each (see dem/OpenMpWaitPolicy.hpp).
+    gtest_discover_tests(${exe} PROPERTIES LABELS ${label} ENVIRONMENT "OMP_WAIT_POLICY=passive" DISCOVERY_TIMEOUT 60
       WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
   endforeach()
 endfunction()

@@ -1,10 +1,12 @@
 // The rockslide command line: run a pipeline config, list stages and their options.
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include "dem/OpenMpWaitPolicy.hpp"
 #include "dem/bench/AvalancheScenario.hpp"
 #include "pipeline/Errors.hpp"
 #include "pipeline/Provenance.hpp"
@@ -50,6 +52,7 @@ int runCommand(const Registry& registry, const RunRequest& req) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    rockslide::dem::ensurePassiveOpenMpWait(argv);
     Registry registry;
     registerStages(registry);
 
@@ -124,6 +127,7 @@ int main(int argc, char** argv) {
             const auto r = rockslide::dem::bench::runAvalanche(benchData, benchThreads, benchSteps);
             std::cout << fmt::format("particles={} steps={} loop_time_s={:.3f} Z={:.3f} bytes_per_particle={:.0f}\n",
                                      r.particles, r.steps, r.loopSeconds, r.coordinationNumber, r.bytesPerParticle);
+            std::cout << fmt::format("omp_wait_policy={}\n", std::getenv("OMP_WAIT_POLICY") ? std::getenv("OMP_WAIT_POLICY") : "default");
             std::cout << fmt::format("mean_downslope_velocity_m_s={:.3f} (peers at step 20000: 31.2)\n",
                                      r.meanDownslopeVelocity);
             std::cout << fmt::format("avalanche-bench threads={} particle_steps_per_s={:.4g}\n", r.threads,
