@@ -40,7 +40,8 @@ WallMesh readAsciiStl(const std::filesystem::path& path, std::int32_t surfaceId)
 
 std::filesystem::path defaultAvalancheData() {
     if (const char* env = std::getenv("ROCKSLIDE_BENCH_DATA")) return env;
-    return "/work/shared/bench/common";
+    // The peer scenario's files (copied from the shared avalanche-bench, made by gen_particles.py).
+    return ROCKSLIDE_BENCH_DATA_DIR;
 }
 
 std::unique_ptr<Simulation> makeAvalanche(const std::filesystem::path& dataDir, int threads, double skin) {

@@ -37,8 +37,8 @@ AvalancheResult runAvalanche(const std::filesystem::path& dataDir, int threads, 
                              double skin = 3.0, const std::filesystem::path& resumeFrom = {},
                              const std::filesystem::path& saveTo = {});
 
-// Where the shared peer scenario lives by default (/work/shared/bench/common, or the
-// ROCKSLIDE_BENCH_DATA environment variable).
+// Where the peer scenario's files live: bench/data/ of the source tree, or the
+// ROCKSLIDE_BENCH_DATA environment variable.
 std::filesystem::path defaultAvalancheData();
 
 }  // namespace rockslide::dem::bench

@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Runs avalanche-bench in our engine and in the peers (LAMMPS, LIGGGHTS), back to back, at 1 and
+# 2 threads, and prints particle-steps/s with the ratios ours/peer for each thread count.
+# usage: bench/compare-peers.sh [BUILD_DIR] ; PEER_BENCH (default ../shared/bench), STEPS (20000),
+#        THREADS ("1 2"), REPEAT (1)
+set -euo pipefail
+here="$(cd "$(dirname "$0")/.." && pwd)"
+build="${1:-$here/build}"
+peer="${PEER_BENCH:-$here/../shared/bench}"
+export STEPS="${STEPS:-20000}"
+for rep in $(seq "${REPEAT:-1}"); do
+  for t in ${THREADS:-1 2}; do
+    ours=$("$build/bench/rockslide-bench" avalanche --threads "$t" --steps "$STEPS" | tee /dev/stderr | awk -F= '/^avalanche-bench/{print $3}')
+    for code in lammps liggghts; do
+      line=$("$peer/run_$code.sh" "$t")
+      rate=$(echo "$line" | awk '{print $3}')
+      awk -v o="$ours" -v p="$rate" -v c="$code" -v t="$t" \
+        'BEGIN{printf("threads=%s ours=%.4g %s=%.4g ratio=%.2f\n", t, o, c, p, o/p)}'
+    done
+  done
+done
