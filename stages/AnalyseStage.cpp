@@ -1,6 +1,7 @@
 #include "stages/AnalyseStage.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -12,6 +13,7 @@
 #include "pipeline/StageContext.hpp"
 #include "stages/analyse/DepositAnalysis.hpp"
 #include "stages/analyse/ObservationComparison.hpp"
+#include "stages/analyse/Sweep.hpp"
 #include "terrain/RasterIo.hpp"
 
 namespace rockslide {
@@ -164,6 +166,45 @@ std::vector<fs::path> AnalyseStage::externalFiles(const Options& o) const {
     if (o.isNull("observation")) return {};
     return {o.path("observation")};
 }
+
+namespace {
+// A Table 4-style line for this run alone (table4.md / table4.csv), beside the paper's row for the
+// same wall friction where Table 4 has one and the field values: what `rockslide sweep` writes for
+// every variant.
+void writeSingleRunTable(StageContext& ctx, const nlohmann::json& metrics) {
+    // Table 4's wall-friction rows (m): the paper's reference values, not results of ours.
+    const std::vector<std::array<double, 3>> paperRows = {
+        {0.1, 4547, 1473}, {0.2, 4175, 1362}, {0.3, 3708, 1346}, {0.4, 3634, 1341}};
+    // The runner writes simulate's manifest; a simulate folder made by hand (tests) may lack it.
+    const auto manifestFile = ctx.inputDir("simulate") / "stage.json";
+    const auto manifest = std::filesystem::exists(manifestFile)
+                              ? nlohmann::json::parse(readFile(manifestFile))
+                              : nlohmann::json::object();
+    const double friction = manifest.contains("options")
+                                ? manifest["options"].value("wall_friction", std::nan(""))
+                                : std::nan("");
+    SweepRow row;
+    row.parameter = "wall friction (this run)";
+    row.runName = ctx.provenance().stage;
+    row.value = row.displayValue = friction;
+    row.runout = metrics.value("path_runout_m", std::nan(""));
+    row.fallHeight = metrics.value("path_fall_height_m", std::nan(""));
+    row.paperRunout = row.paperFallHeight = std::nan("");
+    for (const auto& r : paperRows)
+        if (std::fabs(r[0] - friction) < 1e-9) {
+            row.paperRunout = r[1];
+            row.paperFallHeight = r[2];
+        }
+    row.wallTime = manifest.value("seconds", std::nan(""));
+    SweepResult result;
+    result.rows.push_back(row);
+    result.fieldRunout = 4170;
+    result.fieldFallHeight = 1360;
+    result.runoutField = "path_runout_m";
+    result.fallHeightField = "path_fall_height_m";
+    writeSweep(result, ctx.outputDir());
+}
+}  // namespace
 
 void AnalyseStage::run(StageContext& ctx) const {
     const Options& opt = ctx.options();
@@ -350,6 +391,8 @@ void AnalyseStage::run(StageContext& ctx) const {
             h.write("/particles/part", in.part);
         }
     }
+
+    writeSingleRunTable(ctx, metrics);
 
     ctx.summary()["runout_m"] = p.runout.runout;
     ctx.summary()["fall_height_m"] = p.runout.fallHeight;
