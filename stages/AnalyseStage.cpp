@@ -190,16 +190,20 @@ void writeSingleRunTable(StageContext& ctx, const nlohmann::json& metrics) {
     row.runout = metrics.value("path_runout_m", std::nan(""));
     row.fallHeight = metrics.value("path_fall_height_m", std::nan(""));
     row.paperRunout = row.paperFallHeight = std::nan("");
+    // The paper's and the field's numbers belong to Wenjiagou only (not to the test chute).
+    const auto siteFile = ctx.inputDir("terrain.site") / "site.json";
+    const bool wenjiagou = std::filesystem::exists(siteFile) &&
+                           nlohmann::json::parse(readFile(siteFile)).value("kind", "") == "wenjiagou";
     for (const auto& r : paperRows)
-        if (std::fabs(r[0] - friction) < 1e-9) {
+        if (wenjiagou && std::fabs(r[0] - friction) < 1e-9) {
             row.paperRunout = r[1];
             row.paperFallHeight = r[2];
         }
     row.wallTime = manifest.value("seconds", std::nan(""));
     SweepResult result;
     result.rows.push_back(row);
-    result.fieldRunout = 4170;
-    result.fieldFallHeight = 1360;
+    result.fieldRunout = wenjiagou ? 4170 : std::nan("");
+    result.fieldFallHeight = wenjiagou ? 1360 : std::nan("");
     result.runoutField = "path_runout_m";
     result.fallHeightField = "path_fall_height_m";
     writeSweep(result, ctx.outputDir());
