@@ -51,9 +51,7 @@ simulate:
 
 }  // namespace
 
-// DISABLED in CI: on the shared 2-core machine simulate advances ~0.01 s simulated per second with
-// 300 particles, so these 2 s take ~3 min. Run it with --gtest_also_run_disabled_tests.
-TEST(AnalyseChutePipeline, DISABLED_DepositHoldsTheParticlesOfARealSimulation) {
+TEST(AnalyseChutePipeline, DepositHoldsTheParticlesOfARealSimulation) {
     const fs::path dir = fs::temp_directory_path() / "rockslide_analyse_chute";
     fs::create_directories(dir);
     std::ofstream(dir / "chute.yaml") << "output_dir: " << (dir / "out").string() << "\n"
