@@ -1,5 +1,7 @@
 #include "stages/SimulateStage.hpp"
 
+#include "terrain/SiteData.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -496,7 +498,6 @@ void SimulateStage::run(StageContext& ctx) const {
 
     std::size_t peakK = static_cast<std::size_t>(std::max_element(s.maxSpeed.begin(), s.maxSpeed.end()) - s.maxSpeed.begin());
     nlohmann::json stopTimes = nlohmann::json::object();
-    const char* names[3] = {"I", "II", "III"};
     const double stopSpeed = opt.number("stop_speed_m_s");
     for (int g = 0; g < 3; ++g) {
         // The part stops at the first sample after its release from which its 95th-percentile
@@ -505,9 +506,9 @@ void SimulateStage::run(StageContext& ctx) const {
         for (std::size_t k = 0; k < T; ++k)
             if (s.time[k] > release[g] && s.partP95[3 * k + g] >= stopSpeed) last = static_cast<std::ptrdiff_t>(k);
         if (last >= 0 && static_cast<std::size_t>(last + 1) < T)
-            stopTimes[names[g]] = s.time[last + 1];
+            stopTimes[sourcePartName(g + 1)] = s.time[last + 1];
         else
-            stopTimes[names[g]] = nullptr;
+            stopTimes[sourcePartName(g + 1)] = nullptr;
     }
     std::size_t brokenBy20 = 0;
     for (const auto& b : bs.bonds())

@@ -144,4 +144,13 @@ void writeSite(const SiteData& site, const std::filesystem::path& folder, const 
     writeFileAtomic(folder / "site.json", j.dump(1));
 }
 
+const char* sourcePartName(int part) {
+    switch (part) {
+        case 1: return "I";
+        case 2: return "II";
+        case 3: return "III";
+        default: return "?";
+    }
+}
+
 }  // namespace rockslide

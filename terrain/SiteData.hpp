@@ -14,6 +14,9 @@
 
 namespace rockslide {
 
+// The paper's name of source part 1, 2, 3 ("I", "II", "III"); "?" for anything else.
+const char* sourcePartName(int part);
+
 struct SourcePart {
     int id = 0;                    // 1 = I, 2 = II, 3 = III
     std::string name;              // "I"

@@ -1,5 +1,7 @@
 #include "render/detail/VtkFigure.hpp"
 
+#include "terrain/SiteData.hpp"
+
 #include <vtkActor.h>
 #include <vtkActor2D.h>
 #include <vtkCamera.h>
@@ -52,18 +54,7 @@ Rgb partColour(int part) {
     }
 }
 
-std::string partName(int part) {
-    switch (part) {
-        case 1:
-            return "I";
-        case 2:
-            return "II";
-        case 3:
-            return "III";
-        default:
-            return "?";
-    }
-}
+std::string partName(int part) { return sourcePartName(part); }
 
 std::vector<double> hillshade(const Raster& dem, double azimuthDeg, double altitudeDeg) {
     const int nc = dem.cols(), nr = dem.rows();

@@ -1,5 +1,7 @@
 #include "stages/analyse/MotionMetrics.hpp"
 
+#include "terrain/SiteData.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -12,18 +14,6 @@ namespace rockslide {
 namespace {
 nlohmann::json num(double v) {
     return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
-}
-const char* partName(int id) {
-    switch (id) {
-        case 1:
-            return "I";
-        case 2:
-            return "II";
-        case 3:
-            return "III";
-        default:
-            return "?";
-    }
 }
 }  // namespace
 
@@ -107,7 +97,7 @@ MotionMetrics computeMotion(const SimulationSeries& s, double stopSpeed) {
 nlohmann::json MotionMetrics::toJson() const {
     nlohmann::json parts = nlohmann::json::object();
     for (const auto& [id, p] : this->parts)
-        parts[partName(id)] = {{"monitors", p.monitors},
+        parts[sourcePartName(id)] = {{"monitors", p.monitors},
                                {"stop_time_s", num(p.stopTime)},
                                {"stop_time_from", p.stopFromP95 ? "part_speed_p95" : "monitors"},
                                {"monitor_stop_time_s", num(p.monitorStopTime)},
