@@ -320,6 +320,26 @@ void addNorthArrow(vtkRenderer* ren, double minX, double maxX, double minY, doub
     addWorldText(ren, "N", cx, top + 0.35 * s, z, fontSize, true, 1);
 }
 
+namespace {
+// Polygons in normalised viewport coordinates, one flat colour per cell (north arrow, legend boxes).
+void addFlatPolygons2D(vtkRenderer* ren, vtkPoints* pts, vtkCellArray* polys, vtkUnsignedCharArray* colours) {
+    vtkNew<vtkPolyData> pd;
+    pd->SetPoints(pts);
+    pd->SetPolys(polys);
+    pd->GetCellData()->SetScalars(colours);
+    vtkNew<vtkCoordinate> coord;
+    coord->SetCoordinateSystemToNormalizedViewport();
+    vtkNew<vtkPolyDataMapper2D> mapper;
+    mapper->SetInputData(pd);
+    mapper->SetTransformCoordinate(coord);
+    mapper->SetColorModeToDirectScalars();
+    mapper->SetScalarModeToUseCellData();
+    vtkNew<vtkActor2D> actor;
+    actor->SetMapper(mapper);
+    ren->AddActor2D(actor);
+}
+}  // namespace
+
 void addNorthArrow2d(vtkRenderer* ren, double angleRad, double nx, double ny, int sizePx,
                      int fontSize) {
     int* win = ren->GetRenderWindow()->GetSize();
@@ -346,20 +366,7 @@ void addNorthArrow2d(vtkRenderer* ren, double angleRad, double nx, double ny, in
     colours->SetNumberOfComponents(3);
     colours->InsertNextTuple3(20, 20, 20);
     colours->InsertNextTuple3(20, 20, 20);
-    vtkNew<vtkPolyData> pd;
-    pd->SetPoints(pts);
-    pd->SetPolys(polys);
-    pd->GetCellData()->SetScalars(colours);
-    vtkNew<vtkCoordinate> coord;
-    coord->SetCoordinateSystemToNormalizedViewport();
-    vtkNew<vtkPolyDataMapper2D> mapper;
-    mapper->SetInputData(pd);
-    mapper->SetTransformCoordinate(coord);
-    mapper->SetColorModeToDirectScalars();
-    mapper->SetScalarModeToUseCellData();
-    vtkNew<vtkActor2D> actor;
-    actor->SetMapper(mapper);
-    ren->AddActor2D(actor);
+    addFlatPolygons2D(ren, pts, polys, colours);
     const auto label = at(0.5 + 0.9 * fontSize / L, 0);
     addText(ren, "N", label[0], label[1], fontSize, true, 1);
 }
@@ -441,20 +448,7 @@ void addLegend(vtkRenderer* ren, const std::vector<std::pair<std::string, Rgb>>&
         colours->InsertNextTuple3(255 * c.r, 255 * c.g, 255 * c.b);
         addText(ren, entries[i].first, nx + boxW * 1.6, yc, fontSize, false, 0);
     }
-    vtkNew<vtkPolyData> pd;
-    pd->SetPoints(pts);
-    pd->SetPolys(polys);
-    pd->GetCellData()->SetScalars(colours);
-    vtkNew<vtkCoordinate> coord;
-    coord->SetCoordinateSystemToNormalizedViewport();
-    vtkNew<vtkPolyDataMapper2D> mapper;
-    mapper->SetInputData(pd);
-    mapper->SetTransformCoordinate(coord);
-    mapper->SetColorModeToDirectScalars();
-    mapper->SetScalarModeToUseCellData();
-    vtkNew<vtkActor2D> actor;
-    actor->SetMapper(mapper);
-    ren->AddActor2D(actor);
+    addFlatPolygons2D(ren, pts, polys, colours);
 }
 
 namespace {
