@@ -261,7 +261,8 @@ RgbImage renderBrokenBonds(const BondSeries& s, const FigureOptions& opt) {
             addLine(chart, s.time, y, "Part " + partName(p + 1),
                     {partColour(p + 1), 2.5 * opt.height / 1200.0 + 0.5});
         }
-    addLine(chart, s.time, s.broken, "Total", {{0, 0, 0}, 3.5 * opt.height / 1200.0 + 0.5});
+    // Dashed, so a part whose line coincides with the total (the only part moving) stays visible.
+    addLine(chart, s.time, s.broken, "Total", {{0, 0, 0}, 3.0 * opt.height / 1200.0 + 0.5, vtkPen::DASH_LINE});
     styleAxis(chart->GetAxis(vtkAxis::BOTTOM), "Time (s)", fs);
     styleAxis(chart->GetAxis(vtkAxis::LEFT), "Number of broken bonds", fs);
     fixRange(chart->GetAxis(vtkAxis::BOTTOM), s.time.front(), s.time.back());
