@@ -57,6 +57,12 @@ void linkInto(const fs::path& runDir, const std::string& stage, const fs::path& 
 
 std::vector<std::pair<std::string, std::string>> Runner::keys(const ResolvedConfig& config) const {
     std::vector<std::pair<std::string, std::string>> out;
+    for (const auto& k : computeKeys(config)) out.emplace_back(k.stage, k.key);
+    return out;
+}
+
+std::vector<Runner::StageKey> Runner::computeKeys(const ResolvedConfig& config) const {
+    std::vector<StageKey> out;
     std::map<std::string, std::string> byName;
     for (const auto& name : config.stages) {
         const Stage& stage = m_registry.get(name);
@@ -68,12 +74,12 @@ std::vector<std::pair<std::string, std::string>> Runner::keys(const ResolvedConf
         json inputs = json::object();
         for (const auto& in : stage.inputs(opts)) inputs[in] = byName.at(in);
         k["inputs"] = inputs;
-        json files = json::object();
+        std::map<std::string, std::string> files;
         for (const auto& f : stage.externalFiles(opts)) files[f.string()] = sha256File(f);
         k["external_files"] = files;
         const std::string key = sha256Hex(k.dump());
         byName[name] = key;
-        out.emplace_back(name, key);
+        out.push_back({name, key, files});
     }
     return out;
 }
@@ -86,8 +92,13 @@ RunReport Runner::run(const ResolvedConfig& config, const RunRequest& request) c
     RunReport report;
     report.config = config;
     report.runDir = config.outputDir / config.runName;
-    const auto keyList = keys(config);
-    std::map<std::string, std::string> keyOf(keyList.begin(), keyList.end());
+    const auto keyList = computeKeys(config);
+    std::map<std::string, std::string> keyOf;
+    std::map<std::string, std::map<std::string, std::string>> externalOf;
+    for (const auto& k : keyList) {
+        keyOf[k.stage] = k.key;
+        externalOf[k.stage] = k.externalFiles;
+    }
 
     for (const auto& name : {request.from, request.only})
         if (!name.empty() && !keyOf.count(name))
@@ -95,7 +106,7 @@ RunReport Runner::run(const ResolvedConfig& config, const RunRequest& request) c
                               "stage '" + name + "' is not in this config's stage list", "");
 
     if (request.validateOnly) {
-        for (const auto& [name, key] : keyList) {
+        for (const auto& [name, key, files] : keyList) {
             const fs::path dir = keyedDir(config.outputDir, name, key);
             report.stages.push_back({name, key, isComplete(dir, key) ? StageOutcome::Status::UpToDate
                                                                       : StageOutcome::Status::Skipped,
@@ -150,7 +161,7 @@ RunReport Runner::run(const ResolvedConfig& config, const RunRequest& request) c
             prov.inputs[in] = keyOf.at(in);
             inputDirs[in] = keyedDir(config.outputDir, in, keyOf.at(in));
         }
-        for (const auto& f : stage.externalFiles(opts)) prov.inputs[f.string()] = sha256File(f);
+        for (const auto& [file, hash] : externalOf.at(name)) prov.inputs[file] = hash;
 
         const fs::path tmp = dir.string() + ".tmp-" + std::to_string(::getpid());
         const fs::path scratch = dir.string() + ".scratch";

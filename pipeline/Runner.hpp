@@ -6,6 +6,7 @@
 // current one. A stage whose keyed folder is complete is not run again; runs that share a stage
 // with equal key (a sweep) share its outputs.
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -50,6 +51,12 @@ public:
     std::vector<std::pair<std::string, std::string>> keys(const ResolvedConfig& config) const;
 
 private:
+    struct StageKey {
+        std::string stage, key;
+        std::map<std::string, std::string> externalFiles;  // path -> sha256, hashed once per run
+    };
+    std::vector<StageKey> computeKeys(const ResolvedConfig& config) const;
+
     const Registry& m_registry;
 };
 
