@@ -62,7 +62,7 @@ Point2 Polyline::directionAt(double s) const {
     return {dx / l, dy / l};
 }
 
-Polyline::Projection Polyline::project(const Point2& p) const {
+Polyline::Projection Polyline::project(const Point2& p, bool openEnd) const {
     Projection best;
     best.distance = std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i + 1 < m_points.size(); ++i) {
@@ -70,7 +70,10 @@ Polyline::Projection Polyline::project(const Point2& p) const {
         const Point2& b = m_points[i + 1];
         double dx = b[0] - a[0], dy = b[1] - a[1];
         double l2 = dx * dx + dy * dy;
-        double t = l2 > 0 ? std::clamp(((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / l2, 0.0, 1.0) : 0.0;
+        const bool last = i + 2 == m_points.size();
+        double t = l2 > 0 ? ((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / l2 : 0.0;
+        t = std::max(t, 0.0);
+        if (!(openEnd && last)) t = std::min(t, 1.0);
         double qx = a[0] + t * dx, qy = a[1] + t * dy;
         double d = std::hypot(p[0] - qx, p[1] - qy);
         if (d < best.distance) {

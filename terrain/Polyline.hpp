@@ -25,11 +25,13 @@ public:
     Point2 pointAt(double s) const;        // clamped to [0, length]
     Point2 directionAt(double s) const;    // unit tangent of the segment holding s
     // Nearest point: arc length and distance (>= 0) of p's projection onto the polyline.
+    // With openEnd the last segment runs on as a ray past the last vertex, so a point beyond the
+    // end gets an arc length > length() (a chainage that is never capped at the end).
     struct Projection {
         double s = 0, distance = 0;
         std::size_t segment = 0;
     };
-    Projection project(const Point2& p) const;
+    Projection project(const Point2& p, bool openEnd = false) const;
 
 private:
     std::vector<Point2> m_points;

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "pipeline/AtomicFile.hpp"
+#include "pipeline/Errors.hpp"
 #include "terrain/RasterIo.hpp"
 #include "terrain/TriMesh.hpp"
 
@@ -11,6 +12,12 @@ namespace rockslide {
 namespace {
 
 nlohmann::json pointJson(const Point2& p) { return nlohmann::json::array({p[0], p[1]}); }
+
+std::size_t fieldToeIndex(const SiteData& site) {
+    if (site.path.empty()) return 0;
+    if (site.fieldToeVertex < 0) return site.path.size() - 1;
+    return std::min<std::size_t>(static_cast<std::size_t>(site.fieldToeVertex), site.path.size() - 1);
+}
 
 }  // namespace
 
@@ -78,13 +85,52 @@ nlohmann::json measureSiteBasics(const SiteData& site) {
     j["part_volume_m3"] = {vol[1], vol[2], vol[3]};
     j["source_vertical_thickness_m"] = {tmin, tmax};
     Polyline path(site.path);
-    j["path_length_m"] = path.length();
+    j["path_polyline_length_m"] = path.length();
     if (!site.path.empty()) {
+        const std::size_t toe = fieldToeIndex(site);
+        j["path_length_m"] = path.segmentStart(toe);
         double z0 = dem.sample(site.path.front()[0], site.path.front()[1]);
-        double z1 = dem.sample(site.path.back()[0], site.path.back()[1]);
+        double z1 = dem.sample(site.path[toe][0], site.path[toe][1]);
         j["path_drop_m"] = z0 - z1;
+    } else {
+        j["path_length_m"] = 0.0;
     }
     return j;
+}
+
+double SitePath::fieldToeChainage() const {
+    return points.empty() ? 0.0 : Polyline(toFieldToe()).length();
+}
+
+std::vector<Point2> SitePath::toFieldToe() const {
+    if (points.empty()) return {};
+    return {points.begin(), points.begin() + static_cast<std::ptrdiff_t>(fieldToeVertex) + 1};
+}
+
+SitePath sitePathFromJson(const nlohmann::json& site, const std::string& file) {
+    SitePath out;
+    if (!site.contains("path")) return out;
+    const auto& path = site["path"];
+    if (!path.is_array()) throw IoError(file, "path must be a list of [x, y] (CRS coordinates)");
+    for (std::size_t k = 0; k < path.size(); ++k) {
+        const auto& q = path[k];
+        if (!q.is_array() || q.size() < 2 || !q[0].is_number() || !q[1].is_number())
+            throw IoError(file, "path[" + std::to_string(k) + "] must be [x, y] (CRS coordinates)",
+                          "rerun terrain.site");
+        out.points.push_back({q[0].get<double>(), q[1].get<double>()});
+    }
+    if (out.points.empty()) return out;
+    out.fieldToeVertex = out.points.size() - 1;
+    if (site.contains("field_toe")) {
+        const auto& t = site["field_toe"];
+        if (!t.is_object() || !t.contains("vertex") || !t["vertex"].is_number_integer() ||
+            t["vertex"].get<long long>() < 0 || t["vertex"].get<long long>() >= static_cast<long long>(out.points.size()))
+            throw IoError(file, "field_toe.vertex must be the index of a path vertex (0.." +
+                                    std::to_string(out.points.size() - 1) + ")",
+                          "rerun terrain.site");
+        out.fieldToeVertex = t["vertex"].get<std::size_t>();
+    }
+    return out;
 }
 
 void writeSite(const SiteData& site, const std::filesystem::path& folder, const std::map<std::string, std::string>& metadata,
@@ -118,6 +164,12 @@ void writeSite(const SiteData& site, const std::filesystem::path& folder, const 
     j["size_cells"] = {site.dem.cols(), site.dem.rows()};
     j["path"] = nlohmann::json::array();
     for (const auto& p : site.path) j["path"].push_back(pointJson(p));
+    if (!site.path.empty()) {
+        const std::size_t toe = fieldToeIndex(site);
+        j["field_toe"] = {{"vertex", toe},
+                          {"point", pointJson(site.path[toe])},
+                          {"chainage_m", Polyline(site.path).segmentStart(toe)}};
+    }
     j["profiles"] = nlohmann::json::array();
     for (const auto& pr : site.profiles) j["profiles"].push_back({{"name", pr.name}, {"from", pointJson(pr.from)}, {"to", pointJson(pr.to)}});
     j["crown"] = {site.crown[0], site.crown[1], site.crown[2]};

@@ -40,7 +40,11 @@ struct SiteData {
     Raster thickness;       // vertical thickness of the source (m), 0 outside
     Raster parts;           // 0 outside, 1..3 part id
     Raster surfaceClass;    // a SurfaceId value per cell
-    std::vector<Point2> path;  // thalweg polyline crown -> deposit, CRS
+    // Thalweg polyline crown -> deposit, CRS. It runs on past the field toe (vertex
+    // fieldToeVertex, where the field reconstruction ends) as far as debris could go, so that
+    // nothing measured along it (front position, run-out) is capped by the polyline's end.
+    std::vector<Point2> path;
+    int fieldToeVertex = -1;  // index into path; -1: the last vertex
     std::vector<ProfileLine> profiles;
     std::array<double, 3> crown{};  // CRS x, y and DEM elevation at the crown
     std::vector<SourcePart> sourceParts;
@@ -59,7 +63,19 @@ void writeSite(const SiteData& site, const std::filesystem::path& folder, const 
 std::string sourcePartsGeoJson(const std::vector<SourcePart>& parts, int epsg, const nlohmann::json& provenanceJson);
 
 // Measures the constraints every site reports on its own rasters: elevation range and
-// location of the maximum, part areas and volumes, thickness range, path length and drop.
+// location of the maximum, part areas and volumes, thickness range, path length and drop
+// (crown -> field toe; "path_polyline_length_m" is the whole polyline's).
 nlohmann::json measureSiteBasics(const SiteData& site);
+
+// site.json's "path" and "field_toe" as read by every stage that uses them.
+struct SitePath {
+    std::vector<Point2> points;    // the whole polyline, CRS (empty: site.json has no path)
+    std::size_t fieldToeVertex = 0;  // points[fieldToeVertex] is the field toe
+    double fieldToeChainage() const;         // arc length crown -> field toe, m
+    std::vector<Point2> toFieldToe() const;  // points[0 .. fieldToeVertex]
+};
+// Throws IoError naming `file` and the key when "path" or "field_toe" is malformed; a missing
+// "field_toe" means the last vertex (sites written before the path was extended).
+SitePath sitePathFromJson(const nlohmann::json& site, const std::string& file);
 
 }  // namespace rockslide

@@ -195,7 +195,16 @@ SiteData WenjiagouSite::generate() const {
     const double leg7 = (endPt[0] - (p.riverX + p.riverHalfWidthM)) / -d6[0];  // on to the river floor
     if (leg7 < 30) throw ConfigError("", "terrain.site.river", "the deposit zone reaches the river; move the river west");
     const Point2 riverPt = add(endPt, d6, leg7);
-    std::vector<Point2> pathLocal{crown, hanjia, cliffBase, bend3, bend4, exitPt, endPt};
+    // The field reconstruction ends at endPt (the field toe, 4170 m from the crown). The path runs
+    // on at 266 deg over the river floor, across the channel and up the opposite (right-bank)
+    // slope to two cells from the domain's west edge, so nothing measured along it (the front
+    // position, the run-out along the thalweg) can be capped at the polyline's end.
+    const Point2 westFoot = add(endPt, d6, (endPt[0] - (p.riverX - p.riverHalfWidthM)) / -d6[0]);
+    const Point2 oppositeEnd = add(endPt, d6, (endPt[0] - 2.0 * p.resolutionM) / -d6[0]);
+    if (!(p.riverX - p.riverHalfWidthM > 2.0 * p.resolutionM))
+        throw ConfigError("", "terrain.site.river", "the river's west bank lies outside the domain; move the river east");
+    std::vector<Point2> pathLocal{crown, hanjia, cliffBase, bend3, bend4, exitPt, endPt, riverPt, westFoot, oppositeEnd};
+    const int fieldToeVertex = 6;  // endPt
     for (const auto& q : pathLocal)
         if (q[0] < 0 || q[0] > W || q[1] < 0 || q[1] > Hh)
             throw ConfigError("", "terrain.site", fmt::format("the path leaves the domain at ({:.0f}, {:.0f})", q[0], q[1]),
@@ -375,6 +384,7 @@ SiteData WenjiagouSite::generate() const {
     // --- Outputs in CRS coordinates.
     auto toCrs = [&](const Point2& q) { return Point2{q[0] + originX, q[1] + originY}; };
     for (const auto& q : pathLocal) site.path.push_back(toCrs(q));
+    site.fieldToeVertex = fieldToeVertex;
     site.crown = {toCrs(crown)[0], toCrs(crown)[1], p.crownZ};  // the slip surface at the rear edge
     const double uRange[4] = {0.0, u2, u1, Lp};
     const char* names[3] = {"I", "II", "III"};
@@ -398,23 +408,60 @@ SiteData WenjiagouSite::generate() const {
         site.sourceParts.push_back(sp);
     }
 
-    // Six profile lines across the path, from the Hanjia plane to the exit.
+    // Six profile lines across the path, from the Hanjia plane to the exit, crown -> deposit: I
+    // on the 290 deg leg below the Hanjia point, II and III on the 230 deg reach, IV on the short
+    // 310 deg reach, V on the leg to the exit, VI just above the exit. Each is 800 m long, centred
+    // on the path and normal to the path's direction there. On a bent valley the normals of two
+    // reaches meet on the inner side of a bend, so a line whose normal would cross another line
+    // is turned to the normal of the mean direction over a window [s - w, s + w] around its
+    // station, w growing in 10 m steps until no two lines cross (only lines II-IV near the 230
+    // and 310 deg bends need it).
     Polyline path(site.path);
-    const double stations[6] = {sH + 60.0, sCB + 300.0, sCB + 650.0, sCB + p.leg3LengthM + 0.5 * p.leg4LengthM,
+    const double stations[6] = {sH + 60.0, sCB + 270.0, sCB + 530.0, sCB + p.leg3LengthM + 0.5 * p.leg4LengthM,
                                 sCB + p.leg3LengthM + p.leg4LengthM + 0.45 * leg5, sExit - 80.0};
     const char* pnames[6] = {"I-I'", "II-II'", "III-III'", "IV-IV'", "V-V'", "VI-VI'"};
-    for (int i = 0; i < 6; ++i) {
-        Point2 at = path.pointAt(stations[i]);
-        Point2 t = path.directionAt(stations[i]);
-        Point2 left{-t[1], t[0]};
-        site.profiles.push_back({pnames[i], add(at, left, 400.0), add(at, left, -400.0)});
+    const double halfLength = 400.0;
+    auto profileAt = [&](double s, double w) {
+        Point2 t = path.directionAt(s);
+        if (w > 0) {
+            const Point2 a = path.pointAt(s - w), b = path.pointAt(s + w);
+            const double l = std::hypot(b[0] - a[0], b[1] - a[1]);
+            t = {(b[0] - a[0]) / l, (b[1] - a[1]) / l};
+        }
+        const Point2 at = path.pointAt(s), left{-t[1], t[0]};
+        return std::array<Point2, 2>{add(at, left, halfLength), add(at, left, -halfLength)};
+    };
+    auto cross = [](const Point2& o, const Point2& a, const Point2& b) {
+        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
+    };
+    auto intersects = [&](const std::array<Point2, 2>& u, const std::array<Point2, 2>& v) {
+        return cross(v[0], v[1], u[0]) * cross(v[0], v[1], u[1]) < 0 && cross(u[0], u[1], v[0]) * cross(u[0], u[1], v[1]) < 0;
+    };
+    double window[6] = {0, 0, 0, 0, 0, 0};
+    std::array<std::array<Point2, 2>, 6> lines;
+    for (int iter = 0;; ++iter) {
+        for (int i = 0; i < 6; ++i) lines[i] = profileAt(stations[i], window[i]);
+        bool crossing[6] = {false, false, false, false, false, false};
+        bool any = false;
+        for (int i = 0; i < 6; ++i)
+            for (int j = i + 1; j < 6; ++j)
+                if (intersects(lines[i], lines[j])) crossing[i] = crossing[j] = any = true;
+        if (!any) break;
+        if (iter >= 60)
+            throw ConfigError("", "terrain.site", "the profile lines cross each other however they are turned",
+                              "lengthen the valley legs between the bends");
+        for (int i = 0; i < 6; ++i)
+            if (crossing[i]) window[i] += 10.0;
     }
+    for (int i = 0; i < 6; ++i) site.profiles.push_back({pnames[i], lines[i][0], lines[i][1]});
 
     site.parameters = p.toJson();
     site.parameters["derived"] = {{"source_plan_length_m", Lp},
                                   {"source_slope_length_m", Lp / std::cos(p.dipDeg * kRad)},
                                   {"part_boundaries_u_m", {u2, u1}},
                                   {"leg_to_exit_m", leg5},
+                                  {"profile_stations_m", {stations[0], stations[1], stations[2], stations[3], stations[4], stations[5]}},
+                                  {"profile_direction_windows_m", {window[0], window[1], window[2], window[3], window[4], window[5]}},
                                   {"cliff_base_z_m", zCB},
                                   {"hanjia_z_m", zH},
                                   {"cliff_edge_z_m", zE},

@@ -15,7 +15,9 @@
 // The path legs follow the field reconstruction (Huang 2010): 320 deg down the slip plane for
 // the source length plus 690 m to the Hanjia plane, 290 deg over the cliff, 230 deg for 730 m,
 // 310 deg for 180 m, on to the exit (270 deg), 266 deg for 420 m into the deposit zone. The leg
-// to the exit takes the length that makes the whole path 4170 m.
+// to the exit takes the length that makes the path 4170 m from the crown to the field toe (the
+// end of the 266 deg leg, site.json "field_toe"); the polyline runs on past it across the river
+// and up the opposite slope, so that a run-out beyond the field's is measured, not capped.
 //
 // Readings where the numbers do not fit together as stated:
 //  - the source trapezoid has the stated plan widths (450 m at the head = the toe, NW; 1080 m at
@@ -26,7 +28,7 @@
 //    matches the paper within a cell;
 //  - thickness 25-35 m is normal to the slip plane (vertical 29.5-41.3 m in the raster);
 //    otherwise 596,000 m^2 could not hold 23-27.5 million m^3;
-//  - the crown's DEM elevation (the slip plane at the rear edge) is 2260 m, the path ends at
+//  - the crown's DEM elevation (the slip plane at the rear edge) is 2260 m, the field toe is at
 //    900 m on the Mianyuan's bank: drop 1360 m; the river surface is a flat 883 m channel;
 //  - the anchor point 31 33'04.7"N 104 06'58.5"E is the domain's centre.
 #include <array>

@@ -61,6 +61,14 @@ TEST(TerrainAnalysis, PolylineArcLengthAndProjection) {
     auto pr = p.project({50, 10});
     EXPECT_DOUBLE_EQ(pr.s, 50.0);
     EXPECT_DOUBLE_EQ(pr.distance, 10.0);
+    // A bent path: (120, 25) projects onto the second leg at s = 125.
+    EXPECT_DOUBLE_EQ(p.project({120, 25}).s, 125.0);
+    // Past the end: clamped to the last vertex, or (openEnd) on along the last segment.
+    EXPECT_DOUBLE_EQ(p.project({100, 90}).s, 150.0);
+    EXPECT_DOUBLE_EQ(p.project({100, 90}).distance, 40.0);
+    EXPECT_DOUBLE_EQ(p.project({100, 90}, true).s, 190.0);
+    EXPECT_DOUBLE_EQ(p.project({100, 90}, true).distance, 0.0);
+    EXPECT_DOUBLE_EQ(p.project({-30, 0}, true).s, 0.0);  // the start stays closed
     EXPECT_NEAR(azimuthDeg({0, 0}, {-1, 1}), 315.0, 1e-12);
     EXPECT_NEAR(polygonArea({{0, 0}, {2, 0}, {2, 3}, {0, 3}}), 6.0, 1e-12);
     EXPECT_TRUE(pointInPolygon({1, 1}, {{0, 0}, {2, 0}, {2, 3}, {0, 3}}));

@@ -22,7 +22,9 @@ struct Products {
     Raster dem, parts, thickness;
     nlohmann::json site;
     std::vector<double> vertexS;  // arc length of each path vertex
-    Polyline path;
+    Polyline path;                // the whole polyline (runs on past the field toe)
+    std::size_t toe = 0;          // field toe vertex
+    Point2 toePoint{};
 };
 
 const Products& products() {
@@ -39,13 +41,17 @@ const Products& products() {
         for (const auto& q : out.site["path"]) pts.push_back({q[0].get<double>(), q[1].get<double>()});
         out.path = Polyline(pts);
         for (std::size_t i = 0; i < pts.size(); ++i) out.vertexS.push_back(out.path.segmentStart(i));
+        out.toe = out.site["field_toe"]["vertex"].get<std::size_t>();
+        out.toePoint = pts.at(out.toe);
         std::filesystem::remove_all(dir);
         return out;
     }();
     return p;
 }
 
-// Vertices: 0 crown, 1 Hanjia, 2 cliff base, 3 bend 230->310, 4 bend 310->exit leg, 5 exit, 6 end.
+// Vertices: 0 crown, 1 Hanjia, 2 cliff base, 3 bend 230->310, 4 bend 310->exit leg, 5 exit, 6 the
+// field toe (end of the 266 deg leg); then on at 266 deg: 7 river floor, 8 west bank, 9 the
+// opposite slope near the domain's west edge.
 std::vector<Point2> thalwegXY(const std::vector<ThalwegPoint>& t, double s0, double s1) {
     std::vector<Point2> out;
     for (const auto& q : t)
@@ -169,11 +175,18 @@ TEST(TerrainWenjiagouSite, SourcePartsAreasVolumeThicknessAndShape) {
 
 TEST(TerrainWenjiagouSite, PathLengthDropAndFirstLeg) {
     const auto& p = products();
+    // Measured crown -> field toe (the field reconstruction's run-out), not on the extension.
+    ASSERT_EQ(p.toe, 6u);
+    const double toeS = p.vertexS[p.toe];
     double drop = p.dem.sample(p.path.points().front()[0], p.path.points().front()[1]) -
-                  p.dem.sample(p.path.points().back()[0], p.path.points().back()[1]);
-    std::cout << "path length " << p.path.length() << " drop " << drop << "\n";
-    EXPECT_NEAR(p.path.length(), 4170, 0.05 * 4170);
+                  p.dem.sample(p.toePoint[0], p.toePoint[1]);
+    std::cout << "path length to the field toe " << toeS << " drop " << drop << "; whole polyline "
+              << p.path.length() << "\n";
+    EXPECT_NEAR(toeS, 4170, 0.05 * 4170);
     EXPECT_NEAR(drop, 1360, 0.05 * 1360);
+    EXPECT_NEAR(p.site["field_toe"]["chainage_m"].get<double>(), toeS, 1e-6);
+    EXPECT_NEAR(p.site["constraints"]["path_length_m"].get<double>(), toeS, 1e-6);
+    EXPECT_NEAR(p.site["constraints"]["path_drop_m"].get<double>(), drop, 1.0);
     EXPECT_NEAR(azimuthDeg(p.path.points()[0], p.path.points()[1]), 320.0, 1.0);
     // The crown lies on the source's rear edge.
     EXPECT_GT(p.parts.sample(p.path.points()[0][0] + 20 * directionOfAzimuth(320)[0], p.path.points()[0][1] + 20 * directionOfAzimuth(320)[1]), 0.0);
@@ -268,11 +281,8 @@ TEST(TerrainWenjiagouSite, ThalwegBendsSegmentsGullyAndGradients) {
     LineFit l5 = fitLine(thalwegXY(t, S[4] + 60, S[5] - 60));
     // The last reach is fitted over a longer baseline: the valley runs on at 266 deg past the
     // path's end to the river, and grid aliasing wanders the traced line by +-4 m (period ~300 m).
-    std::vector<Point2> ext = p.path.points();
-    Point2 d6 = directionOfAzimuth(azimuthDeg(ext[5], ext[6]));
-    ext.push_back({ext[6][0] + 150 * d6[0], ext[6][1] + 150 * d6[1]});
-    Polyline extended(ext);
-    LineFit l6 = fitLine(thalwegXY(traceThalweg(p.dem, extended, S[5] + 60, S[6] + 150, 10.0, 150.0, 2.5), S[5] + 60, S[6] + 150));
+    // The path itself runs on at 266 deg past the field toe (vertex 6).
+    LineFit l6 = fitLine(thalwegXY(traceThalweg(p.dem, p.path, S[5] + 60, S[6] + 150, 10.0, 150.0, 2.5), S[5] + 60, S[6] + 150));
     Point2 foot = p.path.pointAt(sFoot);
     double along = (foot[0] - l3.point[0]) * l3.direction[0] + (foot[1] - l3.point[1]) * l3.direction[1];
     Point2 cb{l3.point[0] + along * l3.direction[0], l3.point[1] + along * l3.direction[1]};
@@ -346,7 +356,7 @@ TEST(TerrainWenjiagouSite, ThalwegBendsSegmentsGullyAndGradients) {
 TEST(TerrainWenjiagouSite, MianyuanRiverAtTheWesternExit) {
     const auto& p = products();
     // A continuous N-S channel at 883 m west of the exit, across every row.
-    const Point2 endp = p.path.points().back();
+    const Point2 endp = p.toePoint;
     for (int r = 0; r < p.dem.rows(); ++r) {
         double lowest = 1e9, at = 0;
         for (int c = 0; c < p.dem.cols(); ++c)
@@ -363,6 +373,29 @@ TEST(TerrainWenjiagouSite, MianyuanRiverAtTheWesternExit) {
     EXPECT_LT(p.dem.sample(endp[0] + 150 * d[0], endp[1] + 150 * d[1]), z0);
     EXPECT_GT(z0 - 883.0, 0.0);
     EXPECT_LT(z0 - 883.0, 60.0);
+}
+
+TEST(TerrainWenjiagouSite, PathRunsOnPastTheFieldToeAcrossTheRiver) {
+    const auto& p = products();
+    const auto& pts = p.path.points();
+    ASSERT_GT(pts.size(), p.toe + 1);
+    // Past the field toe the polyline keeps the 266 deg direction of the deposit leg ...
+    for (std::size_t i = p.toe; i + 1 < pts.size(); ++i)
+        EXPECT_LT(angleDiff(azimuthDeg(pts[i], pts[i + 1]), 266.0), 0.5) << "segment " << i;
+    // ... crosses the Mianyuan (a vertex on its floor, 883 m) ...
+    bool onRiver = false;
+    for (std::size_t i = p.toe + 1; i < pts.size(); ++i) onRiver = onRiver || std::abs(p.dem.sample(pts[i][0], pts[i][1]) - 883.0) < 0.5;
+    EXPECT_TRUE(onRiver);
+    // ... and ends up the opposite slope, within three cells of the domain's west edge, so no
+    // deposit cell on the grid lies beyond its end.
+    const Point2 end = pts.back();
+    EXPECT_LT(end[0] - p.dem.minX(), 3 * p.dem.cellSize());
+    EXPECT_GT(p.dem.sample(end[0], end[1]), 883.0 + 100.0);
+    EXPECT_GT(p.path.length() - p.vertexS[p.toe], p.toePoint[0] - p.dem.minX() - 3 * p.dem.cellSize());
+    // The DEM there is the river valley's: the extension changes no terrain (the field toe's
+    // elevation is the constraints' drop below the crown).
+    EXPECT_NEAR(p.dem.sample(pts[0][0], pts[0][1]) - p.dem.sample(p.toePoint[0], p.toePoint[1]),
+                p.site["constraints"]["path_drop_m"].get<double>(), 1e-3);
 }
 
 TEST(TerrainWenjiagouSite, DeterministicAndSeedOnlyMovesTheBackground) {
@@ -394,4 +427,41 @@ TEST(TerrainWenjiagouSite, SiteJsonContract) {
         Point2 mid{0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])};
         EXPECT_LT(p.path.project(mid).distance, 1.0);
     }
+}
+
+TEST(TerrainWenjiagouSite, ProfilesAcrossThePathInOrderAndNotCrossing) {
+    const auto& p = products();
+    const auto& pr = p.site["profiles"];
+    ASSERT_EQ(pr.size(), 6u);
+    std::vector<std::array<Point2, 2>> seg;
+    for (const auto& q : pr) seg.push_back({Point2{q["from"][0], q["from"][1]}, Point2{q["to"][0], q["to"][1]}});
+    double prevS = -1;
+    for (std::size_t i = 0; i < seg.size(); ++i) {
+        const auto& [a, b] = seg[i];
+        EXPECT_NEAR(std::hypot(b[0] - a[0], b[1] - a[1]), 800.0, 1e-6) << pr[i]["name"];
+        // Centred on the path; crown -> deposit; from the Hanjia plane (vertex 1) to the exit (5).
+        const Point2 mid{0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])};
+        const auto at = p.path.project(mid);
+        EXPECT_LT(at.distance, 1.0) << pr[i]["name"];
+        EXPECT_GT(at.s, prevS) << pr[i]["name"] << " is not after the previous line";
+        EXPECT_GT(at.s, p.vertexS[1]) << pr[i]["name"];
+        EXPECT_LT(at.s, p.vertexS[5]) << pr[i]["name"];
+        prevS = at.s;
+        // Across the path: within 40 deg of the normal to the thalweg there.
+        const Point2 t = p.path.directionAt(at.s);
+        const double cosToPath = std::abs((b[0] - a[0]) * t[0] + (b[1] - a[1]) * t[1]) / 800.0;
+        EXPECT_LT(cosToPath, std::sin(40 * M_PI / 180)) << pr[i]["name"];
+    }
+    // No two segments intersect: solve a + u (b - a) = c + v (d - c) for (u, v) in [0, 1]^2.
+    for (std::size_t i = 0; i < seg.size(); ++i)
+        for (std::size_t j = i + 1; j < seg.size(); ++j) {
+            const Point2 r{seg[i][1][0] - seg[i][0][0], seg[i][1][1] - seg[i][0][1]};
+            const Point2 q{seg[j][1][0] - seg[j][0][0], seg[j][1][1] - seg[j][0][1]};
+            const Point2 w{seg[j][0][0] - seg[i][0][0], seg[j][0][1] - seg[i][0][1]};
+            const double den = r[0] * q[1] - r[1] * q[0];
+            if (std::abs(den) < 1e-9) continue;  // parallel
+            const double u = (w[0] * q[1] - w[1] * q[0]) / den, v = (w[0] * r[1] - w[1] * r[0]) / den;
+            EXPECT_FALSE(u >= 0 && u <= 1 && v >= 0 && v <= 1)
+                << pr[i]["name"] << " and " << pr[j]["name"] << " intersect at u = " << u << ", v = " << v;
+        }
 }
