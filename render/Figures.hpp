@@ -92,7 +92,19 @@ RgbImage renderProfiles(const std::vector<ProfilePanel>& panels,
 RgbImage renderPartPositions(const Raster& dem, const std::vector<int>& part,
                              const std::vector<ParticleFrame>& frames, const FigureOptions& opt);
 
-// Fig. 13: particles coloured by speed on one fixed scale 0..maxSpeed (m/s), one panel per frame.
+// A gridded flow speed at one time (m/s; 0 = no flow), e.g. analyse's velocity_fields.h5.
+struct SpeedField {
+    double time = 0;  // s
+    Raster speed;
+};
+
+// Fig. 13 from gridded fields: speed coloured on one fixed scale 0..maxSpeed (m/s) over the
+// hillshade with speed contour lines, one panel per time; colour bar, scale bar, north arrow.
+RgbImage renderSpeedFields(const Raster& dem, const std::vector<SpeedField>& fields,
+                           double maxSpeed, const FigureOptions& opt);
+
+// Fig. 13 without gridded fields: particles coloured by speed on one fixed scale 0..maxSpeed
+// (m/s), one panel per frame.
 RgbImage renderSpeedPanels(const Raster& dem, const std::vector<ParticleFrame>& frames,
                            double maxSpeed, const FigureOptions& opt);
 

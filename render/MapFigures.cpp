@@ -1,5 +1,6 @@
 // Plan-view figures: Fig. 5 (source parts), Fig. 6/8/10 plan maps (deposit thickness),
-// Fig. 12 (part positions), Fig. 13 (speed) and the animation frames.
+// Fig. 12 (part positions), Fig. 13 (speed: gridded field or particles) and the animation
+// frames. Every map carries the scale bar and north arrow of addMapFurniture.
 #include <vtkActor.h>
 #include <vtkCellArray.h>
 #include <vtkGenericOpenGLRenderWindow.h>
@@ -87,6 +88,12 @@ std::string elevationContourNote(const Raster& dem) {
     return interval > 0 ? "Elevation contours: " + formatNumber(interval) + " m" : "";
 }
 
+// Scale bar and north arrow: what every plan map carries (one helper for all map figures).
+void addMapFurniture(vtkRenderer* ren, const Extent& e, int fontSize, int arrowFontSize = 0) {
+    addScaleBar(ren, e.minX, e.maxX, e.minY, e.maxY, 20, fontSize);
+    addNorthArrow(ren, e.minX, e.maxX, e.minY, e.maxY, 20, arrowFontSize > 0 ? arrowFontSize : fontSize);
+}
+
 std::string timeLabel(double t) {
     return "t = " + formatNumber(t, std::abs(t - std::round(t)) < 1e-6 ? 0 : 1) + " s";
 }
@@ -160,12 +167,101 @@ RgbImage particlePanels(const Raster& dem, const std::vector<ParticleFrame>& fra
                 n > 1 ? "(" + std::string(1, char('a' + i)) + ") " + timeLabel(f.time)
                       : timeLabel(f.time),
                 0.03, 0.95, fs, true, 0);
-        if (i == 0) {
-            addScaleBar(ren, e.minX, e.maxX, e.minY, e.maxY, 20,
-                        fontPx(opt.height, n > 4 ? 15 : 18));
-            addNorthArrow(ren, e.minX, e.maxX, e.minY, e.maxY, 20,
-                          fontPx(opt.height, n > 4 ? 15 : 18));
+        if (i == 0) addMapFurniture(ren, e, fontPx(opt.height, n > 4 ? 15 : 18));
+        fitPlanCamera(ren, e.minX, e.maxX, e.minY, e.maxY, viewportAspect(vps[i], opt), 0.08);
+    }
+    RgbImage img = ctx.capture();
+    requireRendered(img, what);
+    return img;
+}
+
+// One panel of a gridded field: its label and the field (any grid covering the DEM). With
+// `extendedField`, the contours are drawn from it (the field carried past its region) and kept
+// over cells of `field` above the display threshold only.
+struct FieldPanel {
+    std::string label;
+    const Raster* field;
+    const Raster* extendedField = nullptr;
+};
+
+// The field carried `passes` cells past the cells above `threshold` (each pass gives a cell
+// under it the mean of its neighbours above it), so contour lines of it do not run along the
+// region's edge where the field drops to "none".
+Raster extendPastEdge(const Raster& f, double threshold, int passes) {
+    Raster out = f;
+    std::vector<char> has(f.data().size());
+    for (std::size_t k = 0; k < has.size(); ++k) has[k] = f.data()[k] > threshold;
+    for (int p = 0; p < passes; ++p) {
+        std::vector<char> next = has;
+        Raster prev = out;
+        for (int r = 0; r < f.rows(); ++r)
+            for (int c = 0; c < f.cols(); ++c) {
+                const std::size_t k = std::size_t(r) * f.cols() + c;
+                if (has[k]) continue;
+                double sum = 0;
+                int n = 0;
+                for (int dr = -1; dr <= 1; ++dr)
+                    for (int dc = -1; dc <= 1; ++dc) {
+                        const int r2 = r + dr, c2 = c + dc;
+                        if (r2 < 0 || c2 < 0 || r2 >= f.rows() || c2 >= f.cols()) continue;
+                        const std::size_t k2 = std::size_t(r2) * f.cols() + c2;
+                        if (has[k2]) {
+                            sum += prev.data()[k2];
+                            ++n;
+                        }
+                    }
+                if (n > 0) {
+                    out.data()[k] = sum / n;
+                    next[k] = 1;
+                }
+            }
+        has = std::move(next);
+    }
+    return out;
+}
+
+// Panels of gridded fields (deposit thickness, flow speed) blended over the hillshade on one
+// colour scale, with contour lines of the field at `levels`; colour bar and note beside them.
+RgbImage fieldPanels(const Raster& dem, const std::vector<FieldPanel>& panels,
+                     vtkSmartPointer<vtkLookupTable> lut, double minShown,
+                     const std::vector<double>& levels, const std::string& barTitle,
+                     const std::string& note, const FigureOptions& opt,
+                     const std::string& defaultTitle, const std::string& what) {
+    OffscreenContext ctx(opt.width, opt.height);
+    auto* win = windowOf(ctx);
+    auto frame = frameRenderer(win, opt.title.empty() ? defaultTitle : opt.title, opt.height);
+    const int fs = fontPx(opt.height, 20);
+    addScalarBar(frame, lut, barTitle, kSideStrip + 0.03, 0.25, 0.12, 0.6, fs);
+    addText(frame, note, kSideStrip + 0.01, 0.18, fontPx(opt.height, 17), false, 0);
+    const auto shade = hillshadeColours(hillshade(dem));
+    const Extent e = rasterExtent(dem);
+    const int n = int(panels.size());
+    const auto vps = panelGrid(n, panelColumns(n, e, opt), 0.0, 0.0, kSideStrip, kTitleStrip);
+    for (int i = 0; i < n; ++i) {
+        const Raster& field = *panels[i].field;
+        auto colours = shade;
+        for (int r = 0; r < dem.rows(); ++r)
+            for (int c = 0; c < dem.cols(); ++c) {
+                const double t = sampleRaster(field, dem.cellCenterX(c), dem.cellCenterY(r));
+                if (!(t > minShown)) continue;
+                auto& px = colours[static_cast<std::size_t>(r) * dem.cols() + c];
+                px = blendOverRelief(px, lutColour(lut, t), 0.85);
+            }
+        auto ren = addRenderer(win, vps[i][0], vps[i][1], vps[i][2], vps[i][3]);
+        addPlanBase(ren, dem, colours, false);
+        if (!levels.empty()) {
+            if (panels[i].extendedField) {
+                Raster shown = field.likeThis(0.0);
+                for (std::size_t k = 0; k < shown.data().size(); ++k) shown.data()[k] = field.data()[k] > minShown ? 1.0 : 0.0;
+                ren->AddActor(contourLines(*panels[i].extendedField, levels, 0.0, 5.0, {0.1, 0.05, 0.05}, 1.2, 0.9, &shown));
+            } else {
+                ren->AddActor(contourLines(field, levels, 0.0, 5.0, {0.1, 0.05, 0.05}, 1.2, 0.9));
+            }
         }
+        const int tfs = fontPx(opt.height, n > 4 ? 20 : 24);
+        addText(ren, n > 1 ? "(" + std::string(1, char('a' + i)) + ") " + panels[i].label : panels[i].label,
+                0.03, 0.95, tfs, true, 0);
+        if (n <= 4 || i == 0) addMapFurniture(ren, e, fontPx(opt.height, n > 1 ? 16 : 20));
         fitPlanCamera(ren, e.minX, e.maxX, e.minY, e.maxY, viewportAspect(vps[i], opt), 0.08);
     }
     RgbImage img = ctx.capture();
@@ -274,8 +370,7 @@ RgbImage renderSourcePartsMap(const Raster& dem, const Raster& parts,
         addWorldText(ren, a, p.fromX - ux * off, p.fromY - uy * off, 6, fs, true, 1);
         addWorldText(ren, b, p.toX + ux * off, p.toY + uy * off, 6, fs, true, 1);
     }
-    addScaleBar(ren, e.minX, e.maxX, e.minY, e.maxY, 20, fontPx(opt.height, 20));
-    addNorthArrow(ren, e.minX, e.maxX, e.minY, e.maxY, 20, fontPx(opt.height, 22));
+    addMapFurniture(ren, e, fontPx(opt.height, 20), fontPx(opt.height, 22));
     fitPlanCamera(ren, e.minX, e.maxX, e.minY, e.maxY, viewportAspect(vp, opt), 0.04);
 
     const int lfs = fontPx(opt.height, 22);
@@ -312,53 +407,38 @@ RgbImage renderDepositMaps(const Raster& dem, const std::vector<DepositVariant>&
     if (!(maxT > 0)) throw Error(what + ": every variant's deposit thickness is zero");
     const double colourMax = niceCeil(maxT);
     if (contourInterval <= 0) contourInterval = niceNumber(colourMax / 5.0);
+    std::vector<double> levels;
+    for (double l = contourInterval; l <= maxT + 1e-9; l += contourInterval) levels.push_back(l);
+    std::vector<FieldPanel> panels;
+    for (const auto& v : variants) panels.push_back({v.label, &v.thickness});
     // Thin films below this are noise of the particle-to-grid spreading, not deposit.
-    const double minShown = std::max(0.05, 0.01 * maxT);
+    return fieldPanels(dem, panels, thicknessLut(colourMax), std::max(0.05, 0.01 * maxT), levels,
+                       "Thickness (m)", "Contours every " + formatNumber(contourInterval) + " m",
+                       opt, "Deposit thickness", what);
+}
 
-    OffscreenContext ctx(opt.width, opt.height);
-    auto* win = windowOf(ctx);
-    auto frame =
-        frameRenderer(win, opt.title.empty() ? "Deposit thickness" : opt.title, opt.height);
-    auto lut = thicknessLut(colourMax);
-    const int fs = fontPx(opt.height, 20);
-    addScalarBar(frame, lut, "Thickness (m)", kSideStrip + 0.03, 0.25, 0.12, 0.6, fs);
-    addText(frame, "Contours every " + formatNumber(contourInterval) + " m", kSideStrip + 0.01,
-            0.18, fontPx(opt.height, 17), false, 0);
-    const auto shade = hillshadeColours(hillshade(dem));
-    const Extent e = rasterExtent(dem);
-    const int n = int(variants.size());
-    const auto vps = panelGrid(n, panelColumns(n, e, opt), 0.0, 0.0, kSideStrip, kTitleStrip);
-    for (int i = 0; i < n; ++i) {
-        const auto& v = variants[i];
-        auto colours = shade;
-        for (int r = 0; r < dem.rows(); ++r)
-            for (int c = 0; c < dem.cols(); ++c) {
-                const double t = sampleRaster(v.thickness, dem.cellCenterX(c), dem.cellCenterY(r));
-                if (!(t > minShown)) continue;
-                auto& px = colours[static_cast<std::size_t>(r) * dem.cols() + c];
-                px = blendOverRelief(px, lutColour(lut, t), 0.85);
-            }
-        auto ren = addRenderer(win, vps[i][0], vps[i][1], vps[i][2], vps[i][3]);
-        addPlanBase(ren, dem, colours, false);
-        std::vector<double> levels;
-        for (double l = contourInterval; l <= maxT + 1e-9; l += contourInterval)
-            levels.push_back(l);
-        if (!levels.empty())
-            ren->AddActor(contourLines(v.thickness, levels, 0.0, 5.0, {0.1, 0.05, 0.05}, 1.2, 0.9));
-        const int tfs = fontPx(opt.height, n > 4 ? 20 : 24);
-        addText(ren, n > 1 ? "(" + std::string(1, char('a' + i)) + ") " + v.label : v.label, 0.03,
-                0.95, tfs, true, 0);
-        if (n <= 4 || i == 0) {
-            addScaleBar(ren, e.minX, e.maxX, e.minY, e.maxY, 20,
-                        fontPx(opt.height, n > 1 ? 16 : 20));
-            addNorthArrow(ren, e.minX, e.maxX, e.minY, e.maxY, 20,
-                          fontPx(opt.height, n > 1 ? 16 : 20));
-        }
-        fitPlanCamera(ren, e.minX, e.maxX, e.minY, e.maxY, viewportAspect(vps[i], opt), 0.08);
-    }
-    RgbImage img = ctx.capture();
-    requireRendered(img, what);
-    return img;
+RgbImage renderSpeedFields(const Raster& dem, const std::vector<SpeedField>& fields,
+                           double maxSpeed, const FigureOptions& opt) {
+    const std::string what = "Fig. 13 (speed field)";
+    requireDem(dem, what);
+    if (fields.empty()) throw Error(what + ": no fields to draw");
+    if (!(maxSpeed > 0)) throw Error(what + ": the colour scale's maximum speed must be > 0 m/s");
+    for (const auto& f : fields)
+        if (f.speed.cols() == 0) throw Error(what + ": the field at " + timeLabel(f.time) + " is empty");
+    const double interval = niceNumber(maxSpeed / 5.0);
+    std::vector<double> levels;
+    for (double l = interval; l < maxSpeed - 1e-9; l += interval) levels.push_back(l);
+    // Cells of no flow (no particle, or one at rest) are left as relief.
+    const double minShown = 0.01 * maxSpeed;
+    std::vector<Raster> extended;
+    for (const auto& f : fields) extended.push_back(extendPastEdge(f.speed, minShown, 2));
+    std::vector<FieldPanel> panels;
+    for (std::size_t k = 0; k < fields.size(); ++k)
+        panels.push_back({timeLabel(fields[k].time), &fields[k].speed, &extended[k]});
+    return fieldPanels(dem, panels, speedLut(maxSpeed), minShown, levels, "Speed (m/s)",
+                       "Contours every " + formatNumber(interval) + " m/s\nNot coloured: under " +
+                           formatNumber(minShown) + " m/s",
+                       opt, "Flow speed", what);
 }
 
 RgbImage renderPartPositions(const Raster& dem, const std::vector<int>& part,

@@ -13,6 +13,7 @@
 #include <vtkFloatArray.h>
 #include <vtkGenericOpenGLRenderWindow.h>
 #include <vtkImageActor.h>
+#include <vtkIdList.h>
 #include <vtkImageData.h>
 #include <vtkImageMapper3D.h>
 #include <vtkImageProperty.h>
@@ -149,7 +150,7 @@ std::array<std::uint8_t, 3> blendOverRelief(const std::array<std::uint8_t, 3>& b
 
 vtkSmartPointer<vtkActor> contourLines(const Raster& field, const std::vector<double>& levels,
                                        double nanAs, double z, Rgb colour, double width,
-                                       double opacity) {
+                                       double opacity, const Raster* keepWhere) {
     vtkNew<vtkImageData> img;
     img->SetDimensions(field.cols(), field.rows(), 1);
     img->SetSpacing(field.cellSize(), field.cellSize(), 1);
@@ -169,7 +170,33 @@ vtkSmartPointer<vtkActor> contourLines(const Raster& field, const std::vector<do
     for (std::size_t i = 0; i < levels.size(); ++i) contour->SetValue(int(i), levels[i]);
     contour->Update();
     vtkNew<vtkPolyDataMapper> mapper;
-    mapper->SetInputConnection(contour->GetOutputPort());
+    if (keepWhere) {
+        // Keep each line segment whose midpoint lies over a cell of keepWhere > 0.
+        vtkPolyData* all = contour->GetOutput();
+        vtkNew<vtkCellArray> kept;
+        vtkNew<vtkIdList> ids;
+        all->GetLines()->InitTraversal();
+        while (all->GetLines()->GetNextCell(ids)) {
+            for (vtkIdType k = 0; k + 1 < ids->GetNumberOfIds(); ++k) {
+                double a[3], b[3];
+                all->GetPoint(ids->GetId(k), a);
+                all->GetPoint(ids->GetId(k + 1), b);
+                const double mx = 0.5 * (a[0] + b[0]), my = 0.5 * (a[1] + b[1]);
+                if (!keepWhere->contains(mx, my)) continue;
+                const int c = std::clamp(int((mx - keepWhere->originX()) / keepWhere->cellSize()), 0, keepWhere->cols() - 1);
+                const int r = std::clamp(int((keepWhere->originY() - my) / keepWhere->cellSize()), 0, keepWhere->rows() - 1);
+                if (!(keepWhere->at(c, r) > 0)) continue;
+                const vtkIdType seg[2] = {ids->GetId(k), ids->GetId(k + 1)};
+                kept->InsertNextCell(2, seg);
+            }
+        }
+        vtkNew<vtkPolyData> pd;
+        pd->SetPoints(all->GetPoints());
+        pd->SetLines(kept);
+        mapper->SetInputData(pd);
+    } else {
+        mapper->SetInputConnection(contour->GetOutputPort());
+    }
     mapper->ScalarVisibilityOff();
     auto actor = vtkSmartPointer<vtkActor>::New();
     actor->SetMapper(mapper);

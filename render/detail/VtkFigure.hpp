@@ -54,10 +54,12 @@ std::vector<std::array<std::uint8_t, 3>> hillshadeColours(const std::vector<doub
 std::array<std::uint8_t, 3> blendOverRelief(const std::array<std::uint8_t, 3>& base,
                                             const Rgb& colour, double alpha);
 
-// Thin polylines of constant value of `field` (a raster's cells, NaN treated as `nanAs`).
+// Thin polylines of constant value of `field` (a raster's cells, NaN treated as `nanAs`). With
+// `keepWhere`, only the pieces of line over its cells > 0 are drawn (a field with no value
+// outside a region: contour a field extended past the region, keep the lines inside it).
 vtkSmartPointer<vtkActor> contourLines(const Raster& field, const std::vector<double>& levels,
                                        double nanAs, double z, Rgb colour, double width,
-                                       double opacity);
+                                       double opacity, const Raster* keepWhere = nullptr);
 
 // Fits a north-up parallel camera looking down on [minX,maxX] x [minY,maxY] for a viewport of
 // the given pixel aspect (width/height), with `margin` as a share of the extent.

@@ -177,6 +177,31 @@ inline std::vector<ParticleFrame> paperFrames(const Particles& p) {
     return out;
 }
 
+// Gridded speed of a frame on the DEM grid, as analyse's velocity_fields.h5 holds it: the mean
+// speed of the particles within 25 m of each cell centre (0 where there are none).
+inline SpeedField speedField(const ParticleFrame& f) {
+    SpeedField out{f.time, dem().likeThis(0.0)};
+    for (int r = 0; r < kRows; ++r)
+        for (int c = 0; c < kCols; ++c) {
+            const double x = out.speed.cellCenterX(c), y = out.speed.cellCenterY(r);
+            double sum = 0;
+            int n = 0;
+            for (std::size_t i = 0; i < f.position.size(); ++i)
+                if (std::hypot(f.position[i].x() - x, f.position[i].y() - y) < 25.0) {
+                    sum += f.velocity[i].norm();
+                    ++n;
+                }
+            out.speed.at(c, r) = n > 0 ? sum / n : 0.0;
+        }
+    return out;
+}
+
+inline std::vector<SpeedField> paperSpeedFields(const Particles& p) {
+    std::vector<SpeedField> out;
+    for (const auto& f : paperFrames(p)) out.push_back(speedField(f));
+    return out;
+}
+
 inline MonitorSeries monitors() {
     MonitorSeries s;
     const Particles p = particles();

@@ -106,6 +106,15 @@ TEST(RenderFigures, SpeedPanels) {
     expectMatches("fig13_velocity", img, kFlat);
 }
 
+TEST(RenderFigures, SpeedFields) {
+    const auto p = synthetic::particles();
+    const auto img = timed("fig13_velocity_field", [&] {
+        return renderSpeedFields(synthetic::dem(), synthetic::paperSpeedFields(p), 40.0,
+                                 small("Fig. 13  Flow speed"));
+    });
+    expectMatches("fig13_velocity_field", img, kFlat);
+}
+
 TEST(RenderFigures, MonitorVelocity) {
     const auto img = timed("fig14_monitor_velocity", [] {
         MonitorSeries m = synthetic::monitors();
