@@ -10,9 +10,11 @@ sweep:
   base_config: wenjiagou.yaml
   run_prefix: table4
   # metrics.json fields used as run-out and fall height. Our Wenjiagou reconstruction lays the
-  # thalweg out 4170 m long with a 1360 m drop (the field values read as travel along the bent
-  # valley), so the along-path toe is what compares with the paper; runout_m / fall_height_m
-  # (straight line crown -> farthest cell) are in every metrics.json as well.
+  # thalweg out 4170 m long with a 1360 m drop from the crown to the field toe (the field values
+  # read as travel along the bent valley; site.json "field_toe"), so the along-path toe is what
+  # compares with the paper. The path polyline runs on across the river, so a run-out longer than
+  # the field's is measured, not capped at 4170 m. runout_m / fall_height_m (straight line
+  # crown -> farthest cell) are in every metrics.json as well.
   runout_field: path_runout_m
   fall_height_field: path_fall_height_m
   field_runout_m: 4170            # Huang (2010)

@@ -11,10 +11,12 @@
 #include "pipeline/Hdf5File.hpp"
 #include "pipeline/Log.hpp"
 #include "pipeline/StageContext.hpp"
+#include "stages/SimulationFile.hpp"
 #include "stages/analyse/DepositAnalysis.hpp"
 #include "stages/analyse/ObservationComparison.hpp"
 #include "stages/analyse/Sweep.hpp"
 #include "terrain/RasterIo.hpp"
+#include "terrain/SiteData.hpp"
 
 namespace rockslide {
 
@@ -29,13 +31,7 @@ bool isVectorFile(const fs::path& p) {
     return ext == ".geojson" || ext == ".json";
 }
 
-nlohmann::json readJson(const fs::path& file) {
-    try {
-        return nlohmann::json::parse(readFile(file));
-    } catch (const nlohmann::json::exception& e) {
-        throw IoError(file.string(), std::string("not valid JSON: ") + e.what());
-    }
-}
+nlohmann::json readJson(const fs::path& file) { return readJsonFile(file); }
 
 std::pair<double, double> xy(const nlohmann::json& a, const std::string& file,
                              const std::string& key) {
@@ -233,29 +229,22 @@ void AnalyseStage::run(StageContext& ctx) const {
     }
     ctx.progress().update(2);
     {
-        const Hdf5File sim(simFile, Hdf5File::Mode::ReadOnly);
-        for (const char* a : {"origin_x", "origin_y"})
-            if (!sim.hasAttribute("/", a))
-                throw IoError(simFile.string(), fmt::format("has no root attribute '{}'", a),
-                              "re-run simulate");
-        in.originX = sim.numberAttribute("/", "origin_x");
-        in.originY = sim.numberAttribute("/", "origin_y");
-        in.epsg = sim.hasAttribute("/", "epsg") ? static_cast<int>(sim.numberAttribute("/", "epsg"))
-                                                : in.dem.epsg();
-        in.radii = sim.readDoubles("/particles/radius");
-        in.part = sim.readInts("/particles/part");
-        in.snapshotTime = sim.readDoubles("/snapshots/time");
-        in.snapshotPosition = sim.readDoubles("/snapshots/position");
-        in.snapshotVelocity = sim.readDoubles("/snapshots/velocity");
-        in.series.time = sim.readDoubles("/series/time");
-        in.series.maxSpeed = sim.readDoubles("/series/max_speed");
-        in.series.meanSpeed = sim.readDoubles("/series/mean_speed");
-        if (sim.exists("/series/front_position"))
-            in.series.frontPosition = sim.readDoubles("/series/front_position");
-        if (sim.exists("/series/part_speed_p95"))
-            in.series.partSpeedP95 = sim.readDoubles("/series/part_speed_p95");
-        in.series.monitorPart = sim.readInts("/monitors/part");
-        in.series.monitorVelocity = sim.readDoubles("/series/monitor_velocity");
+        SimulationFile sim = readSimulationFile(simFile);
+        in.originX = sim.originX;
+        in.originY = sim.originY;
+        in.epsg = sim.epsg != 0 ? sim.epsg : in.dem.epsg();
+        in.radii = std::move(sim.radius);
+        in.part = std::move(sim.part);
+        in.snapshotTime = std::move(sim.snapshotTime);
+        in.snapshotPosition = std::move(sim.snapshotPosition);
+        in.snapshotVelocity = std::move(sim.snapshotVelocity);
+        in.series.time = std::move(sim.seriesTime);
+        in.series.maxSpeed = std::move(sim.maxSpeed);
+        in.series.meanSpeed = std::move(sim.meanSpeed);
+        in.series.frontPosition = std::move(sim.frontPosition);
+        in.series.partSpeedP95 = std::move(sim.partSpeedP95);
+        in.series.monitorPart = std::move(sim.monitorPart);
+        in.series.monitorVelocity = std::move(sim.monitorVelocity);
     }
     ctx.progress().update(3);
     const nlohmann::json site = readJson(siteFile);
@@ -264,9 +253,7 @@ void AnalyseStage::run(StageContext& ctx) const {
         std::tie(in.crownX, in.crownY) = xy(site["crown"], siteFile.string(), "crown");
         in.crownZ = site["crown"][2].get<double>();
     }
-    if (site.contains("path") && site["path"].is_array())
-        for (std::size_t k = 0; k < site["path"].size(); ++k)
-            in.path.push_back(xy(site["path"][k], siteFile.string(), fmt::format("path[{}]", k)));
+    in.path = sitePathFromJson(site, siteFile.string()).points;
     if (!opt.isNull("profiles"))
         in.profiles = profileLinesFromJson(opt.raw("profiles"), "analyse.profiles");
     else if (site.contains("profiles"))

@@ -16,7 +16,9 @@
 #include "render/Figures.hpp"
 #include "render/ParaviewExport.hpp"
 #include "render/PngFile.hpp"
+#include "stages/SimulationFile.hpp"
 #include "terrain/RasterIo.hpp"
+#include "terrain/SiteData.hpp"
 
 namespace rockslide {
 
@@ -42,26 +44,14 @@ Raster readLocalRaster(const fs::path& path, double ox, double oy) {
     return toLocal(readRaster(path), ox, oy);
 }
 
-nlohmann::json readJson(const fs::path& path) {
-    try {
-        return nlohmann::json::parse(readFile(path));
-    } catch (const nlohmann::json::exception& e) {
-        throw IoError(path.string(), std::string("not valid JSON: ") + e.what());
-    }
-}
+nlohmann::json readJson(const fs::path& path) { return readJsonFile(path); }
 
 std::vector<double> require(const Hdf5File& h, const std::string& path) {
-    if (!h.exists(path))
-        throw IoError(h.path().string(), "has no dataset " + path,
-                      "rerun the stage that writes it");
-    return h.readDoubles(path);
+    return requiredDoubles(h, path, "rerun the stage that writes it");
 }
 
 std::vector<std::int32_t> requireInts(const Hdf5File& h, const std::string& path) {
-    if (!h.exists(path))
-        throw IoError(h.path().string(), "has no dataset " + path,
-                      "rerun the stage that writes it");
-    return h.readInts(path);
+    return requiredInts(h, path, "rerun the stage that writes it");
 }
 
 struct Simulation {
@@ -74,71 +64,50 @@ struct Simulation {
     BondNetwork network;
 };
 
+// What the figures need of simulation.h5 (read by the shared reader, stages/SimulationFile).
 Simulation readSimulation(const fs::path& file, bool paperFrame) {
-    Hdf5File h(file, Hdf5File::Mode::ReadOnly);
+    const SimulationFile f = readSimulationFile(file);
     Simulation s;
-    for (const char* a : {"origin_x", "origin_y"})
-        if (!h.hasAttribute("/", a))
-            throw IoError(file.string(), std::string("has no root attribute ") + a);
-    s.originX = h.numberAttribute("/", "origin_x");
-    s.originY = h.numberAttribute("/", "origin_y");
-    s.radius = require(h, "/particles/radius");
-    const auto part = requireInts(h, "/particles/part");
-    s.part.assign(part.begin(), part.end());
-    const std::size_t n = s.radius.size();
-    if (s.part.size() != n)
-        throw IoError(file.string(), "/particles/part and /particles/radius differ in length");
-    const auto time = require(h, "/snapshots/time");
-    const auto pos = require(h, "/snapshots/position");
-    const auto vel = require(h, "/snapshots/velocity");
-    if (pos.size() != time.size() * n * 3 || vel.size() != pos.size())
-        throw IoError(file.string(), "/snapshots/position or velocity is not S x N x 3 for S = " +
-                                         std::to_string(time.size()) +
-                                         ", N = " + std::to_string(n));
-    for (std::size_t k = 0; k < time.size(); ++k) {
-        ParticleFrame f;
-        f.time = time[k];
-        f.position.resize(n);
-        f.velocity.resize(n);
+    s.originX = f.originX;
+    s.originY = f.originY;
+    s.radius = f.radius;
+    s.part.assign(f.part.begin(), f.part.end());
+    const std::size_t n = f.particles();
+    for (std::size_t k = 0; k < f.snapshots(); ++k) {
+        ParticleFrame fr;
+        fr.time = f.snapshotTime[k];
+        fr.position.resize(n);
+        fr.velocity.resize(n);
         for (std::size_t i = 0; i < n; ++i) {
             const std::size_t o = (k * n + i) * 3;
-            f.position[i] = {pos[o], pos[o + 1], pos[o + 2]};
-            f.velocity[i] = {vel[o], vel[o + 1], vel[o + 2]};
+            fr.position[i] = {f.snapshotPosition[o], f.snapshotPosition[o + 1], f.snapshotPosition[o + 2]};
+            fr.velocity[i] = {f.snapshotVelocity[o], f.snapshotVelocity[o + 1], f.snapshotVelocity[o + 2]};
         }
-        s.snapshots.push_back(std::move(f));
+        s.snapshots.push_back(std::move(fr));
     }
-    s.monitors.time = require(h, "/series/time");
-    const auto mpart = requireInts(h, "/monitors/part");
-    s.monitors.part.assign(mpart.begin(), mpart.end());
+    s.monitors.time = f.seriesTime;
+    s.monitors.part.assign(f.monitorPart.begin(), f.monitorPart.end());
     // The paper's Fig. 14 plots X/Y/Z in its own frame (+Y down the 320 deg dip direction);
     // simulate writes both that and east/north/up.
-    if (paperFrame && h.exists("/series/monitor_velocity_paper")) {
-        s.monitors.velocity = h.readDoubles("/series/monitor_velocity_paper");
-        const double az = h.hasAttribute("/", "frame_y_azimuth_deg")
-                              ? h.numberAttribute("/", "frame_y_azimuth_deg")
-                              : std::nan("");
+    if (paperFrame && !f.monitorVelocityPaper.empty()) {
+        s.monitors.velocity = f.monitorVelocityPaper;
+        const double az = f.frameYAzimuthDeg;
         s.monitors.frameNote =
             "Paper frame: +Y toward azimuth " +
             (std::isfinite(az) ? std::to_string(std::lround(az)) : std::string("?")) +
             "\xc2\xb0, +X 90\xc2\xb0 clockwise from it, Z up";
     } else {
-        s.monitors.velocity = require(h, "/series/monitor_velocity");
+        s.monitors.velocity = f.monitorVelocity;
         s.monitors.frameNote = "X east, Y north, Z up";
     }
     s.bonds.time = s.monitors.time;
-    s.bonds.broken = require(h, "/series/broken_bonds");
-    if (h.exists("/series/broken_bonds_by_part"))
-        s.bonds.brokenByPart = h.readDoubles("/series/broken_bonds_by_part");
-    if (h.exists("/bonds/pairs")) {
-        const auto pairs = h.readInts("/bonds/pairs");
-        s.bonds.totalBonds = static_cast<double>(pairs.size()) / 2.0;  // B x 2
-        if (h.exists("/bonds/break_time")) {
-            s.network.breakTime = h.readDoubles("/bonds/break_time");
-            for (std::size_t b = 0; b + 1 < pairs.size(); b += 2)
-                s.network.pairs.push_back({pairs[b], pairs[b + 1]});
-            if (s.network.breakTime.size() != s.network.pairs.size())
-                throw IoError(file.string(), "/bonds/break_time and /bonds/pairs differ in length");
-        }
+    s.bonds.broken = f.brokenBonds;
+    s.bonds.brokenByPart = f.brokenBondsByPart;
+    s.bonds.totalBonds = static_cast<double>(f.bondPairs.size()) / 2.0;  // B x 2
+    if (!f.bondBreakTime.empty()) {
+        s.network.breakTime = f.bondBreakTime;
+        for (std::size_t b = 0; b + 1 < f.bondPairs.size(); b += 2)
+            s.network.pairs.push_back({f.bondPairs[b], f.bondPairs[b + 1]});
     }
     return s;
 }
@@ -178,16 +147,12 @@ std::vector<ProfileTrack> readProfileTracks(const fs::path& siteJson, double ox,
     return out;
 }
 
+// The travel path of Fig. 5: the thalweg crown -> field toe (site.json's polyline runs on past it
+// across the river only so that nothing measured along it is capped).
 std::vector<std::array<double, 2>> readPath(const fs::path& siteJson, double ox, double oy) {
-    const auto j = readJson(siteJson);
     std::vector<std::array<double, 2>> out;
-    if (!j.contains("path")) return out;
-    try {
-        for (const auto& p : j.at("path"))
-            out.push_back({p.at(0).get<double>() - ox, p.at(1).get<double>() - oy});
-    } catch (const nlohmann::json::exception& e) {
-        throw IoError(siteJson.string(), std::string("path: ") + e.what());
-    }
+    for (const auto& q : sitePathFromJson(readJson(siteJson), siteJson.string()).toFieldToe())
+        out.push_back({q[0] - ox, q[1] - oy});
     return out;
 }
 
@@ -255,6 +220,37 @@ std::vector<ParticleFrame> framesAt(const std::vector<ParticleFrame>& snaps,
         for (std::size_t k = 1; k < snaps.size(); ++k)
             if (std::abs(snaps[k].time - t) < std::abs(snaps[best].time - t)) best = k;
         if (used.insert(best).second) out.push_back(snaps[best]);
+    }
+    return out;
+}
+
+// analyse's gridded speed (velocity_fields.h5: /time (S), /grid/speed S x rows x cols on the
+// DEM grid, row 0 north) at each frame's time, in the local frame. Empty when the file is absent
+// or holds no field at one of the times (the figure then draws the particles).
+std::vector<SpeedField> readSpeedFields(const fs::path& file, const std::vector<ParticleFrame>& frames,
+                                        double ox, double oy) {
+    std::vector<SpeedField> out;
+    if (!fs::exists(file)) return out;
+    const Hdf5File h(file, Hdf5File::Mode::ReadOnly);
+    if (!h.exists("/grid/speed") || !h.exists("/time")) return out;
+    for (const char* a : {"grid_west", "grid_north", "cell_size"})
+        if (!h.hasAttribute("/", a))
+            throw IoError(file.string(), std::string("has no root attribute '") + a + "'", "rerun analyse");
+    const auto time = h.readDoubles("/time");
+    const auto dims = h.dims("/grid/speed");
+    if (dims.size() != 3 || dims[0] != time.size())
+        throw IoError(file.string(), "/grid/speed is not S x rows x cols for the S times of /time", "rerun analyse");
+    const auto speed = h.readDoubles("/grid/speed");
+    const int rows = int(dims[1]), cols = int(dims[2]);
+    const std::size_t cells = std::size_t(rows) * std::size_t(cols);
+    for (const auto& f : frames) {
+        std::size_t k = 0;
+        while (k < time.size() && std::abs(time[k] - f.time) > 1e-6) ++k;
+        if (k == time.size()) return {};
+        SpeedField sf{f.time, Raster(cols, rows, h.numberAttribute("/", "grid_west") - ox,
+                                     h.numberAttribute("/", "grid_north") - oy, h.numberAttribute("/", "cell_size"))};
+        std::copy_n(speed.begin() + std::ptrdiff_t(k * cells), cells, sf.speed.data().begin());
+        out.push_back(std::move(sf));
     }
     return out;
 }
@@ -530,10 +526,14 @@ void RenderStage::run(StageContext& ctx) const {
             tick("fig12");
         }
         if (want("fig13")) {
+            // A gridded speed field with contours when analyse wrote one; else the particles.
+            const auto fields = readSpeedFields(analyseDir / "velocity_fields.h5", frames, ox, oy);
             timed("fig13", "fig13_velocity.png", [&] {
-                return renderSpeedPanels(dem, frames, speedMax,
-                                         {fig.width, fig.height, "Particle speed (m/s)"});
+                return fields.empty()
+                           ? renderSpeedPanels(dem, frames, speedMax, {fig.width, fig.height, "Particle speed (m/s)"})
+                           : renderSpeedFields(dem, fields, speedMax, {fig.width, fig.height, "Flow speed (m/s)"});
             });
+            report["figures"]["fig13"]["drawn_from"] = fields.empty() ? "particles" : "velocity_fields.h5";
             tick("fig13");
         }
     }

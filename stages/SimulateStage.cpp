@@ -46,24 +46,6 @@ Vec3 localToPaper(const Vec3& v, double azimuthDeg) {
     return Vec3(v.dot(ex), v.dot(ey), v.z());
 }
 
-// Arc length of the projection of p on a polyline.
-double projectOnPath(const std::vector<std::array<double, 2>>& path, const std::vector<double>& cum, double x,
-                     double y) {
-    double best = std::numeric_limits<double>::infinity(), s = 0.0;
-    for (std::size_t k = 0; k + 1 < path.size(); ++k) {
-        const double ax = path[k][0], ay = path[k][1], dx = path[k + 1][0] - ax, dy = path[k + 1][1] - ay;
-        const double len2 = dx * dx + dy * dy;
-        const double t = len2 > 0 ? std::clamp(((x - ax) * dx + (y - ay) * dy) / len2, 0.0, 1.0) : 0.0;
-        const double px = ax + t * dx - x, py = ay + t * dy - y;
-        const double d2 = px * px + py * py;
-        if (d2 < best) {
-            best = d2;
-            s = cum[k] + t * std::sqrt(len2);
-        }
-    }
-    return s;
-}
-
 struct Series {
     std::vector<double> time, monitorVelocity, monitorVelocityPaper, broken, brokenByPart, kinetic, potential,
         elastic, friction, damping, maxSpeed, meanSpeed, front, partP95;
@@ -201,13 +183,11 @@ void SimulateStage::run(StageContext& ctx) const {
         if (mesh.surfaceIds.size() != mesh.triangles.size())
             throw IoError(meshFile.string(), "surface_ids and triangles differ in length");
     }
-    const auto site = nlohmann::json::parse(readFile(siteFile));
-    std::vector<std::array<double, 2>> path;
-    if (site.contains("path"))
-        for (const auto& p : site["path"]) path.push_back({p[0].get<double>() - originX, p[1].get<double>() - originY});
-    std::vector<double> cum(path.size(), 0.0);
-    for (std::size_t k = 1; k < path.size(); ++k)
-        cum[k] = cum[k - 1] + std::hypot(path[k][0] - path[k - 1][0], path[k][1] - path[k - 1][1]);
+    // The front position is a chainage along the whole path (past the field toe, and on past
+    // the polyline's last vertex: never capped at its end).
+    std::vector<Point2> pathPoints = sitePathFromJson(nlohmann::json::parse(readFile(siteFile)), siteFile.string()).points;
+    for (auto& q : pathPoints) q = {q[0] - originX, q[1] - originY};
+    const Polyline path(pathPoints);
 
 
     // --- the engine ---------------------------------------------------------------------------
@@ -374,7 +354,7 @@ void SimulateStage::run(StageContext& ctx) const {
             vmax = std::max(vmax, speeds[i]);
             vsum += speeds[i];
             partSpeeds[std::clamp(part[i], 1, 3) - 1].push_back(speeds[i]);
-            if (!path.empty()) fronts.push_back(projectOnPath(path, cum, pos[i].x(), pos[i].y()));
+            if (path.segmentCount() > 0) fronts.push_back(path.project({pos[i].x(), pos[i].y()}, true).s);
         }
         s.maxSpeed.push_back(vmax);
         s.meanSpeed.push_back(vsum / static_cast<double>(n));

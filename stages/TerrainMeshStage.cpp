@@ -8,6 +8,7 @@
 #include "pipeline/StageContext.hpp"
 #include "terrain/MeshIo.hpp"
 #include "terrain/RasterIo.hpp"
+#include "terrain/SiteData.hpp"
 #include "terrain/TinMesher.hpp"
 
 namespace rockslide {
@@ -65,7 +66,8 @@ void TerrainMeshStage::run(StageContext& ctx) const {
         site = nlohmann::json::parse(readFile(f));
     }
     if (o.number("corridor_buffer_m") > 0) {
-        for (const auto& p : site.at("path")) opt.corridor.push_back({p[0].get<double>(), p[1].get<double>()});
+        // The thalweg to the field toe (the extension across the river is for measuring along).
+        opt.corridor = sitePathFromJson(site, (ctx.inputDir("terrain.site") / "site.json").string()).toFieldToe();
         opt.corridorBufferM = o.number("corridor_buffer_m");
         opt.corridorMaxErrorM = o.number("corridor_max_error_m");
     }

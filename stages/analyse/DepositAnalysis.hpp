@@ -31,7 +31,7 @@ struct AnalysisInputs {
     SimulationSeries series;
     bool hasCrown = false;
     double crownX = 0, crownY = 0, crownZ = 0;    // CRS, m
-    std::vector<std::pair<double, double>> path;  // thalweg, CRS
+    std::vector<Point2> path;  // thalweg, CRS (the whole polyline, past the field toe)
     std::vector<ProfileLine> profiles;
 };
 

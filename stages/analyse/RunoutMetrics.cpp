@@ -16,30 +16,9 @@ nlohmann::json num(double v) {
 }
 }  // namespace
 
-double projectOntoPath(const std::vector<std::pair<double, double>>& path, double x, double y) {
-    if (path.size() < 2) throw Error("projectOntoPath: the path needs at least 2 vertices");
-    double best = std::numeric_limits<double>::infinity(), bestS = 0, s0 = 0;
-    for (std::size_t k = 0; k + 1 < path.size(); ++k) {
-        const double ax = path[k].first, ay = path[k].second;
-        const double dx = path[k + 1].first - ax, dy = path[k + 1].second - ay;
-        const double len2 = dx * dx + dy * dy, len = std::sqrt(len2);
-        const double t =
-            len2 > 0 ? std::clamp(((x - ax) * dx + (y - ay) * dy) / len2, 0.0, 1.0) : 0.0;
-        const double px = ax + t * dx - x, py = ay + t * dy - y;
-        const double d2 = px * px + py * py;
-        if (d2 < best) {
-            best = d2;
-            bestS = s0 + t * len;
-        }
-        s0 += len;
-    }
-    return bestS;
-}
-
 RunoutMetrics computeRunout(const Raster& thickness, const Raster& ground, double crownX,
                             double crownY, double crownZ,
-                            const std::vector<std::pair<double, double>>& path,
-                            const RunoutOptions& o) {
+                            const std::vector<Point2>& pathPoints, const RunoutOptions& o) {
     if (thickness.cols() != ground.cols() || thickness.rows() != ground.rows() ||
         std::abs(thickness.originX() - ground.originX()) > 1e-6 * ground.cellSize() ||
         std::abs(thickness.originY() - ground.originY()) > 1e-6 * ground.cellSize())
@@ -127,20 +106,21 @@ RunoutMetrics computeRunout(const Raster& thickness, const Raster& ground, doubl
 
     const double nan = std::numeric_limits<double>::quiet_NaN();
     m.pathRunout = m.pathFallHeight = m.pathToeX = m.pathToeY = m.pathToeGroundZ = nan;
-    if (path.size() >= 2) {
-        for (std::size_t k = 0; k + 1 < path.size(); ++k)
-            m.pathLength +=
-                std::hypot(path[k + 1].first - path[k].first, path[k + 1].second - path[k].second);
+    const Polyline path(pathPoints);
+    if (path.segmentCount() > 0) {
+        m.pathLength = path.length();
         // On a bent valley the farthest cell along the thalweg need not be the farthest in a
         // straight line: the path toe is the kept deposit cell of largest arc-length projection.
-        const double s0 = projectOntoPath(path, crownX, crownY);
+        // The last segment counts as running on past the last vertex, so a deposit beyond the
+        // polyline's end is measured where it lies, not at the end.
+        const auto chainage = [&](double x, double y) { return path.project({x, y}, true).s; };
+        const double s0 = chainage(crownX, crownY);
         double best = -std::numeric_limits<double>::infinity();
         for (int r = 0; r < nr; ++r)
             for (int c = 0; c < nc; ++c) {
                 const int id = label[r * nc + c];
                 if (id < 0 || !keep[id]) continue;
-                const double s =
-                    projectOntoPath(path, thickness.cellCenterX(c), thickness.cellCenterY(r));
+                const double s = chainage(thickness.cellCenterX(c), thickness.cellCenterY(r));
                 if (s > best) {
                     best = s;
                     m.pathToeX = thickness.cellCenterX(c);

@@ -13,9 +13,11 @@
 //   H/L, Fahrboeschung angle = atan(H / L) (Heim 1932);
 //   L_path  travel along the thalweg polyline from site.json: the largest arc length of the
 //           projection onto the path of a kept deposit cell (the "path toe") minus that of the
-//           crown's projection; H_path = z_crown - ground at the path toe. On our Wenjiagou
-//           reconstruction the path is 4170 m long (the field run-out read as travel along the
-//           valley), so L_path, H_path are what compare with the paper's Table 4;
+//           crown's projection; H_path = z_crown - ground at the path toe. The last segment
+//           counts as a ray past the last vertex, so L_path is never capped at the polyline's
+//           end. On our Wenjiagou reconstruction the field toe lies 4170 m along the path (the
+//           field run-out read as travel along the valley) and the polyline runs on across the
+//           river, so L_path, H_path are what compare with the paper's Table 4;
 //   L_q     mass-quantile run-out: the horizontal distance from the crown within which a fraction
 //           q of the deposit's bulk volume lies (robust to a thin leading fringe);
 //   area    number of cells with thickness >= areaThickness times the cell area;
@@ -25,6 +27,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "terrain/Polyline.hpp"
 #include "terrain/Raster.hpp"
 
 namespace rockslide {
@@ -50,14 +53,10 @@ struct RunoutMetrics {
     nlohmann::json toJson() const;
 };
 
-// Arc length along `path` of the point of `path` nearest to (x, y). Throws on < 2 vertices.
-double projectOntoPath(const std::vector<std::pair<double, double>>& path, double x, double y);
-
 // `thickness` and `ground` share one grid (CRS coordinates). Throws rockslide::Error when the
 // deposit is empty (no cell reaches toeThickness) or the grids differ.
 RunoutMetrics computeRunout(const Raster& thickness, const Raster& ground, double crownX,
                             double crownY, double crownZ,
-                            const std::vector<std::pair<double, double>>& path,
-                            const RunoutOptions& options);
+                            const std::vector<Point2>& path, const RunoutOptions& options);
 
 }  // namespace rockslide

@@ -88,6 +88,7 @@ class AnalyseStageTest : public ::testing::Test {
         h.write("/series/max_speed", maxS);
         h.write("/series/mean_speed", meanS);
         h.write("/series/front_position", front);
+        h.write("/series/broken_bonds", std::vector<double>(t.size(), 0.0));
         h.write("/series/monitor_velocity", mv, {101, 1, 3});
         h.write("/monitors/ids", std::vector<std::int32_t>{0});
         h.write("/monitors/part", std::vector<std::int32_t>{1});

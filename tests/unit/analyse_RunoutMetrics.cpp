@@ -28,7 +28,7 @@ TEST(RunoutMetrics, ToeIsTheFarthestCellOfTheMainDepositAndStraysAreIgnored) {
     // A thin fringe (below the toe threshold) beyond the main deposit.
     t.at(30, 4) = 0.6;
     RunoutOptions o;  // toe 1 m, patches >= 1 % of volume, area 0.5 m
-    const std::vector<std::pair<double, double>> path = {{5, 50}, {395, 50}};
+    const std::vector<Point2> path = {{5, 50}, {395, 50}};
     const RunoutMetrics m = computeRunout(t, g, 5.0, 50.0, 1000.0, path, o);
     // Farthest kept cell from (5, 50): column 29 (x = 295), rows 3 or 6 (y 65 / 35: equal);
     // the row-major scan keeps the first, row 3 (y = 65).
@@ -63,8 +63,22 @@ TEST(RunoutMetrics, MassQuantilesAndPathProjection) {
     EXPECT_NEAR(m.quantileRunout[1].second, 200.0, 1e-9);
     EXPECT_NEAR(m.quantileRunout[2].second, 390.0, 1e-9);
     EXPECT_TRUE(std::isnan(m.pathRunout));
-    // A bent path: (0,0) -> (100,0) -> (100,100); the point (120, 50) projects at s = 150.
-    EXPECT_NEAR(projectOntoPath({{0, 0}, {100, 0}, {100, 100}}, 120, 50), 150.0, 1e-12);
+}
+
+TEST(RunoutMetrics, PathRunoutIsNotCappedAtThePolylineEnd) {
+    // The path stops at x = 205 but the deposit runs on to x = 345: the path run-out is measured
+    // at the deposit toe (on the last segment's continuation), not at the path's end.
+    const Raster g = ground();
+    Raster t = g.likeThis(0.0);
+    for (int c = 15; c <= 34; ++c) t.at(c, 5) = 4.0;  // x 155 .. 345, y = 45
+    const std::vector<Point2> path = {{5, 45}, {105, 45}, {205, 45}};
+    const RunoutMetrics m = computeRunout(t, g, 5.0, 45.0, 1000.0, path, RunoutOptions{});
+    EXPECT_NEAR(m.pathLength, 200.0, 1e-9);
+    EXPECT_NEAR(m.pathToeX, 345.0, 1e-9);
+    EXPECT_NEAR(m.pathRunout, 340.0, 1e-9);
+    EXPECT_GT(m.pathRunout, m.pathLength + 100.0);
+    EXPECT_NEAR(m.pathFallHeight, 0.5 * 345.0, 1e-9);
+    EXPECT_NEAR(m.pathRunout, m.runout, 1e-9);  // straight valley: both measures agree
 }
 
 TEST(RunoutMetrics, EmptyDepositIsAnError) {
@@ -84,7 +98,7 @@ TEST(RunoutMetrics, PathToeDiffersFromTheStraightLineToeOnABentValley) {
     };
     cell(455, 15) = 3.0;   // A: straight 450.1 m from the crown; projects at s = 410
     cell(325, 285) = 3.0;  // B: straight 425.2 m; projects onto the second leg at s = 680
-    const std::vector<std::pair<double, double>> path = {{5, 5}, {405, 5}, {405, 305}};
+    const std::vector<Point2> path = {{5, 5}, {405, 5}, {405, 305}};
     const RunoutMetrics m = computeRunout(t, g, 5.0, 5.0, 1000.0, path, RunoutOptions{});
     EXPECT_NEAR(m.toeX, 455.0, 1e-9);
     EXPECT_NEAR(m.runout, std::hypot(450.0, 10.0), 1e-9);

@@ -101,6 +101,21 @@ Upstream writeUpstream(const fs::path& root) {
         const auto b = synthetic::bonds();
         h.write("/series/time", m.time);
         h.write("/series/monitor_velocity", m.velocity, {m.time.size(), m.part.size(), 3});
+        {  // the speed series of the contract (figures do not draw them)
+            std::vector<double> maxS, meanS;
+            for (double t : m.time) {
+                double vmax = 0, vsum = 0;
+                const auto f = synthetic::frameAt(p, t);
+                for (const auto& v : f.velocity) {
+                    vmax = std::max(vmax, v.norm());
+                    vsum += v.norm();
+                }
+                maxS.push_back(vmax);
+                meanS.push_back(vsum / double(f.velocity.size()));
+            }
+            h.write("/series/max_speed", maxS);
+            h.write("/series/mean_speed", meanS);
+        }
         // The paper's frame: +Y toward azimuth 320 deg, +X 90 deg clockwise from it.
         const double a = 320.0 * M_PI / 180.0;
         std::vector<double> paper;
@@ -198,6 +213,7 @@ TEST(RenderStage, RendersEveryFigureFromContractFiles) {
     EXPECT_TRUE(fs::exists(root / "out/paraview/particles_0006.vtp"));
     const auto report = nlohmann::json::parse(readFile(root / "out/render.json"));
     EXPECT_EQ(report.at("figures").size(), 10u);  // 8 PNG (fig06 twice) + animation + paraview
+    EXPECT_EQ(report.at("figures").at("fig13").at("drawn_from"), "particles");  // no velocity_fields.h5
     // The automatic speed scale is the peak snapshot speed rounded up to a round number.
     double peak = 0;
     const auto p = synthetic::particles();
@@ -207,6 +223,40 @@ TEST(RenderStage, RendersEveryFigureFromContractFiles) {
     EXPECT_LE(report.at("speed_scale_m_s").get<double>(), 1.34 * peak);
     // 70 and 115 s are past the end of this 60 s run: left out, with a note.
     EXPECT_EQ(report.at("notes").size() >= 2, true) << report.dump(2);
+}
+
+TEST(RenderStage, Fig13DrawsAnalysesGriddedSpeedWhenThere) {
+    const fs::path root = fs::path(ROCKSLIDE_BINARY_DIR) / "stage-render-grid";
+    const Upstream u = writeUpstream(root / "in");
+    {  // velocity_fields.h5 as analyse writes it: /time, /grid/speed S x rows x cols, CRS grid
+        const auto p = synthetic::particles();
+        Hdf5File h(u.dirs.at("analyse") / "velocity_fields.h5", Hdf5File::Mode::Create);
+        const Raster d = synthetic::dem();
+        h.setAttribute("/", "grid_west", d.originX() + kOx);
+        h.setAttribute("/", "grid_north", d.originY() + kOy);
+        h.setAttribute("/", "cell_size", d.cellSize());
+        std::vector<double> times;
+        std::vector<float> grid;
+        for (double t = 0; t <= 60 + 1e-9; t += 5) {
+            times.push_back(t);
+            const auto f = synthetic::speedField(synthetic::frameAt(p, t));
+            grid.insert(grid.end(), f.speed.data().begin(), f.speed.data().end());
+        }
+        h.write("/time", times);
+        h.write("/grid/speed", grid, {times.size(), std::uint64_t(d.rows()), std::uint64_t(d.cols())});
+    }
+    fs::remove_all(root / "out");
+    fs::create_directories(root / "out");
+    nlohmann::json overrides = nlohmann::json::object();
+    overrides["figures"] = nlohmann::json::array({"fig13"});
+    overrides["width_px"] = 800;
+    overrides["height_px"] = 600;
+    const Options opts = renderOptions(overrides);  // StageContext keeps a reference
+    StageContext ctx(opts, root / "out", u.dirs, root / "scratch", Provenance{}, 1);
+    RenderStage().run(ctx);
+    const auto report = nlohmann::json::parse(readFile(root / "out/render.json"));
+    EXPECT_EQ(report.at("figures").at("fig13").at("drawn_from"), "velocity_fields.h5");
+    EXPECT_NO_THROW(requireRendered(readPng(root / "out/fig13_velocity.png"), "fig13"));
 }
 
 TEST(RenderStage, MissingDatasetNamesTheFile) {

@@ -1,0 +1,107 @@
+#include "stages/SimulationFile.hpp"
+
+#include <cmath>
+#include <string>
+
+#include "pipeline/AtomicFile.hpp"
+#include "pipeline/Errors.hpp"
+#include "pipeline/Hdf5File.hpp"
+
+namespace rockslide {
+
+namespace {
+
+constexpr const char* kFix = "rerun simulate";
+
+std::vector<double> optional(const Hdf5File& h, const std::string& path) {
+    return h.exists(path) ? h.readDoubles(path) : std::vector<double>{};
+}
+
+void requireSize(const SimulationFile& s, const std::string& dataset, std::size_t size, std::size_t expected,
+                 const std::string& shape) {
+    if (size != expected)
+        throw IoError(s.file.string(),
+                      dataset + " has " + std::to_string(size) + " values, not " + shape + " = " + std::to_string(expected),
+                      kFix);
+}
+
+std::vector<double> need(const Hdf5File& h, const std::string& path) { return requiredDoubles(h, path, kFix); }
+std::vector<std::int32_t> needInts(const Hdf5File& h, const std::string& path) { return requiredInts(h, path, kFix); }
+
+}  // namespace
+
+std::vector<double> requiredDoubles(const Hdf5File& h, const std::string& dataset, const std::string& fix) {
+    if (!h.exists(dataset)) throw IoError(h.path().string(), "has no dataset " + dataset, fix);
+    return h.readDoubles(dataset);
+}
+
+std::vector<std::int32_t> requiredInts(const Hdf5File& h, const std::string& dataset, const std::string& fix) {
+    if (!h.exists(dataset)) throw IoError(h.path().string(), "has no dataset " + dataset, fix);
+    return h.readInts(dataset);
+}
+
+nlohmann::json readJsonFile(const std::filesystem::path& file) {
+    try {
+        return nlohmann::json::parse(readFile(file));
+    } catch (const nlohmann::json::exception& e) {
+        throw IoError(file.string(), std::string("not valid JSON: ") + e.what());
+    }
+}
+
+SimulationFile readSimulationFile(const std::filesystem::path& file) {
+    if (!std::filesystem::exists(file)) throw IoError(file.string(), "does not exist", kFix);
+    const Hdf5File h(file, Hdf5File::Mode::ReadOnly);
+    SimulationFile s;
+    s.file = file;
+    for (const char* a : {"origin_x", "origin_y"})
+        if (!h.hasAttribute("/", a)) throw IoError(file.string(), std::string("has no root attribute '") + a + "'", kFix);
+    s.originX = h.numberAttribute("/", "origin_x");
+    s.originY = h.numberAttribute("/", "origin_y");
+    s.epsg = h.hasAttribute("/", "epsg") ? static_cast<int>(h.numberAttribute("/", "epsg")) : 0;
+    s.frameYAzimuthDeg = h.hasAttribute("/", "frame_y_azimuth_deg") ? h.numberAttribute("/", "frame_y_azimuth_deg") : std::nan("");
+
+    s.radius = need(h, "/particles/radius");
+    s.part = needInts(h, "/particles/part");
+    const std::size_t n = s.radius.size();
+    requireSize(s, "/particles/part", s.part.size(), n, "N");
+    s.snapshotTime = need(h, "/snapshots/time");
+    s.snapshotPosition = need(h, "/snapshots/position");
+    s.snapshotVelocity = need(h, "/snapshots/velocity");
+    const std::size_t snaps = s.snapshotTime.size();
+    requireSize(s, "/snapshots/position", s.snapshotPosition.size(), snaps * n * 3, "S x N x 3");
+    requireSize(s, "/snapshots/velocity", s.snapshotVelocity.size(), snaps * n * 3, "S x N x 3");
+
+    s.seriesTime = need(h, "/series/time");
+    const std::size_t t = s.seriesTime.size();
+    s.maxSpeed = need(h, "/series/max_speed");
+    s.meanSpeed = need(h, "/series/mean_speed");
+    requireSize(s, "/series/max_speed", s.maxSpeed.size(), t, "T");
+    requireSize(s, "/series/mean_speed", s.meanSpeed.size(), t, "T");
+    s.frontPosition = optional(h, "/series/front_position");
+    if (!s.frontPosition.empty()) requireSize(s, "/series/front_position", s.frontPosition.size(), t, "T");
+    s.partSpeedP95 = optional(h, "/series/part_speed_p95");
+    if (!s.partSpeedP95.empty()) requireSize(s, "/series/part_speed_p95", s.partSpeedP95.size(), t * 3, "T x 3");
+    s.monitorPart = needInts(h, "/monitors/part");
+    const std::size_t m = s.monitorPart.size();
+    s.monitorVelocity = need(h, "/series/monitor_velocity");
+    requireSize(s, "/series/monitor_velocity", s.monitorVelocity.size(), t * m * 3, "T x M x 3");
+    s.monitorVelocityPaper = optional(h, "/series/monitor_velocity_paper");
+    if (!s.monitorVelocityPaper.empty())
+        requireSize(s, "/series/monitor_velocity_paper", s.monitorVelocityPaper.size(), t * m * 3, "T x M x 3");
+
+    s.brokenBonds = need(h, "/series/broken_bonds");
+    requireSize(s, "/series/broken_bonds", s.brokenBonds.size(), t, "T");
+    s.brokenBondsByPart = optional(h, "/series/broken_bonds_by_part");
+    if (!s.brokenBondsByPart.empty())
+        requireSize(s, "/series/broken_bonds_by_part", s.brokenBondsByPart.size(), t * 3, "T x 3");
+    if (h.exists("/bonds/pairs")) {
+        s.bondPairs = h.readInts("/bonds/pairs");
+        if (s.bondPairs.size() % 2) throw IoError(file.string(), "/bonds/pairs is not B x 2", kFix);
+        s.bondBreakTime = optional(h, "/bonds/break_time");
+        if (!s.bondBreakTime.empty())
+            requireSize(s, "/bonds/break_time", s.bondBreakTime.size(), s.bondPairs.size() / 2, "B");
+    }
+    return s;
+}
+
+}  // namespace rockslide

@@ -1,0 +1,52 @@
+#pragma once
+// The one reader of simulate's simulation.h5 (CONTRACTS.md), used by the analyse and render
+// stages: every dataset a downstream stage needs, checked for presence and shape, as flat
+// arrays in the file's layout (local frame, SI units). Optional datasets come back empty.
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace rockslide {
+
+class Hdf5File;
+
+// Helpers of the stages' readers: a dataset that must be there (IoError naming the file, the
+// dataset and `fix` otherwise), and a JSON file (IoError naming it when it does not parse).
+std::vector<double> requiredDoubles(const Hdf5File& h, const std::string& dataset, const std::string& fix);
+std::vector<std::int32_t> requiredInts(const Hdf5File& h, const std::string& dataset, const std::string& fix);
+nlohmann::json readJsonFile(const std::filesystem::path& file);
+
+struct SimulationFile {
+    std::filesystem::path file;
+    double originX = 0, originY = 0;  // local frame origin, CRS (root attributes)
+    int epsg = 0;                     // 0: the file has no "epsg" attribute
+    std::vector<double> radius;              // N
+    std::vector<std::int32_t> part;          // N, 1..3
+    std::vector<double> snapshotTime;        // S
+    std::vector<double> snapshotPosition;    // S x N x 3
+    std::vector<double> snapshotVelocity;    // S x N x 3
+    std::vector<double> seriesTime;          // T (every 0.1 s)
+    std::vector<double> maxSpeed, meanSpeed;  // T
+    std::vector<double> frontPosition;       // T, m along the path (optional)
+    std::vector<double> partSpeedP95;        // T x 3 (optional)
+    std::vector<std::int32_t> monitorPart;   // M
+    std::vector<double> monitorVelocity;     // T x M x 3, east/north/up
+    std::vector<double> monitorVelocityPaper;  // T x M x 3, the paper's frame (optional)
+    double frameYAzimuthDeg = 0;             // of the paper frame's +Y; NaN when absent
+    std::vector<double> brokenBonds;         // T
+    std::vector<double> brokenBondsByPart;   // T x 3 (optional)
+    std::vector<std::int32_t> bondPairs;     // B x 2 (optional)
+    std::vector<double> bondBreakTime;       // B, NaN = intact (optional)
+
+    std::size_t particles() const { return radius.size(); }
+    std::size_t snapshots() const { return snapshotTime.size(); }
+};
+
+// Throws IoError naming the file and the dataset (and "rerun simulate") when a required
+// dataset or attribute is missing or the shapes disagree.
+SimulationFile readSimulationFile(const std::filesystem::path& file);
+
+}  // namespace rockslide
