@@ -410,49 +410,52 @@ SiteData WenjiagouSite::generate() const {
 
     // Six profile lines across the path, from the Hanjia plane to the exit, crown -> deposit: I
     // on the 290 deg leg below the Hanjia point, II and III on the 230 deg reach, IV on the short
-    // 310 deg reach, V on the leg to the exit, VI just above the exit. Each is 800 m long, centred
-    // on the path and normal to the path's direction there. On a bent valley the normals of two
-    // reaches meet on the inner side of a bend, so a line whose normal would cross another line
-    // is turned to the normal of the mean direction over a window [s - w, s + w] around its
-    // station, w growing in 10 m steps until no two lines cross (only lines II-IV near the 230
-    // and 310 deg bends need it).
+    // 310 deg reach, V on the leg to the exit, VI just above the exit. Each is a true cross-section:
+    // normal to the thalweg at its station, up to 400 m to either side. On a bent valley the
+    // normals of two reaches meet on the inner side of a bend, so each half stops `clearance`
+    // short of any other line (at its full 400 + 400 m) and of any other reach of the path: no two
+    // lines cross, and none crosses the thalweg twice. The stations keep every half >= 200 m
+    // (the shortest, I's and II's inner halves, are ~230 and ~290 m).
     Polyline path(site.path);
-    const double stations[6] = {sH + 60.0, sCB + 270.0, sCB + 530.0, sCB + p.leg3LengthM + 0.5 * p.leg4LengthM,
+    const double stations[6] = {sH + 60.0, sCB + 130.0, sCB + 330.0, sCB + p.leg3LengthM + 0.5 * p.leg4LengthM,
                                 sCB + p.leg3LengthM + p.leg4LengthM + 0.45 * leg5, sExit - 80.0};
     const char* pnames[6] = {"I-I'", "II-II'", "III-III'", "IV-IV'", "V-V'", "VI-VI'"};
-    const double halfLength = 400.0;
-    auto profileAt = [&](double s, double w) {
-        Point2 t = path.directionAt(s);
-        if (w > 0) {
-            const Point2 a = path.pointAt(s - w), b = path.pointAt(s + w);
-            const double l = std::hypot(b[0] - a[0], b[1] - a[1]);
-            t = {(b[0] - a[0]) / l, (b[1] - a[1]) / l};
-        }
-        const Point2 at = path.pointAt(s), left{-t[1], t[0]};
-        return std::array<Point2, 2>{add(at, left, halfLength), add(at, left, -halfLength)};
+    const double halfLength = 400.0, clearance = 60.0, minHalf = 200.0;
+    // Distance along the ray o + t d (t > 0) to the segment [a, b]; infinity if it misses.
+    auto rayHit = [](const Point2& o, const Point2& d, const Point2& a, const Point2& b) {
+        const Point2 e{b[0] - a[0], b[1] - a[1]}, w{a[0] - o[0], a[1] - o[1]};
+        const double den = d[0] * e[1] - d[1] * e[0];
+        if (std::abs(den) < 1e-12) return std::numeric_limits<double>::infinity();
+        const double t = (w[0] * e[1] - w[1] * e[0]) / den, u = (w[0] * d[1] - w[1] * d[0]) / den;
+        return t > 1e-6 && u >= 0 && u <= 1 ? t : std::numeric_limits<double>::infinity();
     };
-    auto cross = [](const Point2& o, const Point2& a, const Point2& b) {
-        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
-    };
-    auto intersects = [&](const std::array<Point2, 2>& u, const std::array<Point2, 2>& v) {
-        return cross(v[0], v[1], u[0]) * cross(v[0], v[1], u[1]) < 0 && cross(u[0], u[1], v[0]) * cross(u[0], u[1], v[1]) < 0;
-    };
-    double window[6] = {0, 0, 0, 0, 0, 0};
-    std::array<std::array<Point2, 2>, 6> lines;
-    for (int iter = 0;; ++iter) {
-        for (int i = 0; i < 6; ++i) lines[i] = profileAt(stations[i], window[i]);
-        bool crossing[6] = {false, false, false, false, false, false};
-        bool any = false;
-        for (int i = 0; i < 6; ++i)
-            for (int j = i + 1; j < 6; ++j)
-                if (intersects(lines[i], lines[j])) crossing[i] = crossing[j] = any = true;
-        if (!any) break;
-        if (iter >= 60)
-            throw ConfigError("", "terrain.site", "the profile lines cross each other however they are turned",
-                              "lengthen the valley legs between the bends");
-        for (int i = 0; i < 6; ++i)
-            if (crossing[i]) window[i] += 10.0;
+    std::array<Point2, 6> at, normal;
+    for (int i = 0; i < 6; ++i) {
+        const Point2 t = path.directionAt(stations[i]);
+        at[i] = path.pointAt(stations[i]);
+        normal[i] = {-t[1], t[0]};  // to the left of the flow
     }
+    double halves[6][2];
+    for (int i = 0; i < 6; ++i)
+        for (int h = 0; h < 2; ++h) {
+            const double sign = h == 0 ? 1.0 : -1.0;
+            const Point2 d{sign * normal[i][0], sign * normal[i][1]};
+            double len = halfLength;
+            for (int j = 0; j < 6; ++j)
+                if (j != i)
+                    len = std::min(len, rayHit(at[i], d, add(at[j], normal[j], halfLength), add(at[j], normal[j], -halfLength)) - clearance);
+            for (std::size_t k = 0; k + 1 < site.path.size(); ++k) {
+                if (stations[i] >= path.segmentStart(k) && stations[i] <= path.segmentStart(k + 1)) continue;
+                len = std::min(len, rayHit(at[i], d, site.path[k], site.path[k + 1]) - clearance);
+            }
+            if (len < minHalf)
+                throw ConfigError("", "terrain.site",
+                                  fmt::format("profile {} would be only {:.0f} m long on one side of the path", pnames[i], len),
+                                  "move the profile stations away from the bends");
+            halves[i][h] = len;
+        }
+    std::array<std::array<Point2, 2>, 6> lines;
+    for (int i = 0; i < 6; ++i) lines[i] = {add(at[i], normal[i], halves[i][0]), add(at[i], normal[i], -halves[i][1])};
     for (int i = 0; i < 6; ++i) site.profiles.push_back({pnames[i], lines[i][0], lines[i][1]});
 
     site.parameters = p.toJson();
@@ -461,7 +464,8 @@ SiteData WenjiagouSite::generate() const {
                                   {"part_boundaries_u_m", {u2, u1}},
                                   {"leg_to_exit_m", leg5},
                                   {"profile_stations_m", {stations[0], stations[1], stations[2], stations[3], stations[4], stations[5]}},
-                                  {"profile_direction_windows_m", {window[0], window[1], window[2], window[3], window[4], window[5]}},
+                                  {"profile_half_lengths_m", {{halves[0][0], halves[0][1]}, {halves[1][0], halves[1][1]}, {halves[2][0], halves[2][1]},
+                                                              {halves[3][0], halves[3][1]}, {halves[4][0], halves[4][1]}, {halves[5][0], halves[5][1]}}},
                                   {"cliff_base_z_m", zCB},
                                   {"hanjia_z_m", zH},
                                   {"cliff_edge_z_m", zE},

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
@@ -56,6 +57,26 @@ std::vector<Point2> thalwegXY(const std::vector<ThalwegPoint>& t, double s0, dou
     std::vector<Point2> out;
     for (const auto& q : t)
         if (q.pathS >= s0 && q.pathS <= s1) out.push_back({q.x, q.y});
+    return out;
+}
+
+// Where segment u crosses segment v: the parameters (along u, along v) in [0, 1], if it does.
+std::optional<std::array<double, 2>> crossing(const std::array<Point2, 2>& u, const std::array<Point2, 2>& v) {
+    const Point2 r{u[1][0] - u[0][0], u[1][1] - u[0][1]}, q{v[1][0] - v[0][0], v[1][1] - v[0][1]};
+    const Point2 w{v[0][0] - u[0][0], v[0][1] - u[0][1]};
+    const double den = r[0] * q[1] - r[1] * q[0];
+    if (std::abs(den) < 1e-12) return std::nullopt;  // parallel
+    const double a = (w[0] * q[1] - w[1] * q[0]) / den, b = (w[0] * r[1] - w[1] * r[0]) / den;
+    if (a < 0 || a > 1 || b < 0 || b > 1) return std::nullopt;
+    return std::array<double, 2>{a, b};
+}
+
+// The arc lengths at which a segment crosses the path polyline.
+std::vector<double> pathCrossings(const Polyline& path, const std::array<Point2, 2>& seg) {
+    std::vector<double> out;
+    const auto& q = path.points();
+    for (std::size_t k = 0; k + 1 < q.size(); ++k)
+        if (auto c = crossing({q[k], q[k + 1]}, seg)) out.push_back(path.segmentStart(k) + (*c)[0] * (path.segmentStart(k + 1) - path.segmentStart(k)));
     return out;
 }
 
@@ -421,12 +442,10 @@ TEST(TerrainWenjiagouSite, SiteJsonContract) {
     ASSERT_EQ(p.site["release"]["parts"].size(), 3u);
     EXPECT_EQ(p.site["release"]["parts"][1]["release_time_s"].get<double>(), 5.0);
     EXPECT_EQ(p.site["crown"].size(), 3u);
-    // Every profile crosses the path.
-    for (const auto& pr : p.site["profiles"]) {
-        Point2 a{pr["from"][0], pr["from"][1]}, b{pr["to"][0], pr["to"][1]};
-        Point2 mid{0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])};
-        EXPECT_LT(p.path.project(mid).distance, 1.0);
-    }
+    // Every profile crosses the path once (ProfilesAcrossThePathInOrderAndNotCrossing).
+    for (const auto& pr : p.site["profiles"])
+        EXPECT_EQ(pathCrossings(p.path, {Point2{pr["from"][0], pr["from"][1]}, Point2{pr["to"][0], pr["to"][1]}}).size(), 1u)
+            << pr["name"];
 }
 
 TEST(TerrainWenjiagouSite, ProfilesAcrossThePathInOrderAndNotCrossing) {
@@ -438,30 +457,32 @@ TEST(TerrainWenjiagouSite, ProfilesAcrossThePathInOrderAndNotCrossing) {
     double prevS = -1;
     for (std::size_t i = 0; i < seg.size(); ++i) {
         const auto& [a, b] = seg[i];
-        EXPECT_NEAR(std::hypot(b[0] - a[0], b[1] - a[1]), 800.0, 1e-6) << pr[i]["name"];
-        // Centred on the path; crown -> deposit; from the Hanjia plane (vertex 1) to the exit (5).
-        const Point2 mid{0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])};
-        const auto at = p.path.project(mid);
-        EXPECT_LT(at.distance, 1.0) << pr[i]["name"];
-        EXPECT_GT(at.s, prevS) << pr[i]["name"] << " is not after the previous line";
-        EXPECT_GT(at.s, p.vertexS[1]) << pr[i]["name"];
-        EXPECT_LT(at.s, p.vertexS[5]) << pr[i]["name"];
-        prevS = at.s;
-        // Across the path: within 40 deg of the normal to the thalweg there.
-        const Point2 t = p.path.directionAt(at.s);
-        const double cosToPath = std::abs((b[0] - a[0]) * t[0] + (b[1] - a[1]) * t[1]) / 800.0;
-        EXPECT_LT(cosToPath, std::sin(40 * M_PI / 180)) << pr[i]["name"];
+        // Crosses the thalweg once, crown -> deposit in order, from the Hanjia plane (vertex 1) to
+        // the exit (vertex 5).
+        const auto s = pathCrossings(p.path, seg[i]);
+        ASSERT_EQ(s.size(), 1u) << pr[i]["name"];
+        EXPECT_GT(s[0], prevS) << pr[i]["name"] << " is not after the previous line";
+        EXPECT_GT(s[0], p.vertexS[1]) << pr[i]["name"];
+        EXPECT_LT(s[0], p.vertexS[5]) << pr[i]["name"];
+        prevS = s[0];
+        // A cross-section: normal to the thalweg where it crosses it, reaching at least 200 m
+        // (at most 400 m) to either side.
+        const Point2 t = p.path.directionAt(s[0]), c = p.path.pointAt(s[0]);
+        const double len = std::hypot(b[0] - a[0], b[1] - a[1]);
+        EXPECT_LT(std::abs((b[0] - a[0]) * t[0] + (b[1] - a[1]) * t[1]) / len, 1e-6) << pr[i]["name"];
+        for (const Point2& end : seg[i]) {
+            EXPECT_GE(std::hypot(end[0] - c[0], end[1] - c[1]), 200.0 - 1e-6) << pr[i]["name"];
+            EXPECT_LE(std::hypot(end[0] - c[0], end[1] - c[1]), 400.0 + 1e-6) << pr[i]["name"];
+        }
     }
-    // No two segments intersect: solve a + u (b - a) = c + v (d - c) for (u, v) in [0, 1]^2.
+    // No two segments intersect, nor come near each other (every end point at least 50 m from
+    // every other line).
     for (std::size_t i = 0; i < seg.size(); ++i)
-        for (std::size_t j = i + 1; j < seg.size(); ++j) {
-            const Point2 r{seg[i][1][0] - seg[i][0][0], seg[i][1][1] - seg[i][0][1]};
-            const Point2 q{seg[j][1][0] - seg[j][0][0], seg[j][1][1] - seg[j][0][1]};
-            const Point2 w{seg[j][0][0] - seg[i][0][0], seg[j][0][1] - seg[i][0][1]};
-            const double den = r[0] * q[1] - r[1] * q[0];
-            if (std::abs(den) < 1e-9) continue;  // parallel
-            const double u = (w[0] * q[1] - w[1] * q[0]) / den, v = (w[0] * r[1] - w[1] * r[0]) / den;
-            EXPECT_FALSE(u >= 0 && u <= 1 && v >= 0 && v <= 1)
-                << pr[i]["name"] << " and " << pr[j]["name"] << " intersect at u = " << u << ", v = " << v;
+        for (std::size_t j = 0; j < seg.size(); ++j) {
+            if (i == j) continue;
+            EXPECT_FALSE(crossing(seg[i], seg[j]).has_value()) << pr[i]["name"] << " and " << pr[j]["name"] << " intersect";
+            Polyline other({seg[j][0], seg[j][1]});
+            for (const Point2& end : seg[i])
+                EXPECT_GT(other.project(end).distance, 50.0) << pr[i]["name"] << " ends near " << pr[j]["name"];
         }
 }
