@@ -253,7 +253,8 @@ void AnalyseStage::run(StageContext& ctx) const {
         std::tie(in.crownX, in.crownY) = xy(site["crown"], siteFile.string(), "crown");
         in.crownZ = site["crown"][2].get<double>();
     }
-    in.path = sitePathFromJson(site, siteFile.string()).points;
+    const SitePath sitePath = sitePathFromJson(site, siteFile.string());
+    in.path = sitePath.points;
     if (!opt.isNull("profiles"))
         in.profiles = profileLinesFromJson(opt.raw("profiles"), "analyse.profiles");
     else if (site.contains("profiles"))
@@ -292,6 +293,9 @@ void AnalyseStage::run(StageContext& ctx) const {
     writeFileAtomic(ctx.output("deposit_outline.geojson"), outline.dump() + "\n");
 
     nlohmann::json metrics = p.metrics(ao);
+    // Where the field reconstruction's toe lies along the path (the polyline runs on past it, so
+    // path_runout_m may exceed it): 4170 m on the Wenjiagou reconstruction.
+    if (!sitePath.points.empty()) metrics["path_field_toe_chainage_m"] = sitePath.fieldToeChainage();
     metrics["provenance"] = ctx.provenance().toJson();
 
     // Comparison with an observation.

@@ -148,6 +148,8 @@ TEST_F(AnalyseStageTest, WritesTheContractFilesWithTheRightNumbers) {
     EXPECT_NEAR(m["runout_m"].get<double>(), std::hypot(945.0 - 60.0, 15.0), 1e-6);
     EXPECT_NEAR(m["fall_height_m"].get<double>(), 1990.0 - (2000 - 0.3 * 945.0), 1e-3);
     EXPECT_NEAR(m["path_runout_m"].get<double>(), 885.0, 1e-6);
+    // No "field_toe" in this site.json: the toe is the path's last vertex.
+    EXPECT_NEAR(m["path_field_toe_chainage_m"].get<double>(), 1130.0, 1e-6);
     EXPECT_NEAR(m["duration_s"].get<double>(), 5.0, 1e-9);
     EXPECT_NEAR(m["motion"]["parts"]["I"]["stop_time_s"].get<double>(), 5.0, 1e-9);
     EXPECT_NEAR(m["motion"]["max_front_position_m"].get<double>(), 900.0, 1e-9);

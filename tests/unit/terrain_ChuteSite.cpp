@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "pipeline/Errors.hpp"
 #include "terrain/ChuteSite.hpp"
 #include "terrain/TerrainAnalysis.hpp"
 #include "terrain/TinMesher.hpp"
@@ -44,4 +45,33 @@ TEST(TerrainChuteSite, ChuteSourceAndRunout) {
     opt.targetTriangles = 500;
     TinResult tin = meshDemGreedy(s.dem, opt);
     EXPECT_LT(tin.maxErrorM, 1e-3);  // planes: exact with few triangles
+}
+
+TEST(TerrainChuteSite, SitePathFieldToeDefaultsToTheLastVertexAndBadInputNamesTheKey) {
+    SiteData s = ChuteSite().generate();
+    // site.json as writeSite lays it out: the chute's path ends at its field toe.
+    nlohmann::json j = {{"path", nlohmann::json::array()}};
+    for (const auto& q : s.path) j["path"].push_back({q[0], q[1]});
+    SitePath p = sitePathFromJson(j, "site.json");
+    ASSERT_EQ(p.points.size(), s.path.size());
+    EXPECT_EQ(p.fieldToeVertex, s.path.size() - 1);
+    EXPECT_NEAR(p.fieldToeChainage(), Polyline(s.path).length(), 1e-9);
+    EXPECT_NEAR(measureSiteBasics(s)["path_length_m"].get<double>(), Polyline(s.path).length(), 1e-9);
+    // A field toe before the end: the chainage and the thalweg stop there.
+    j["field_toe"] = {{"vertex", 1}};
+    p = sitePathFromJson(j, "site.json");
+    EXPECT_EQ(p.toFieldToe().size(), 2u);
+    EXPECT_NEAR(p.fieldToeChainage(), std::hypot(s.path[1][0] - s.path[0][0], s.path[1][1] - s.path[0][1]), 1e-9);
+    // Bad input: an IoError naming the file and the key.
+    j["field_toe"] = {{"vertex", 7}};
+    try {
+        sitePathFromJson(j, "site.json");
+        FAIL() << "accepted a field toe past the path";
+    } catch (const IoError& e) {
+        EXPECT_NE(std::string(e.what()).find("field_toe"), std::string::npos) << e.what();
+        EXPECT_EQ(e.file(), "site.json");
+    }
+    j.erase("field_toe");
+    j["path"][1] = "x";
+    EXPECT_THROW(sitePathFromJson(j, "site.json"), IoError);
 }
