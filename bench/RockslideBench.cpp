@@ -48,6 +48,8 @@ int main(int argc, char** argv) {
         std::printf("particles=%zu steps=%lld loop_time_s=%.3f rebuilds=%lld Z=%.3f bytes_per_particle=%.0f\n",
                     r.particles, static_cast<long long>(r.steps), r.loopSeconds,
                     static_cast<long long>(r.rebuilds), r.coordinationNumber, r.bytesPerParticle);
+        std::printf("list_pairs_per_particle=%.2f wall_candidates_per_particle=%.2f\n", r.pairsPerParticle,
+                    r.wallCandidatesPerParticle);
         std::printf("omp_wait_policy=%s\n", std::getenv("OMP_WAIT_POLICY") ? std::getenv("OMP_WAIT_POLICY") : "default");
         std::printf("mean_downslope_velocity_m_s=%.3f (peers at step 20000: 31.2)\n", r.meanDownslopeVelocity);
         std::printf("avalanche-bench threads=%d particle_steps_per_s=%.4g\n", r.threads, r.particleStepsPerSecond);

@@ -225,6 +225,7 @@ double Simulation::criticalTimestep() const {
 }
 
 double Simulation::timestep() const {
+    if (m_impl->prepared) return m_impl->dt;  // the one in use (a resumed run keeps its own)
     if (m_settings.timestep > 0.0) return m_settings.timestep;
     return m_settings.timestepSafety * criticalTimestep();
 }
@@ -437,6 +438,15 @@ EnergyReport Simulation::energy() const {
     return e;
 }
 
+Simulation::ListStats Simulation::listStats() const {
+    const Impl& s = *m_impl;
+    ListStats st;
+    if (!s.listsValid || size() == 0) return st;
+    st.pairsPerParticle = static_cast<double>(s.pairJ.size()) / static_cast<double>(size());
+    st.wallCandidatesPerParticle = static_cast<double>(s.wallTri.size()) / static_cast<double>(size());
+    return st;
+}
+
 std::vector<std::int32_t> Simulation::contactCounts() const {
     std::vector<std::int32_t> count(size(), 0);
     const Impl& s = *m_impl;
@@ -450,7 +460,6 @@ std::vector<std::int32_t> Simulation::contactCounts() const {
     for (std::size_t i = 0; i + 1 < s.pairStart.size(); ++i)
         for (std::int32_t k = s.pairStart[i]; k < s.pairStart[i + 1]; ++k) {
             const std::int32_t j = s.pairJ[k];
-            if (j < static_cast<std::int32_t>(i)) continue;
             const double rs = m_r[i] + m_r[j];
             if ((m_x[i] - m_x[j]).squaredNorm() < rs * rs) {
                 ++count[i];

@@ -198,6 +198,12 @@ public:
     // for installing bonds. Uses a cell grid, O(N).
     std::vector<std::pair<std::int32_t, std::int32_t>> neighbourPairs(double gap) const;
     std::int64_t neighbourRebuilds() const { return m_rebuilds; }
+    // Mean entries per particle of the current neighbour list (each pair once) and wall
+    // candidate list: how much work the skin buys (0 before the first run()).
+    struct ListStats {
+        double pairsPerParticle = 0.0, wallCandidatesPerParticle = 0.0;
+    };
+    ListStats listStats() const;
     // Approximate bytes of memory the engine holds per particle (arrays, lists, histories).
     double bytesPerParticle() const;
 

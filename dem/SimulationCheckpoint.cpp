@@ -10,13 +10,15 @@
 #include <fstream>
 #include <sstream>
 
+#include <fmt/format.h>
+
 #include "dem/detail/SimulationImpl.hpp"
 #include "pipeline/Errors.hpp"
 
 namespace rockslide::dem {
 namespace {
 
-constexpr char kMagic[8] = {'R', 'S', 'D', 'E', 'M', 'C', 'K', '1'};
+constexpr char kMagic[8] = {'R', 'S', 'D', 'E', 'M', 'C', 'K', '2'};
 
 struct Writer {
     std::ostringstream out;
@@ -92,6 +94,7 @@ void Simulation::saveCheckpoint(const std::filesystem::path& path) const {
     w.pod(static_cast<std::uint8_t>(s.listsValid));
     w.pod(static_cast<std::uint8_t>(s.forcesValid));
     w.pod(s.skin);
+    w.pod(s.dt);
     w.vec(s.xRef); w.vec(s.pairStart); w.vec(s.pairJ); w.vec(s.pairLaw); w.vec(s.pairShear);
     w.vec(s.pairTouch);
     w.vec(s.wallStart); w.vec(s.wallTri);
@@ -139,6 +142,9 @@ void Simulation::loadCheckpoint(const std::filesystem::path& path) {
     std::ifstream f(path, std::ios::binary);
     if (!f) throw IoError(path.string(), "cannot open checkpoint", "check the path");
     std::string all((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    if (all.size() >= 8 && std::memcmp(all.data(), kMagic, 7) == 0 && all[7] != kMagic[7])
+        throw IoError(path.string(), fmt::format("checkpoint format {} where this version reads {}", all[7], kMagic[7]),
+                      "it was written by another version of rockslide: delete it and run from the start");
     if (all.size() < 24 || std::memcmp(all.data(), kMagic, 8) != 0)
         throw IoError(path.string(), "not a rockslide DEM checkpoint", "");
     std::uint64_t len = 0, hash = 0;
@@ -164,6 +170,8 @@ void Simulation::loadCheckpoint(const std::filesystem::path& path) {
     std::uint8_t lv = 0, fv = 0;
     r.pod(lv); r.pod(fv);
     r.pod(s.skin);
+    double dtSaved = 0.0;
+    r.pod(dtSaved);
     r.vec(s.xRef); r.vec(s.pairStart); r.vec(s.pairJ); r.vec(s.pairLaw); r.vec(s.pairShear);
     r.vec(s.pairTouch);
     r.vec(s.wallStart); r.vec(s.wallTri);
@@ -179,7 +187,16 @@ void Simulation::loadCheckpoint(const std::filesystem::path& path) {
         mod->load(ms);
     }
     s.prepared = false;
-    prepare();  // timestep from the loaded particles
+    prepare();  // laws and walls again, for the loaded particles
+    // The run goes on with the timestep it was using: prepare() derives one from the current
+    // state (modules' stiffness can change, e.g. bonds break), which would make a resumed run
+    // differ from an uninterrupted one.
+    if (!(dtSaved > 0.0) || dtSaved > criticalTimestep() * (1.0 + 1e-12))
+        throw IoError(path.string(), fmt::format("checkpoint timestep {:.6g} s is not usable here "
+                                                 "(critical timestep {:.6g} s)", dtSaved, criticalTimestep()),
+                      "resume with the settings and modules of the run that wrote it");
+    s.dt = dtSaved;
+    s.deriveListData(*this);
     s.listsValid = lv != 0;
     s.forcesValid = fv != 0;
 }

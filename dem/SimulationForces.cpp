@@ -1,8 +1,9 @@
-// Force evaluation: one pass per particle over its full neighbour list (each pair evaluated
-// from both sides with mirrored arithmetic, so the two forces are exact negatives), gravity and
-// wall contacts; then the modules; then local damping. A particle's sum runs in a fixed order
-// and only it is written, so results are bit-identical for any number of threads, with no
-// atomics, no reduction and no write to another particle.
+// Force evaluation: (1) one pass over the half neighbour list computes each touching pair's
+// force and torques once and stores them in the pair's slot; (2) one pass per particle sums
+// gravity, its pairs in ascending partner order (negated where it is the pair's second
+// particle) and its wall contacts; then the modules; then local damping. A particle's sum runs
+// in a fixed order and only it is written, so results are bit-identical for any number of
+// threads, with no atomics and no reduction.
 //
 // Contact law (per pair, n from j to i, overlap delta = r_i + r_j - |x_i - x_j|):
 //   normal   Fn = Fe(delta) - c_n v_n,  linear Fe = kn delta, Hertz Fe = 4/3 E* sqrt(R*) delta^1.5
@@ -115,17 +116,16 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt) {
     const Vec3 g = sim.m_settings.gravity;
     const WallMesh& mesh = sim.m_mesh;
     const int nPlanes = static_cast<int>(planes.size());
+    pairOut.resize(pairJ.size());
+    // Pass 1: pairs, each once.
 #pragma omp parallel for num_threads(nt) schedule(dynamic, 1)
     for (std::int64_t b = 0; b < nb; ++b) {
-        Tally tally, pairTally;  // pairs are seen twice: their tallies count half
+        Tally pairTally;
         const std::int64_t iEnd = std::min(n, (b + 1) * kBlock);
-        WallHit hits[kMaxHits];
         for (std::int64_t i = b * kBlock; i < iEnd; ++i) {
-            const double ri = sim.m_r[i];
-            Vec3 f = sim.m_m[i] * g;
-            Vec3 t = Vec3::Zero();
-            const Vec3 xi = sim.m_x[i], vi = sim.m_v[i], wi = sim.m_w[i];
-            const double mi = sim.m_m[i];
+            const Packed& pi = packed[i];
+            const Vec3 xi(pi.x, pi.y, pi.z), vi(pi.vx, pi.vy, pi.vz), wi(pi.wx, pi.wy, pi.wz);
+            const double ri = pi.r;
             for (std::int32_t k = pairStart[i]; k < pairStart[i + 1]; ++k) {
                 const std::int32_t j = pairJ[k];
                 const Packed& pj = packed[j];
@@ -141,14 +141,12 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt) {
                     continue;
                 }
                 const double dist = std::sqrt(d2);
-                const Vec3 nrm = dist > 0.0 ? Vec3(d * (1.0 / dist)) : Vec3(0.0, 0.0, (i < j) ? 1.0 : -1.0);
+                const Vec3 nrm = dist > 0.0 ? Vec3(d * (1.0 / dist)) : Vec3(0.0, 0.0, 1.0);
                 const double delta = rs - dist;
                 const double h = 0.5 * delta;
                 const Vec3 vrel = (vi - Vec3(pj.vx, pj.vy, pj.vz)) -
                                   ((ri - h) * wi + (rj - h) * Vec3(pj.wx, pj.wy, pj.wz)).cross(nrm);
-                const double mj = pj.m;
-                const double meff = mi * mj / (mi + mj);
-                const double rEff = ri * rj / rs;
+                const double meff = pairConst[k].meff, rEff = pairConst[k].rEff;
                 const CompiledLaw& law = compiled[pairLaw[k]];
                 Vec3 force, nxFt;
                 if constexpr (Mixed) {
@@ -160,8 +158,35 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt) {
                     contactForce<Hertz>(law, nrm, delta, rEff, meff, vrel, dt, pairShear[k], force, nxFt, pairTally);
                 }
                 pairTouch[k] = 1;
-                f += force;
-                t -= (ri - h) * nxFt;
+                // n x Ft is the same seen from j (both factors change sign).
+                pairOut[k] = {force, (ri - h) * nxFt, (rj - h) * nxFt};
+            }
+        }
+        blockFriction[b] = pairTally.friction;
+        blockDamping[b] = pairTally.damping;
+    }
+    // Pass 2: per particle, gravity, pairs in ascending partner order, walls.
+#pragma omp parallel for num_threads(nt) schedule(dynamic, 1)
+    for (std::int64_t b = 0; b < nb; ++b) {
+        Tally tally;
+        const std::int64_t iEnd = std::min(n, (b + 1) * kBlock);
+        WallHit hits[kMaxHits];
+        for (std::int64_t i = b * kBlock; i < iEnd; ++i) {
+            const double ri = sim.m_r[i];
+            Vec3 f = sim.m_m[i] * g;
+            Vec3 t = Vec3::Zero();
+            const Vec3 vi = sim.m_v[i], wi = sim.m_w[i];
+            const double mi = sim.m_m[i];
+            for (std::int32_t q = revStart[i]; q < revStart[i + 1]; ++q) {
+                const std::int32_t k = revK[q];
+                if (!pairTouch[k]) continue;
+                f -= pairOut[k].f;
+                t -= pairOut[k].tj;
+            }
+            for (std::int32_t k = pairStart[i]; k < pairStart[i + 1]; ++k) {
+                if (!pairTouch[k]) continue;
+                f += pairOut[k].f;
+                t -= pairOut[k].ti;
             }
 
             // Walls: collect touching features.
@@ -277,8 +302,8 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt) {
             sim.m_f[i] = f;
             sim.m_t[i] = t;
         }
-        blockFriction[b] = tally.friction + 0.5 * pairTally.friction;
-        blockDamping[b] = tally.damping + 0.5 * pairTally.damping;
+        blockFriction[b] += tally.friction;
+        blockDamping[b] += tally.damping;
     }
 }
 
@@ -361,7 +386,6 @@ double Simulation::Impl::elasticEnergy(const Simulation& sim) const {
     for (std::int64_t i = 0; i < n; ++i) {
         for (std::int32_t k = pairStart[i]; k < pairStart[i + 1]; ++k) {
             const std::int32_t j = pairJ[k];
-            if (j < i) continue;
             const double rs = sim.m_r[i] + sim.m_r[j];
             const double dist = (sim.m_x[i] - sim.m_x[j]).norm();
             if (dist >= rs) continue;

@@ -1,5 +1,5 @@
-// Neighbour search: a cell grid over particles (Verlet half list with skin, rebuilt when a
-// particle has moved more than skin/2), a hashed grid over wall triangles, and the wall
+// Neighbour search: a cell grid over particles (Verlet half list with skin and its transpose,
+// rebuilt when a particle has moved more than skin/2), a hashed grid over wall triangles, and the wall
 // topology (edges, adjacency) used to count a contact at a shared edge or vertex once.
 #include <omp.h>
 
@@ -252,7 +252,7 @@ void Simulation::Impl::ensureLists(Simulation& sim, int nt) {
         const Vec3 xi = x[i];
         const double ri = r[i] + skin;
         grid.forNeighbours(xi, [&](std::int32_t j) {
-            if (j == i) return;
+            if (j <= i) return;
             const double cut = ri + r[j];
             if ((x[j] - xi).squaredNorm() < cut * cut) out.push_back(j);
         });
@@ -279,6 +279,8 @@ void Simulation::Impl::ensureLists(Simulation& sim, int nt) {
         }
     }
 
+    deriveListData(sim);
+
     // Wall candidates.
     const WallMesh& mesh = sim.m_mesh;
     detail::buildCsr(n, nt, wallStart, wallTri, [&](std::int64_t i, std::vector<std::int32_t>& out) {
@@ -293,6 +295,31 @@ void Simulation::Impl::ensureLists(Simulation& sim, int nt) {
     xRef = sim.m_x;
     listsValid = true;
     ++sim.m_rebuilds;
+}
+
+void Simulation::Impl::deriveListData(const Simulation& sim) {
+    const auto n = static_cast<std::int64_t>(sim.size());
+    if (pairStart.size() != static_cast<std::size_t>(n + 1)) {  // no list yet
+        pairConst.clear();
+        revStart.assign(static_cast<std::size_t>(n + 1), 0);
+        revK.clear();
+        return;
+    }
+    pairConst.resize(pairJ.size());
+    for (std::int64_t i = 0; i < n; ++i)
+        for (std::int32_t k = pairStart[i]; k < pairStart[i + 1]; ++k) {
+            const std::int32_t j = pairJ[k];
+            const double mi = sim.m_m[i], mj = sim.m_m[j], ri = sim.m_r[i], rj = sim.m_r[j];
+            pairConst[k] = {mi * mj / (mi + mj), ri * rj / (ri + rj)};
+        }
+    // Counting sort of the slots by partner; slots are visited in ascending k, i.e. ascending
+    // first particle, so each partner's slots come out in ascending i.
+    revStart.assign(static_cast<std::size_t>(n + 1), 0);
+    for (std::int32_t j : pairJ) ++revStart[j + 1];
+    for (std::int64_t j = 0; j < n; ++j) revStart[j + 1] += revStart[j];
+    revK.resize(pairJ.size());
+    std::vector<std::int32_t> fill(revStart.begin(), revStart.end() - 1);
+    for (std::size_t k = 0; k < pairJ.size(); ++k) revK[fill[pairJ[k]]++] = static_cast<std::int32_t>(k);
 }
 
 std::vector<std::pair<std::int32_t, std::int32_t>> Simulation::neighbourPairs(double gap) const {

@@ -97,6 +97,8 @@ AvalancheResult runAvalanche(const std::filesystem::path& dataDir, int threads, 
     res.coordinationNumber = sim->coordinationNumber();
     res.bytesPerParticle = sim->bytesPerParticle();
     res.rebuilds = sim->neighbourRebuilds();
+    res.pairsPerParticle = sim->listStats().pairsPerParticle;
+    res.wallCandidatesPerParticle = sim->listStats().wallCandidatesPerParticle;
     return res;
 }
 

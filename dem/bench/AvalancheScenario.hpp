@@ -29,6 +29,7 @@ struct AvalancheResult {
     double coordinationNumber = 0.0;
     double bytesPerParticle = 0.0;
     std::int64_t rebuilds = 0;
+    double pairsPerParticle = 0.0, wallCandidatesPerParticle = 0.0;  // list lengths at the end
 };
 
 // Runs `steps` steps and times the loop only (set-up excluded, as the peers' "Loop time").

@@ -60,19 +60,33 @@ struct Simulation::Impl {
     bool prepared = false;
     double dt = 0.0;
 
-    // Neighbour list: a FULL list (each pair appears as (i, j) and (j, i), j ascending per i),
-    // so one pass per particle computes its forces with no reduction and no write to another
-    // particle. Both copies of a pair are evaluated with mirrored arithmetic (x_j - x_i is the
-    // exact negation of x_i - x_j, + and * commute exactly in IEEE 754), so the two forces are
-    // exact negatives and the two shear histories stay exact negatives of each other:
-    // Newton's third law holds bit for bit, results are independent of the thread count.
+    // Neighbour list: a HALF list (each pair once, as (i, j) with j > i, j ascending per i) and
+    // its transpose (for each j, the pair slots k with pairJ[k] == j, i ascending). A force
+    // evaluation has two passes: (1) each pair's force and torques are computed once and stored
+    // in its slot; (2) each particle gathers its pairs in ascending partner order (the
+    // transposed slots, whose partners are below it, then its own), negating the force for the
+    // second particle of a pair. Only a particle's own sum is written in pass 2, in an order
+    // fixed by the list, so results are bit-identical for any number of threads, with no
+    // atomics and no reduction; Newton's third law holds bit for bit.
     bool listsValid = false;
     double skin = 0.0;
     std::vector<Vec3> xRef;  // positions at the last build
     std::vector<std::int32_t> pairStart, pairJ;
+    std::vector<std::int32_t> revStart, revK;  // transpose of the half list (derived)
     std::vector<std::uint16_t> pairLaw;
     std::vector<Vec3> pairShear;  // incremental shear force on i (history)
     std::vector<std::uint8_t> pairTouch;
+    // Pass-1 result of a touching pair: force on i (on j it is -f), torque decrements of i and j.
+    struct PairOut {
+        Vec3 f, ti, tj;
+    };
+    std::vector<PairOut> pairOut;
+    // Per pair slot, constant while the list lives: effective mass m_i m_j / (m_i + m_j) and
+    // radius r_i r_j / (r_i + r_j) (two divisions per contact saved; same operands, same bits).
+    struct PairConst {
+        double meff, rEff;
+    };
+    std::vector<PairConst> pairConst;
     // What the pair kernel reads of a neighbour, packed in one 96-byte record (position,
     // radius, velocity, mass, angular velocity): one or two cache lines per neighbour instead
     // of five arrays. Refreshed from the public arrays at each force evaluation.
@@ -97,6 +111,9 @@ struct Simulation::Impl {
 
     // Rebuilds the neighbour and wall candidate lists if invalid (SimulationNeighbours.cpp).
     void ensureLists(Simulation& sim, int nt);
+    // Derives revStart/revK and pairConst from pairStart/pairJ (after a list build or a
+    // checkpoint load).
+    void deriveListData(const Simulation& sim);
     // Zeroes forces and torques, adds gravity, contacts, walls, modules, local damping.
     // stepDt: the time since the last evaluation (shear increments, dissipation); 0 at start.
     void computeForces(Simulation& sim, int nt, double stepDt);
