@@ -146,6 +146,39 @@ TEST(Simulation, CheckpointResumeIsBitIdentical) {
     std::filesystem::remove_all(dir);
 }
 
+TEST(Simulation, CheckpointKeepsTheTimestepInUseAndRefusesOtherFormats) {
+    const auto dir = std::filesystem::temp_directory_path() / "rockslide_dem_ckpt_dt_test";
+    std::filesystem::create_directories(dir);
+    const auto file = dir / "state.ckpt";
+    auto first = makeAvalanche(1);
+    first->settings().timestepSafety = 0.15;
+    first->run(20);
+    const double dtRun = first->timestep();
+    first->saveCheckpoint(file);
+    auto resumed = makeAvalanche(1);  // safety 0.2: it would pick a larger step of its own
+    ASSERT_GT(resumed->timestep(), dtRun * 1.2);
+    resumed->loadCheckpoint(file);
+    EXPECT_EQ(resumed->timestep(), dtRun);
+    const double t0 = resumed->time();
+    resumed->run(10);
+    EXPECT_DOUBLE_EQ(resumed->time() - t0, 10 * dtRun);
+    // A checkpoint of another format version is refused, saying what to do.
+    std::string bytes;
+    {
+        std::ifstream in(file, std::ios::binary);
+        bytes.assign(std::istreambuf_iterator<char>(in), {});
+    }
+    bytes[7] = '1';
+    std::ofstream(dir / "v1.ckpt", std::ios::binary) << bytes;
+    try {
+        makeAvalanche(1)->loadCheckpoint(dir / "v1.ckpt");
+        ADD_FAILURE() << "a version-1 checkpoint was accepted";
+    } catch (const IoError& e) {
+        EXPECT_NE(std::string(e.what()).find("another version"), std::string::npos) << e.what();
+    }
+    std::filesystem::remove_all(dir);
+}
+
 TEST(Simulation, GuardRailsNameStepAndParticle) {
     {  // runaway speed
         SimulationSettings s;
