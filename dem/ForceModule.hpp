@@ -5,6 +5,7 @@
 // contact. Modules own their per-item state and save it in checkpoints.
 #include <cstdint>
 #include <iosfwd>
+#include <span>
 #include <string>
 
 namespace rockslide::dem {
@@ -23,8 +24,11 @@ public:
     // Called once per step after contact forces, before integration. Adds into the
     // simulation's force/torque arrays. Must be deterministic for a given thread count.
     virtual void addForces(Simulation& sim) = 0;
-    // Largest stiffness (N/m) this module couples a particle with, for the critical timestep.
-    virtual double maxStiffness(const Simulation& sim) const { return 0.0; }
+    // Adds to k[i] the stiffness (N/m; a rotational one as its translational equivalent) this
+    // module couples particle i with, for the critical timestep min_i sqrt(m_i / k_i) (PFC's
+    // per-particle estimate). It must not depend on the history of the run, so that the
+    // timestep of a run is fixed by its set-up.
+    virtual void addParticleStiffness(const Simulation& sim, std::span<double> k) const {}
     virtual ModuleEnergy energy() const { return {}; }
     virtual void save(std::ostream& out) const = 0;
     virtual void load(std::istream& in) = 0;

@@ -218,9 +218,21 @@ double Simulation::criticalTimestep() const {
                                       (0.1631 * nu + 0.8766));
             }
         }
-    double kModules = 0.0;
-    for (const auto& mod : m_modules) kModules = std::max(kModules, mod->maxStiffness(*this));
-    if (kMax + kModules > 0.0) dt = std::min(dt, std::sqrt(mMin / (kMax + kModules)));
+    // Per particle (as PFC): sqrt(m_i / (k_max + module stiffness of i)); with no module it is
+    // sqrt(m_min / k_max).
+    if (m_modules.empty()) {
+        if (kMax > 0.0) dt = std::min(dt, std::sqrt(mMin / kMax));
+        return dt;
+    }
+    std::vector<double> k(size(), kMax);
+    for (const auto& mod : m_modules) mod->addParticleStiffness(*this, k);
+    if (!m_settings.perParticleTimestep) {
+        const double kAll = *std::max_element(k.begin(), k.end());
+        if (kAll > 0.0) dt = std::min(dt, std::sqrt(mMin / kAll));
+        return dt;
+    }
+    for (std::size_t i = 0; i < size(); ++i)
+        if (k[i] > 0.0) dt = std::min(dt, std::sqrt(m_m[i] / k[i]));
     return dt;
 }
 

@@ -55,6 +55,10 @@ struct SimulationSettings {
     // change.
     double timestep = 0.0;        // s
     double timestepSafety = 0.2;  // fraction of the critical timestep
+    // How modules' stiffness enters the critical timestep: per particle, sqrt(m_i / (k_max +
+    // k_i)) minimised over particles (PFC's estimate), or globally, sqrt(m_min / (k_max +
+    // max_i k_i)) (safer by up to sqrt(m_max/m_min); the calibrations of record used it).
+    bool perParticleTimestep = true;
     // PFC local (non-viscous) damping coefficient alpha: F -= alpha |F| sign(v) per component.
     // Off by default: it is wrong for free flight and impacts (Cundall 1987; the paper).
     double localDamping = 0.0;
@@ -172,8 +176,9 @@ public:
     ForceModule& module(std::size_t k) { return *m_modules[k]; }
 
     // --- time ------------------------------------------------------------------------------
-    // Critical timestep: min over contact laws in use of sqrt(m_min / k_max) for linear springs
-    // (module stiffness from ForceModule::maxStiffness added to k_max), and the Rayleigh time
+    // Critical timestep: for linear springs min over particles of sqrt(m_i / (k_max + k_i)),
+    // k_max the stiffest law in use and k_i the module stiffness of particle i
+    // (ForceModule::addParticleStiffness), and the Rayleigh time
     // pi R sqrt(rho/G) / (0.1631 nu + 0.8766) for Hertz-Mindlin laws.
     double criticalTimestep() const;
     double timestep() const;  // the timestep in use (settings override or safety * critical)

@@ -24,8 +24,8 @@ void ParallelBondModule::addForces(Simulation& sim) {
     m_bonds.step(view, sim.time() + dt, dt, sim.threads());
 }
 
-double ParallelBondModule::maxStiffness(const Simulation& sim) const {
-    return m_bonds.maxParticleStiffness(sim.radii().data(), sim.size());
+void ParallelBondModule::addParticleStiffness(const Simulation& sim, std::span<double> k) const {
+    m_bonds.addParticleStiffness(sim.radii().data(), k);
 }
 
 ModuleEnergy ParallelBondModule::energy() const {

@@ -17,7 +17,7 @@ public:
 
     std::string name() const override { return "parallel_bonds"; }
     void addForces(Simulation& sim) override;
-    double maxStiffness(const Simulation& sim) const override;
+    void addParticleStiffness(const Simulation& sim, std::span<double> k) const override;
     ModuleEnergy energy() const override;
     void save(std::ostream& out) const override;
     void load(std::istream& in) override;

@@ -252,7 +252,8 @@ double ParallelBonds::elasticEnergy() const {
     return e;
 }
 
-double ParallelBonds::maxParticleStiffness(const double* radius, std::size_t particleCount) const {
+void ParallelBonds::addParticleStiffness(const double* radius, std::span<double> k) const {
+    const std::size_t particleCount = k.size();
     std::vector<double> trans(particleCount, 0.0), rot(particleCount, 0.0);
     const double kn = m_params.normalStiffness, ks = m_params.shearStiffness;
     // Broken bonds count too: the stiffness (hence the engine's timestep) must not depend on
@@ -267,9 +268,7 @@ double ParallelBonds::maxParticleStiffness(const double* radius, std::size_t par
             rot[i] += (kn * sec.inertia + ks * sec.area * r2) / (0.4 * r2);
         }
     }
-    double k = 0.0;
-    for (std::size_t i = 0; i < particleCount; ++i) k = std::max({k, trans[i], rot[i]});
-    return k;
+    for (std::size_t i = 0; i < particleCount; ++i) k[i] += std::max(trans[i], rot[i]);
 }
 
 void ParallelBonds::save(std::ostream& out) const {

@@ -10,6 +10,7 @@
 // tau_max = |Fs|/A + |Mn| R_bar / J >= tau_c (shear); afterwards the pair interacts through the
 // engine's ordinary contact model only. Deterministic for any thread count: each bond writes
 // its own slot, then each particle gathers its bonds in a fixed order.
+#include <span>
 #include <cstdint>
 #include <iosfwd>
 #include <utility>
@@ -63,10 +64,11 @@ public:
     double elasticEnergy() const;
     // Energy released by broken bonds (their stored elastic energy at the break), J.
     double releasedEnergy() const { return m_releasedEnergy; }
-    // Largest, over particles, sum of the translational-equivalent stiffness (N/m) of the
-    // particle's bonds, broken or not (so it is constant over a run): max(kn A, ks A) for translation and, for rotation of a sphere
-    // (inertia 0.4 m R^2), kn I / (0.4 R^2) + ks A R^2 / (0.4 R^2); the larger of the two.
-    double maxParticleStiffness(const double* radius, std::size_t particleCount) const;
+    // Adds to k[i] the sum of the translational-equivalent stiffness (N/m) of particle i's
+    // bonds, broken or not (so it is constant over a run): max(kn A, ks A) for translation and,
+    // for rotation of a sphere (inertia 0.4 m R^2), kn I / (0.4 R^2) + ks A R^2 / (0.4 R^2);
+    // the larger of the two.
+    void addParticleStiffness(const double* radius, std::span<double> k) const;
 
     void save(std::ostream& out) const;
     void load(std::istream& in);

@@ -69,6 +69,9 @@ UcsResult UcsTest::run() const {
     SimulationSettings s;
     s.gravity = Vec3::Zero();
     s.localDamping = u.localDamping;
+    // Local damping acts per step, so the quasi-static curve depends on the step; Table 2's
+    // calibration of record was made with the global (smaller) estimate: keep it.
+    s.perParticleTimestep = false;
     s.threads = u.threads;
     Simulation sim(s);
     const std::size_t n = pack.position.size();

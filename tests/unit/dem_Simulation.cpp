@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "dem/Simulation.hpp"
+#include "dem/bonds/ParallelBondModule.hpp"
 #include "pipeline/Errors.hpp"
 
 using namespace rockslide;
@@ -177,6 +178,40 @@ TEST(Simulation, CheckpointKeepsTheTimestepInUseAndRefusesOtherFormats) {
         EXPECT_NE(std::string(e.what()).find("another version"), std::string::npos) << e.what();
     }
     std::filesystem::remove_all(dir);
+}
+
+TEST(Simulation, CriticalTimestepPerParticleWithModuleStiffness) {
+    // A small sphere with one bond, two large ones with one and two bonds: the per-particle
+    // estimate is min_i sqrt(m_i / (k_max + k_i)); the global one pairs the smallest mass with
+    // the largest stiffness and is smaller here.
+    for (bool perParticle : {true, false}) {
+        SimulationSettings st;
+        st.perParticleTimestep = perParticle;
+        Simulation sim(st);
+        const double kn = 1e9;
+        sim.setContactLaw(0, 0, ContactLaw::linear(kn, kn, 0.3));
+        EXPECT_TRUE(std::isinf(sim.criticalTimestep()));  // no particles
+        sim.addParticle(Vec3(0, 0, 0), 1.0, 2600.0);
+        sim.addParticle(Vec3(3, 0, 0), 2.0, 2600.0);
+        sim.addParticle(Vec3(7, 0, 0), 2.0, 2600.0);
+        const double mMin = sim.masses()[0];
+        EXPECT_DOUBLE_EQ(sim.criticalTimestep(), std::sqrt(mMin / kn));  // no module
+        auto mod = std::make_unique<ParallelBondModule>();
+        mod->addBond(sim, 0, 1);
+        mod->addBond(sim, 1, 2);
+        std::vector<double> k(3, 0.0);
+        mod->addParticleStiffness(sim, k);
+        ASSERT_GT(k[1], k[0]);  // the middle sphere carries two bonds, one of them large
+        sim.addModule(std::move(mod));
+        double expected = std::numeric_limits<double>::infinity();
+        if (perParticle) {
+            for (int i = 0; i < 3; ++i) expected = std::min(expected, std::sqrt(sim.masses()[i] / (kn + k[i])));
+        } else {
+            expected = std::sqrt(mMin / (kn + *std::max_element(k.begin(), k.end())));
+        }
+        EXPECT_DOUBLE_EQ(sim.criticalTimestep(), expected) << "perParticle=" << perParticle;
+        if (perParticle) EXPECT_GT(sim.criticalTimestep(), std::sqrt(mMin / (kn + k[1])));
+    }
 }
 
 TEST(Simulation, GuardRailsNameStepAndParticle) {
