@@ -218,13 +218,26 @@ double Simulation::criticalTimestep() const {
                                       (0.1631 * nu + 0.8766));
             }
         }
-    double kModules = 0.0;
-    for (const auto& mod : m_modules) kModules = std::max(kModules, mod->maxStiffness(*this));
-    if (kMax + kModules > 0.0) dt = std::min(dt, std::sqrt(mMin / (kMax + kModules)));
+    // Per particle (as PFC): sqrt(m_i / (k_max + module stiffness of i)); with no module it is
+    // sqrt(m_min / k_max).
+    if (m_modules.empty()) {
+        if (kMax > 0.0) dt = std::min(dt, std::sqrt(mMin / kMax));
+        return dt;
+    }
+    std::vector<double> k(size(), kMax);
+    for (const auto& mod : m_modules) mod->addParticleStiffness(*this, k);
+    if (!m_settings.perParticleTimestep) {
+        const double kAll = *std::max_element(k.begin(), k.end());
+        if (kAll > 0.0) dt = std::min(dt, std::sqrt(mMin / kAll));
+        return dt;
+    }
+    for (std::size_t i = 0; i < size(); ++i)
+        if (k[i] > 0.0) dt = std::min(dt, std::sqrt(m_m[i] / k[i]));
     return dt;
 }
 
 double Simulation::timestep() const {
+    if (m_impl->prepared) return m_impl->dt;  // the one in use (a resumed run keeps its own)
     if (m_settings.timestep > 0.0) return m_settings.timestep;
     return m_settings.timestepSafety * criticalTimestep();
 }
@@ -437,6 +450,15 @@ EnergyReport Simulation::energy() const {
     return e;
 }
 
+Simulation::ListStats Simulation::listStats() const {
+    const Impl& s = *m_impl;
+    ListStats st;
+    if (!s.listsValid || size() == 0) return st;
+    st.pairsPerParticle = static_cast<double>(s.pairJ.size()) / static_cast<double>(size());
+    st.wallCandidatesPerParticle = static_cast<double>(s.wallTri.size()) / static_cast<double>(size());
+    return st;
+}
+
 std::vector<std::int32_t> Simulation::contactCounts() const {
     std::vector<std::int32_t> count(size(), 0);
     const Impl& s = *m_impl;
@@ -450,7 +472,6 @@ std::vector<std::int32_t> Simulation::contactCounts() const {
     for (std::size_t i = 0; i + 1 < s.pairStart.size(); ++i)
         for (std::int32_t k = s.pairStart[i]; k < s.pairStart[i + 1]; ++k) {
             const std::int32_t j = s.pairJ[k];
-            if (j < static_cast<std::int32_t>(i)) continue;
             const double rs = m_r[i] + m_r[j];
             if ((m_x[i] - m_x[j]).squaredNorm() < rs * rs) {
                 ++count[i];

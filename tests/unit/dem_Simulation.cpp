@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "dem/Simulation.hpp"
+#include "dem/bonds/ParallelBondModule.hpp"
 #include "pipeline/Errors.hpp"
 
 using namespace rockslide;
@@ -144,6 +145,73 @@ TEST(Simulation, CheckpointResumeIsBitIdentical) {
         EXPECT_THROW(other->loadCheckpoint(dir / "bad.ckpt"), IoError);
     }
     std::filesystem::remove_all(dir);
+}
+
+TEST(Simulation, CheckpointKeepsTheTimestepInUseAndRefusesOtherFormats) {
+    const auto dir = std::filesystem::temp_directory_path() / "rockslide_dem_ckpt_dt_test";
+    std::filesystem::create_directories(dir);
+    const auto file = dir / "state.ckpt";
+    auto first = makeAvalanche(1);
+    first->settings().timestepSafety = 0.15;
+    first->run(20);
+    const double dtRun = first->timestep();
+    first->saveCheckpoint(file);
+    auto resumed = makeAvalanche(1);  // safety 0.2: it would pick a larger step of its own
+    ASSERT_GT(resumed->timestep(), dtRun * 1.2);
+    resumed->loadCheckpoint(file);
+    EXPECT_EQ(resumed->timestep(), dtRun);
+    const double t0 = resumed->time();
+    resumed->run(10);
+    EXPECT_DOUBLE_EQ(resumed->time() - t0, 10 * dtRun);
+    // A checkpoint of another format version is refused, saying what to do.
+    std::string bytes;
+    {
+        std::ifstream in(file, std::ios::binary);
+        bytes.assign(std::istreambuf_iterator<char>(in), {});
+    }
+    bytes[7] = '1';
+    std::ofstream(dir / "v1.ckpt", std::ios::binary) << bytes;
+    try {
+        makeAvalanche(1)->loadCheckpoint(dir / "v1.ckpt");
+        ADD_FAILURE() << "a version-1 checkpoint was accepted";
+    } catch (const IoError& e) {
+        EXPECT_NE(std::string(e.what()).find("another version"), std::string::npos) << e.what();
+    }
+    std::filesystem::remove_all(dir);
+}
+
+TEST(Simulation, CriticalTimestepPerParticleWithModuleStiffness) {
+    // A small sphere with one bond, two large ones with one and two bonds: the per-particle
+    // estimate is min_i sqrt(m_i / (k_max + k_i)); the global one pairs the smallest mass with
+    // the largest stiffness and is smaller here.
+    for (bool perParticle : {true, false}) {
+        SimulationSettings st;
+        st.perParticleTimestep = perParticle;
+        Simulation sim(st);
+        const double kn = 1e9;
+        sim.setContactLaw(0, 0, ContactLaw::linear(kn, kn, 0.3));
+        EXPECT_TRUE(std::isinf(sim.criticalTimestep()));  // no particles
+        sim.addParticle(Vec3(0, 0, 0), 1.0, 2600.0);
+        sim.addParticle(Vec3(3, 0, 0), 2.0, 2600.0);
+        sim.addParticle(Vec3(7, 0, 0), 2.0, 2600.0);
+        const double mMin = sim.masses()[0];
+        EXPECT_DOUBLE_EQ(sim.criticalTimestep(), std::sqrt(mMin / kn));  // no module
+        auto mod = std::make_unique<ParallelBondModule>();
+        mod->addBond(sim, 0, 1);
+        mod->addBond(sim, 1, 2);
+        std::vector<double> k(3, 0.0);
+        mod->addParticleStiffness(sim, k);
+        ASSERT_GT(k[1], k[0]);  // the middle sphere carries two bonds, one of them large
+        sim.addModule(std::move(mod));
+        double expected = std::numeric_limits<double>::infinity();
+        if (perParticle) {
+            for (int i = 0; i < 3; ++i) expected = std::min(expected, std::sqrt(sim.masses()[i] / (kn + k[i])));
+        } else {
+            expected = std::sqrt(mMin / (kn + *std::max_element(k.begin(), k.end())));
+        }
+        EXPECT_DOUBLE_EQ(sim.criticalTimestep(), expected) << "perParticle=" << perParticle;
+        if (perParticle) EXPECT_GT(sim.criticalTimestep(), std::sqrt(mMin / (kn + k[1])));
+    }
 }
 
 TEST(Simulation, GuardRailsNameStepAndParticle) {
