@@ -513,7 +513,7 @@ double Simulation::bytesPerParticle() const {
     bytes += sizeof(std::int32_t) * (s.wallStart.capacity() + s.wallTri.capacity());
     bytes += sizeof(Vec3) * (s.slotNormal.capacity() + s.slotShear.capacity()) + s.slotCount.capacity();
     bytes += sizeof(std::int32_t) * (s.cellStart.capacity() + s.cellParticles.capacity());
-    bytes += sizeof(Impl::Packed) * s.packed.capacity();
+    bytes += sizeof(Impl::PosR) * s.posr.capacity() + sizeof(Impl::Motion) * s.motion.capacity();
     return bytes / n;
 }
 

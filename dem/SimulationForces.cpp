@@ -117,35 +117,56 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt) {
     const WallMesh& mesh = sim.m_mesh;
     const int nPlanes = static_cast<int>(planes.size());
     pairOut.resize(pairJ.size());
-    // Pass 1: pairs, each once.
-#pragma omp parallel for num_threads(nt) schedule(dynamic, 1)
+    // Pass 1: pairs, each once. First a branch-free sweep over the block's list entries keeps
+    // the touching ones (most entries are not touching, and an unpredictable branch per entry
+    // costs more than the distance check), then the contacts are computed from that short list.
+#pragma omp parallel num_threads(nt)
+    {
+    std::vector<std::int32_t> touchK, touchI;
+#pragma omp for schedule(dynamic, 1)
     for (std::int64_t b = 0; b < nb; ++b) {
         Tally pairTally;
         const std::int64_t iEnd = std::min(n, (b + 1) * kBlock);
+        const std::int32_t kBegin = pairStart[b * kBlock], kEnd = pairStart[iEnd];
+        touchK.resize(static_cast<std::size_t>(kEnd - kBegin));
+        touchI.resize(static_cast<std::size_t>(kEnd - kBegin));
+        std::int32_t nTouch = 0;
         for (std::int64_t i = b * kBlock; i < iEnd; ++i) {
-            const Packed& pi = packed[i];
-            const Vec3 xi(pi.x, pi.y, pi.z), vi(pi.vx, pi.vy, pi.vz), wi(pi.wx, pi.wy, pi.wz);
-            const double ri = pi.r;
+            const PosR pi = posr[i];
             for (std::int32_t k = pairStart[i]; k < pairStart[i + 1]; ++k) {
+                const PosR& pj = posr[pairJ[k]];
+                const double dx = pi.x - pj.x, dy = pi.y - pj.y, dz = pi.z - pj.z;
+                const double rs = pi.r + pj.r;
+                const bool touching = dx * dx + dy * dy + dz * dz < rs * rs;
+                const std::uint8_t was = pairTouch[k];
+                pairTouch[k] = touching;
+                if (static_cast<int>(was) > static_cast<int>(touching))  // separated: history ends (rare)
+                    pairShear[k].setZero();
+                touchK[nTouch] = k;
+                touchI[nTouch] = static_cast<std::int32_t>(i);
+                nTouch += touching;
+            }
+        }
+        for (std::int32_t c = 0; c < nTouch; ++c) {
+            const std::int32_t k = touchK[c], i = touchI[c];
+            const PosR& pi = posr[i];
+            const Motion& qi = motion[i];
+            const Vec3 xi(pi.x, pi.y, pi.z), vi(qi.vx, qi.vy, qi.vz), wi(qi.wx, qi.wy, qi.wz);
+            const double ri = pi.r;
+            {
                 const std::int32_t j = pairJ[k];
-                const Packed& pj = packed[j];
+                const PosR& pj = posr[j];
                 const Vec3 d = xi - Vec3(pj.x, pj.y, pj.z);
                 const double rj = pj.r;
                 const double rs = ri + rj;
                 const double d2 = d.squaredNorm();
-                if (d2 >= rs * rs) {
-                    if (pairTouch[k]) {
-                        pairTouch[k] = 0;
-                        pairShear[k].setZero();
-                    }
-                    continue;
-                }
                 const double dist = std::sqrt(d2);
                 const Vec3 nrm = dist > 0.0 ? Vec3(d * (1.0 / dist)) : Vec3(0.0, 0.0, 1.0);
                 const double delta = rs - dist;
                 const double h = 0.5 * delta;
-                const Vec3 vrel = (vi - Vec3(pj.vx, pj.vy, pj.vz)) -
-                                  ((ri - h) * wi + (rj - h) * Vec3(pj.wx, pj.wy, pj.wz)).cross(nrm);
+                const Motion& qj = motion[j];
+                const Vec3 vrel = (vi - Vec3(qj.vx, qj.vy, qj.vz)) -
+                                  ((ri - h) * wi + (rj - h) * Vec3(qj.wx, qj.wy, qj.wz)).cross(nrm);
                 const double meff = pairConst[k].meff, rEff = pairConst[k].rEff;
                 const CompiledLaw& law = compiled[pairLaw[k]];
                 Vec3 force, nxFt;
@@ -157,13 +178,13 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt) {
                 } else {
                     contactForce<Hertz>(law, nrm, delta, rEff, meff, vrel, dt, pairShear[k], force, nxFt, pairTally);
                 }
-                pairTouch[k] = 1;
                 // n x Ft is the same seen from j (both factors change sign).
                 pairOut[k] = {force, (ri - h) * nxFt, (rj - h) * nxFt};
             }
         }
         blockFriction[b] = pairTally.friction;
         blockDamping[b] = pairTally.damping;
+    }
     }
     // Pass 2: per particle, gravity, pairs in ascending partner order, walls.
 #pragma omp parallel for num_threads(nt) schedule(dynamic, 1)
@@ -313,11 +334,13 @@ void Simulation::Impl::computeForces(Simulation& sim, int nt, double stepDt) {
     const std::int64_t nb = (n + kBlock - 1) / kBlock;
     blockFriction.assign(static_cast<std::size_t>(nb), 0.0);
     blockDamping.assign(static_cast<std::size_t>(nb), 0.0);
-    packed.resize(static_cast<std::size_t>(n));
+    posr.resize(static_cast<std::size_t>(n));
+    motion.resize(static_cast<std::size_t>(n));
 #pragma omp parallel for num_threads(nt) schedule(static)
     for (std::int64_t i = 0; i < n; ++i) {
         const Vec3 &x = sim.m_x[i], &v = sim.m_v[i], &w = sim.m_w[i];
-        packed[i] = {x.x(), x.y(), x.z(), sim.m_r[i], v.x(), v.y(), v.z(), sim.m_m[i], w.x(), w.y(), w.z(), 0.0};
+        posr[i] = {x.x(), x.y(), x.z(), sim.m_r[i]};
+        motion[i] = {v.x(), v.y(), v.z(), w.x(), w.y(), w.z(), 0.0, 0.0};
     }
     // One kernel per model combination, chosen here, outside the loops.
     bool anyHertz = false, anyLinear = false;

@@ -87,13 +87,17 @@ struct Simulation::Impl {
         double meff, rEff;
     };
     std::vector<PairConst> pairConst;
-    // What the pair kernel reads of a neighbour, packed in one 96-byte record (position,
-    // radius, velocity, mass, angular velocity): one or two cache lines per neighbour instead
-    // of five arrays. Refreshed from the public arrays at each force evaluation.
-    struct Packed {
-        double x, y, z, r, vx, vy, vz, m, wx, wy, wz, pad;
+    // What the pair kernel reads of a neighbour, in two records: position and radius (32 bytes,
+    // all a distance check needs, and most list entries are not touching) and motion (64 bytes,
+    // read only for a contact). Refreshed from the public arrays at each force evaluation.
+    struct alignas(32) PosR {
+        double x, y, z, r;
     };
-    std::vector<Packed> packed;
+    struct alignas(64) Motion {
+        double vx, vy, vz, wx, wy, wz, pad0, pad1;
+    };
+    std::vector<PosR> posr;
+    std::vector<Motion> motion;
 
     // Wall candidates (CSR per particle) and history slots.
     std::vector<std::int32_t> wallStart, wallTri;
