@@ -1,9 +1,9 @@
-// Force evaluation: (1) one pass over the half neighbour list computes each touching pair's
-// force and torques once and stores them in the pair's slot; (2) one pass per particle sums
-// gravity, its pairs in ascending partner order (negated where it is the pair's second
-// particle) and its wall contacts; then the modules; then local damping. A particle's sum runs
-// in a fixed order and only it is written, so results are bit-identical for any number of
-// threads, with no atomics and no reduction.
+// Force evaluation: (1) per block of particles, gravity, each touching pair of the half
+// neighbour list once (the first particle's share summed at once, the second's stored in the
+// pair's slot) and the wall contacts; (2) per particle, the stored shares of the pairs where it
+// is second, in ascending partner order; then the modules; then local damping. Every sum runs
+// in a fixed order and only its owner writes it, so results are bit-identical for any number
+// of threads, with no atomics and no reduction.
 //
 // Contact law (per pair, n from j to i, overlap delta = r_i + r_j - |x_i - x_j|):
 //   normal   Fn = Fe(delta) - c_n v_n,  linear Fe = kn delta, Hertz Fe = 4/3 E* sqrt(R*) delta^1.5
@@ -123,11 +123,17 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt) {
 #pragma omp parallel num_threads(nt)
     {
     std::vector<std::int32_t> touchK, touchI;
+    Vec3 fLoc[kBlock], tLoc[kBlock];  // the block's sums: gravity, own pairs, walls
+    WallHit hits[kMaxHits];
 #pragma omp for schedule(dynamic, 1)
     for (std::int64_t b = 0; b < nb; ++b) {
         Tally pairTally;
         const std::int64_t iEnd = std::min(n, (b + 1) * kBlock);
         const std::int32_t kBegin = pairStart[b * kBlock], kEnd = pairStart[iEnd];
+        for (std::int64_t i = b * kBlock; i < iEnd; ++i) {
+            fLoc[i - b * kBlock] = sim.m_m[i] * g;
+            tLoc[i - b * kBlock].setZero();
+        }
         touchK.resize(static_cast<std::size_t>(kEnd - kBegin));
         touchI.resize(static_cast<std::size_t>(kEnd - kBegin));
         std::int32_t nTouch = 0;
@@ -178,38 +184,22 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt) {
                 } else {
                     contactForce<Hertz>(law, nrm, delta, rEff, meff, vrel, dt, pairShear[k], force, nxFt, pairTally);
                 }
-                // n x Ft is the same seen from j (both factors change sign).
-                pairOut[k] = {force, (ri - h) * nxFt, (rj - h) * nxFt};
+                // i's side is summed here (contacts come in ascending i, then j); j's side is
+                // kept for pass 2. n x Ft is the same seen from j (both factors change sign).
+                const std::int64_t li = i - b * kBlock;
+                fLoc[li] += force;
+                tLoc[li] -= (ri - h) * nxFt;
+                pairOut[k] = {force, (rj - h) * nxFt};
             }
         }
-        blockFriction[b] = pairTally.friction;
-        blockDamping[b] = pairTally.damping;
-    }
-    }
-    // Pass 2: per particle, gravity, pairs in ascending partner order, walls.
-#pragma omp parallel for num_threads(nt) schedule(dynamic, 1)
-    for (std::int64_t b = 0; b < nb; ++b) {
+        // Walls, per particle of the block (they do not depend on the pairs).
         Tally tally;
-        const std::int64_t iEnd = std::min(n, (b + 1) * kBlock);
-        WallHit hits[kMaxHits];
         for (std::int64_t i = b * kBlock; i < iEnd; ++i) {
             const double ri = sim.m_r[i];
-            Vec3 f = sim.m_m[i] * g;
-            Vec3 t = Vec3::Zero();
+            Vec3 f = fLoc[i - b * kBlock];
+            Vec3 t = tLoc[i - b * kBlock];
             const Vec3 vi = sim.m_v[i], wi = sim.m_w[i];
             const double mi = sim.m_m[i];
-            for (std::int32_t q = revStart[i]; q < revStart[i + 1]; ++q) {
-                const std::int32_t k = revK[q];
-                if (!pairTouch[k]) continue;
-                f -= pairOut[k].f;
-                t -= pairOut[k].tj;
-            }
-            for (std::int32_t k = pairStart[i]; k < pairStart[i + 1]; ++k) {
-                if (!pairTouch[k]) continue;
-                f += pairOut[k].f;
-                t -= pairOut[k].ti;
-            }
-
             // Walls: collect touching features.
             const Vec3 c = sim.m_x[i];
             int nh = 0;
@@ -323,8 +313,25 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt) {
             sim.m_f[i] = f;
             sim.m_t[i] = t;
         }
-        blockFriction[b] += tally.friction;
-        blockDamping[b] += tally.damping;
+        blockFriction[b] = pairTally.friction + tally.friction;
+        blockDamping[b] = pairTally.damping + tally.damping;
+    }
+    }
+    // Pass 2: each particle takes its share of the pairs where it is the second particle
+    // (ascending first particle), after its own pairs and walls: a fixed order.
+#pragma omp parallel for num_threads(nt) schedule(static)
+    for (std::int64_t i = 0; i < n; ++i) {
+        const std::int32_t q0 = revStart[i], q1 = revStart[i + 1];
+        if (q0 == q1) continue;
+        Vec3 f = sim.m_f[i], t = sim.m_t[i];
+        for (std::int32_t q = q0; q < q1; ++q) {
+            const std::int32_t k = revK[q];
+            if (!pairTouch[k]) continue;
+            f -= pairOut[k].f;
+            t -= pairOut[k].tj;
+        }
+        sim.m_f[i] = f;
+        sim.m_t[i] = t;
     }
 }
 

@@ -62,12 +62,12 @@ struct Simulation::Impl {
 
     // Neighbour list: a HALF list (each pair once, as (i, j) with j > i, j ascending per i) and
     // its transpose (for each j, the pair slots k with pairJ[k] == j, i ascending). A force
-    // evaluation has two passes: (1) each pair's force and torques are computed once and stored
-    // in its slot; (2) each particle gathers its pairs in ascending partner order (the
-    // transposed slots, whose partners are below it, then its own), negating the force for the
-    // second particle of a pair. Only a particle's own sum is written in pass 2, in an order
-    // fixed by the list, so results are bit-identical for any number of threads, with no
-    // atomics and no reduction; Newton's third law holds bit for bit.
+    // evaluation has two passes: (1) per block of particles, each pair's force and torques are
+    // computed once, the first particle's share summed at once (after gravity, before walls)
+    // and the second's stored in the pair's slot; (2) each particle subtracts its stored shares
+    // in ascending partner order. Every sum runs in an order fixed by the lists and only its
+    // owner writes it, so results are bit-identical for any number of threads, with no atomics
+    // and no reduction; Newton's third law holds bit for bit.
     bool listsValid = false;
     double skin = 0.0;
     std::vector<Vec3> xRef;  // positions at the last build
@@ -76,9 +76,10 @@ struct Simulation::Impl {
     std::vector<std::uint16_t> pairLaw;
     std::vector<Vec3> pairShear;  // incremental shear force on i (history)
     std::vector<std::uint8_t> pairTouch;
-    // Pass-1 result of a touching pair: force on i (on j it is -f), torque decrements of i and j.
+    // Pass-1 result of a touching pair for its second particle j: the force on i (on j it is
+    // -f) and j's torque decrement.
     struct PairOut {
-        Vec3 f, ti, tj;
+        Vec3 f, tj;
     };
     std::vector<PairOut> pairOut;
     // Per pair slot, constant while the list lives: effective mass m_i m_j / (m_i + m_j) and

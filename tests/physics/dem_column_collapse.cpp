@@ -114,10 +114,26 @@ TEST(ColumnCollapse, RunOutScalingExponents) {
     // (columns, rows): about 450-500 spheres each; a = H0/L0 from ~0.5 to ~10.
     const std::vector<std::pair<int, int>> small = {{30, 17}, {22, 25}, {16, 36}};
     const std::vector<std::pair<int, int>> large = {{10, 58}, {8, 66}, {7, 82}};
+    // A collapse of ~500 spheres is one chaotic realisation: its run-out scatters by 10-20 %
+    // (one arithmetic change moves a single run-out that much), which over a factor of two in
+    // a swings a fitted exponent by +-0.3. Each aspect ratio is therefore the mean of three
+    // packings (different seeds), as experiments average repeated releases.
+    constexpr int kRealisations = 3;
+    auto averaged = [](int c, int r, unsigned& seed) {
+        Collapse mean{0, 0, 0, 0};
+        for (int k = 0; k < kRealisations; ++k) {
+            const Collapse one = collapse(c, r, seed++);
+            mean.a += one.a / kRealisations;
+            mean.l0 = one.l0;
+            mean.h0 += one.h0 / kRealisations;
+            mean.lInf += one.lInf / kRealisations;
+        }
+        return mean;
+    };
     std::vector<Collapse> cs, lo, hi;
     unsigned seed = 1;
-    for (auto [c, r] : small) lo.push_back(collapse(c, r, seed++));
-    for (auto [c, r] : large) hi.push_back(collapse(c, r, seed++));
+    for (auto [c, r] : small) lo.push_back(averaged(c, r, seed));
+    for (auto [c, r] : large) hi.push_back(averaged(c, r, seed));
     cs.insert(cs.end(), lo.begin(), lo.end());
     cs.insert(cs.end(), hi.begin(), hi.end());
     const auto csv = std::filesystem::path(ROCKSLIDE_BINARY_DIR) / "column_collapse.csv";
