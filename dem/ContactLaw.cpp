@@ -55,6 +55,8 @@ void ContactLaw::validate() const {
     }
     if (!(std::isfinite(friction) && friction >= 0.0))
         fail("friction", "must be >= 0", "set a Coulomb coefficient >= 0");
+    if (!(std::isfinite(rollingFriction) && rollingFriction >= 0.0))
+        fail("rolling_friction", "must be >= 0", "set a rolling resistance coefficient >= 0 (0 = free rolling)");
     if (damping == DampingModel::Restitution && !(restitution > 0.0 && restitution <= 1.0))
         fail("restitution", "must be in (0, 1]", "set 0 < e <= 1");
     if (damping == DampingModel::DampingRatio && !(std::isfinite(dampingRatio) && dampingRatio >= 0.0))

@@ -42,6 +42,13 @@ struct ContactLaw {
     double dampingRatio = 0.0;     // zeta >= 0
     double dampingRate = 0.0;      // 1/s
     bool shearDamping = true;      // tangential dashpot as well (same ratio / rate)
+    // Rolling resistance coefficient mu_r (dimensionless, >= 0; 0 = free rolling): a torque
+    // M = -mu_r R* |Fn| w_roll / |w_roll| opposing the relative rolling (the constant
+    // directional torque model, "type A" of Ai, Chen, Rotter & Ooi 2011, Powder Technol. 206,
+    // 269), R* = r_i r_j / (r_i + r_j) for two spheres, r for a sphere on a wall. A sphere on
+    // an incline stays at rest while tan(theta) < mu_r; one rolling on a plane decelerates at
+    // 5/7 mu_r g.
+    double rollingFriction = 0.0;
 
     // PFC linear: kn, ks, mu, restitution e (1 = no damping).
     static ContactLaw linear(double kn, double ks, double mu, double e = 1.0);

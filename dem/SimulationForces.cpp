@@ -10,6 +10,7 @@
 //            k_t = ks (linear) or 8 G* sqrt(R* delta) (Mindlin 1949 no-slip);
 //            if |Fs| > mu |Fn|: Fs = mu |Fn| Fs/|Fs| (sliding, no dashpot), else Ft = Fs - c_t v_t.
 // Torque on each sphere: lever arm to the contact point (r - delta/2 for pairs, |x - p| walls).
+// Rolling resistance (law.muR > 0): rollingTorque() below, added to the torque of each contact.
 #include <omp.h>
 
 #include <algorithm>
@@ -79,6 +80,26 @@ inline void contactForce(const CompiledLaw& law, const Vec3& n, double delta, do
     shear = fs;
     force = fn * n + ft;
     nxFt = n.cross(ft);
+}
+
+// Rolling resistance, constant directional torque ("type A" of Ai, Chen, Rotter & Ooi 2011,
+// Powder Technol. 206, 269, eq. 5; Zhou et al. 1999):
+//   M_i = -mu_r R* |Fn| w_roll / |w_roll|,  w_roll = (w_i - w_j) - ((w_i - w_j).n) n,
+// the torque on sphere i (sphere j gets -M_i; a wall: w_j = 0). Only the rolling part of the
+// relative spin is resisted (twisting about n is not). On its own this torque flips sign every
+// step once w_roll is near zero (the known oscillation of type A at rest); so it is capped at
+// the torque that brings w_roll to zero within one step, |M| <= |w_roll| / (dt (1/I_i + 1/I_j)),
+// and never reverses the relative rolling. What remains at rest is a creep of the order of the
+// step's own increment, |w_roll| ~ dt x (the unbalanced torque) / I, not an oscillation.
+// Adds the dissipated work M.w_roll dt (>= 0) to `dissipated`; returns M_i.
+inline Vec3 rollingTorque(double muR, double rEff, double fn, const Vec3& n, const Vec3& wRel,
+                          double invInertiaSum, double dt, double& dissipated) {
+    const Vec3 wRoll = wRel - wRel.dot(n) * n;
+    const double w = wRoll.norm();
+    if (w == 0.0) return Vec3::Zero();
+    const double m = std::min(muR * rEff * std::abs(fn), w / (dt * invInertiaSum));
+    dissipated += m * w * dt;
+    return (-m / w) * wRoll;
 }
 
 // A candidate wall contact of one sphere.
@@ -162,6 +183,9 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt) {
                 pairTouch[k] = 1;
                 f += force;
                 t -= (ri - h) * nxFt;
+                if (law.muR > 0.0)
+                    t += rollingTorque(law.muR, rEff, force.dot(nrm), nrm, wi - Vec3(pj.wx, pj.wy, pj.wz),
+                                       1.0 / sim.m_inertia[i] + 1.0 / sim.m_inertia[j], dt, pairTally.friction);
             }
 
             // Walls: collect touching features.
@@ -266,6 +290,9 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt) {
                     contactForce<false>(law, hit.normal, delta, ri, mi, vrel, dt, shear, force, nxFt, tally);
                 f += force;
                 t -= lever * nxFt;
+                if (law.muR > 0.0)
+                    t += rollingTorque(law.muR, ri, force.dot(hit.normal), hit.normal, wi, 1.0 / sim.m_inertia[i], dt,
+                                       tally.friction);
                 if (nNew < kWallSlots) {
                     slotNormal[i * kWallSlots + nNew] = hit.normal;
                     slotShear[i * kWallSlots + nNew] = shear;

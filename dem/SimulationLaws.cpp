@@ -63,6 +63,7 @@ CompiledLaw compileLaw(const ContactLaw& law) {
     c.eStar = law.effectiveYoungs;
     c.gStar = law.effectiveShear;
     c.mu = law.friction;
+    c.muR = law.rollingFriction;
     double cs = 0.0, cm = 0.0;
     switch (law.damping) {
     case DampingModel::None:

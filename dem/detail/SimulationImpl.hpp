@@ -20,6 +20,7 @@ struct CompiledLaw {
     double mu = 0.0;
     double cSqrtN = 0.0, cMassN = 0.0;
     double cSqrtT = 0.0, cMassT = 0.0;
+    double muR = 0.0;  // rolling resistance coefficient (0 = free rolling)
 };
 
 // Which part of a triangle is closest to a point.
