@@ -124,6 +124,13 @@ void SimulateStage::declareOptions(OptionSet& o) const {
             }
             return "";
         });
+    o.add("rolling_friction", OptionType::Number,
+          "rolling resistance coefficient mu_r of ball-ball and ball-wall contacts (constant directional "
+          "torque mu_r R* |Fn|; 0 = spheres roll freely, as in the paper's PFC3D model)")
+        .unit("1").defaultValue(0.0).min(0.0);
+    o.add("lock_rotation", OptionType::Bool,
+          "hold every particle's angular velocity at zero (spheres slide, never roll): a diagnostic")
+        .defaultValue(false);
     o.add("restitution", OptionType::Number,
           "coefficient of restitution of the viscous contact dashpots (ball-ball and ball-wall)")
         .unit("1").defaultValue(0.5).min(0.0, true).max(1.0);
@@ -227,20 +234,28 @@ void SimulateStage::run(StageContext& ctx) const {
     const double kn = opt.number("contact_normal_stiffness_n_per_m"), ks = opt.number("contact_shear_stiffness_n_per_m");
     const double e = opt.number("restitution");
     const double wallMu = opt.number("wall_friction");
+    const double muR = opt.number("rolling_friction");
+    const bool lockRotation = opt.flag("lock_rotation");
     const auto& bySurface = opt.raw("wall_friction_by_surface");
     auto build = [&](const std::vector<Vec3>& at) {
         auto made = std::make_unique<dem::Simulation>(settings);
         made->reserve(n);
         for (std::size_t i = 0; i < n; ++i) made->addParticle(at[i], radius[i], density, 0, part[i]);
-        made->setContactLaw(0, 0, dem::ContactLaw::linear(kn, ks, opt.number("ball_friction"), e));
+        auto ballBall = dem::ContactLaw::linear(kn, ks, opt.number("ball_friction"), e);
+        ballBall.rollingFriction = muR;
+        made->setContactLaw(0, 0, ballBall);
         for (int sid = 0; sid < 7; ++sid) {
             double mu = wallMu;
             if (!bySurface.is_null() && bySurface.contains(std::to_string(sid)))
                 mu = bySurface[std::to_string(sid)].get<double>();
-            made->setContactLaw(0, kWallMaterialBase + sid, dem::ContactLaw::linear(kn, ks, mu, e));
+            auto ballWall = dem::ContactLaw::linear(kn, ks, mu, e);
+            ballWall.rollingFriction = muR;
+            made->setContactLaw(0, kWallMaterialBase + sid, ballWall);
             made->setSurfaceMaterial(sid, kWallMaterialBase + sid);
         }
         made->setWallMesh(mesh);
+        if (lockRotation)
+            for (std::size_t i = 0; i < n; ++i) made->setRotationLocked(static_cast<std::int32_t>(i), true);
         return made;
     };
     // Settle the packed source into the wall mesh before the bonds exist: the pack was made on
