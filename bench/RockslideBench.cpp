@@ -11,7 +11,7 @@
 
 int main(int argc, char** argv) {
     using namespace rockslide::dem;
-    ensurePassiveOpenMpWait(argv);
+    ensureBoundedOpenMpWait(argv);
     if (argc < 2 || std::string(argv[1]) != "avalanche") {
         std::fprintf(stderr, "usage: rockslide-bench avalanche --threads T [--steps N] [--data DIR] [--skin S] [--resume CKPT] [--save CKPT]\n");
         return 2;
@@ -50,7 +50,8 @@ int main(int argc, char** argv) {
                     static_cast<long long>(r.rebuilds), r.coordinationNumber, r.bytesPerParticle);
         std::printf("list_pairs_per_particle=%.2f wall_candidates_per_particle=%.2f\n", r.pairsPerParticle,
                     r.wallCandidatesPerParticle);
-        std::printf("omp_wait_policy=%s\n", std::getenv("OMP_WAIT_POLICY") ? std::getenv("OMP_WAIT_POLICY") : "default");
+        std::printf("omp_wait_policy=%s gomp_spincount=%s\n", std::getenv("OMP_WAIT_POLICY") ? std::getenv("OMP_WAIT_POLICY") : "default",
+                    std::getenv("GOMP_SPINCOUNT") ? std::getenv("GOMP_SPINCOUNT") : "default");
         std::printf("mean_downslope_velocity_m_s=%.3f (peers at step 20000: 31.2)\n", r.meanDownslopeVelocity);
         std::printf("avalanche-bench threads=%d particle_steps_per_s=%.4g\n", r.threads, r.particleStepsPerSecond);
     } catch (const std::exception& e) {

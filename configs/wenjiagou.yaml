@@ -21,7 +21,10 @@ source:
   radius_ratio: 1.66
 
 simulate:
-  end_time_s: 115
+  # The paper follows the motion for 115 s. With rolling resistance our deposit is still creeping
+  # then, so the run goes on until it has stopped (kinetic energy < 1e-4 of its peak, the
+  # stage's stop_kinetic_fraction) or 160 s; the figures still show 115 s.
+  end_time_s: 160
   release_times_s: [0, 5, 10]          # parts I, II, III start 5 s apart
   # Table 3 (Shi 2014), the paper's X/Y/Z; +Y points along frame_y_azimuth_deg, +X 90 deg
   # clockwise from it, Z up.
@@ -33,6 +36,13 @@ simulate:
   contact_shear_stiffness_n_per_m: 2.0e11
   ball_friction: 0.35
   wall_friction: 0.2                   # best fit
+  # NOT a parameter of the paper: rolling resistance mu_r (constant directional torque, capped
+  # so it never reverses the rolling). Without it the unbonded spheres roll on almost without
+  # loss (a rolling sphere does not slide on the wall, so wall friction does not act), the
+  # mass never stops and single spheres roll up and down the valley sides. mu_r = 0.1 gives
+  # the paper's run-out on the 2,000-particle model (4141 m against 4168 m) with the mass at
+  # rest by ~135 s. --set simulate.rolling_friction=0 runs the paper's model as published.
+  rolling_friction: 0.1
   pb_radius_multiplier: 0.5
   pb_normal_stiffness_n_per_m3: 1.6e10
   pb_shear_stiffness_n_per_m3: 1.6e10

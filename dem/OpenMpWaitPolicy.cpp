@@ -6,9 +6,9 @@
 
 namespace rockslide::dem {
 
-void ensurePassiveOpenMpWait(char** argv) {
-    if (std::getenv("OMP_WAIT_POLICY")) return;
-    setenv("OMP_WAIT_POLICY", "passive", 1);
+void ensureBoundedOpenMpWait(char** argv) {
+    if (std::getenv("OMP_WAIT_POLICY") || std::getenv("GOMP_SPINCOUNT")) return;
+    setenv("GOMP_SPINCOUNT", "30000", 1);
     execv("/proc/self/exe", argv);  // returns only on failure: go on with the default policy
 }
 

@@ -146,7 +146,7 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt) {
     std::vector<std::int32_t> touchK, touchI;
     Vec3 fLoc[kBlock], tLoc[kBlock];  // the block's sums: gravity, own pairs, walls
     WallHit hits[kMaxHits];
-#pragma omp for schedule(dynamic, 1)
+#pragma omp for schedule(static)
     for (std::int64_t b = 0; b < nb; ++b) {
         Tally pairTally;
         const std::int64_t iEnd = std::min(n, (b + 1) * kBlock);

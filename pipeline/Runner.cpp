@@ -125,12 +125,19 @@ RunReport Runner::run(const ResolvedConfig& config, const RunRequest& request) c
                    {"started_utc", utcNowIso8601()}, {"config", config.resolved}, {"stages", json::array()}};
     auto writeRunLog = [&]() { writeFileAtomic(report.runDir / "run.json", runLog.dump(2) + "\n"); };
 
+    bool pastOnly = false;  // stages after the --only one (config order is topological): not its inputs
     for (const auto& name : config.stages) {
         const std::string& key = keyOf.at(name);
         const fs::path dir = keyedDir(config.outputDir, name, key);
         if (name == request.from) forcing = true;
         const bool selected = request.only.empty() || request.only == name;
         const bool force = request.force || forcing || (!request.only.empty() && request.only == name);
+        if (!selected && pastOnly) {
+            if (isComplete(dir, key)) linkInto(report.runDir, name, dir);
+            report.stages.push_back({name, key, StageOutcome::Status::Skipped, 0.0, dir});
+            continue;
+        }
+        if (!request.only.empty() && request.only == name) pastOnly = true;
         if (!selected) {
             if (!isComplete(dir, key))
                 throw Error(fmt::format("--only {}: its input stage {} has no up-to-date output; run without --only first",

@@ -15,6 +15,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "dem/MeshSurface.hpp"
 #include "dem/Simulation.hpp"
 #include "dem/bonds/ParallelBondModule.hpp"
 #include "pipeline/AtomicFile.hpp"
@@ -247,7 +248,16 @@ void SimulateStage::run(StageContext& ctx) const {
     const bool resuming = std::filesystem::exists(ctx.scratchDir() / "simulation.ckpt") &&
                           std::filesystem::exists(ctx.scratchDir() / "recorder.bin");
     double settleMove = 0.0;
+    std::size_t lifted = 0;
     const auto settleSteps = opt.integer("settle_steps");
+    if (!resuming) {
+        // A centre below the terrain (the pack follows the DEM, the walls are a simplified TIN)
+        // would be pushed out on the wrong side of the two-sided wall and fall through the
+        // terrain: lift such spheres onto the surface first; the settling separates them.
+        lifted = dem::MeshSurface(mesh).liftCentresAbove(x, radius, 0.0);
+        if (lifted > 0)
+            log::info("simulate: lifted {} sphere(s) whose centre was below the terrain mesh onto it", lifted);
+    }
     if (!resuming && settleSteps > 0) {
         auto settle = build(x);
         settle->settings().maxSpeed = std::numeric_limits<double>::infinity();
@@ -520,6 +530,7 @@ void SimulateStage::run(StageContext& ctx) const {
         {"bonds_broken_fraction_20s", bs.size() ? static_cast<double>(brokenBy20) / bs.size() : 0.0},
         {"particles_lost", sim.lostCount()},
         {"settle_largest_move_m", settleMove},
+        {"particles_lifted_above_mesh", lifted},
         {"wall_time_s", wall},
         {"simulated_time_s", sim.time()},
         {"stopped_early", stoppedEarly},

@@ -52,7 +52,7 @@ int runCommand(const Registry& registry, const RunRequest& req) {
 }  // namespace
 
 int main(int argc, char** argv) {
-    rockslide::dem::ensurePassiveOpenMpWait(argv);
+    rockslide::dem::ensureBoundedOpenMpWait(argv);
     Registry registry;
     registerStages(registry);
 
@@ -127,7 +127,8 @@ int main(int argc, char** argv) {
             const auto r = rockslide::dem::bench::runAvalanche(benchData, benchThreads, benchSteps);
             std::cout << fmt::format("particles={} steps={} loop_time_s={:.3f} Z={:.3f} bytes_per_particle={:.0f}\n",
                                      r.particles, r.steps, r.loopSeconds, r.coordinationNumber, r.bytesPerParticle);
-            std::cout << fmt::format("omp_wait_policy={}\n", std::getenv("OMP_WAIT_POLICY") ? std::getenv("OMP_WAIT_POLICY") : "default");
+            std::cout << fmt::format("omp_wait_policy={} gomp_spincount={}\n", std::getenv("OMP_WAIT_POLICY") ? std::getenv("OMP_WAIT_POLICY") : "default",
+                    std::getenv("GOMP_SPINCOUNT") ? std::getenv("GOMP_SPINCOUNT") : "default");
             std::cout << fmt::format("mean_downslope_velocity_m_s={:.3f} (peers at step 20000: 31.2)\n",
                                      r.meanDownslopeVelocity);
             std::cout << fmt::format("avalanche-bench threads={} particle_steps_per_s={:.4g}\n", r.threads,

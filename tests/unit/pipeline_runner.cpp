@@ -177,11 +177,18 @@ TEST_F(RunnerTest, OnlyAndFromForceTheNamedStages) {
     EXPECT_EQ(g_runs[0], 1);
     EXPECT_EQ(g_runs[1], 2);
     EXPECT_EQ(g_runs[2], 1);
+    // A later stage with no up-to-date output (its input's key changed) is not an input of the
+    // --only stage: it is skipped, not an error.
+    r.overrides = {"faux.filter.scale=3"};
+    EXPECT_NO_THROW(Runner(m_registry).run(r));
+    EXPECT_EQ(g_runs[1], 3);
+    EXPECT_EQ(g_runs[2], 1);
+    r.overrides.clear();
     r.only.clear();
     r.from = "faux.filter";
     Runner(m_registry).run(r);
     EXPECT_EQ(g_runs[0], 1);
-    EXPECT_EQ(g_runs[1], 3);
+    EXPECT_EQ(g_runs[1], 4);
     EXPECT_EQ(g_runs[2], 2);
 }
 
