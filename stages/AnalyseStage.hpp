@@ -15,7 +15,8 @@ class AnalyseStage : public Stage {
     std::vector<std::string> inputs(const Options& options) const override;
     void validate(const Options& options, Validator& v) const override;
     std::vector<std::filesystem::path> externalFiles(const Options& options) const override;
-    int version() const override { return 1; }
+    // 2: along-path run-out no longer capped at the polyline end; path_field_toe_chainage_m.
+    int version() const override { return 2; }
     void run(StageContext& ctx) const override;
 };
 

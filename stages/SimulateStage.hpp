@@ -12,6 +12,8 @@ namespace rockslide {
 class SimulateStage : public Stage {
 public:
     std::string name() const override { return "simulate"; }
+    // 2: per-particle timestep, half-list kernel, centres below the mesh lifted, rolling resistance.
+    int version() const override { return 2; }
     std::string summary() const override {
         return "run the bonded-particle avalanche on the terrain mesh with staged release";
     }

@@ -8,6 +8,8 @@ namespace rockslide {
 class TerrainSiteStage : public Stage {
 public:
     std::string name() const override;
+    // 2: the path runs on across the river (field_toe marks the old end); profile lines re-placed.
+    int version() const override { return 2; }
     std::string summary() const override;
     void declareOptions(OptionSet& options) const override;
     std::vector<std::string> inputs(const Options& options) const override;
