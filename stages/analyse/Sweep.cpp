@@ -184,11 +184,16 @@ std::string table4Markdown(const SweepResult& r) {
         const std::string name = row.parameter == last ? "" : row.parameter;
         last = row.parameter;
         const double diff = row.runout - row.paperRunout;
-        out += fmt::format("| {} | {} {} | {:.0f} | {:.0f} | {} | {} | {} | {} |\n", name,
-                           fmtNumber(row.displayValue), row.displayUnit, row.runout, row.fallHeight,
+        // A dimensionless value carries no unit; a variant equal to an earlier one (the best fit
+        // appears in every group) reuses its stages and takes no time of its own.
+        const std::string unit = row.displayUnit == "1" ? "" : " " + row.displayUnit;
+        const std::string wall = !std::isfinite(row.wallTime) ? ""
+                                 : row.wallTime < 1.0     ? "shared (same run as above)"
+                                                          : fmt::format("{:.0f}", row.wallTime);
+        out += fmt::format("| {} | {}{} | {:.0f} | {:.0f} | {} | {} | {} | {} |\n", name,
+                           fmtNumber(row.displayValue), unit, row.runout, row.fallHeight,
                            fmtNumber(row.paperRunout), fmtNumber(row.paperFallHeight),
-                           std::isfinite(diff) ? fmt::format("{:+.0f}", diff) : "",
-                           std::isfinite(row.wallTime) ? fmt::format("{:.0f}", row.wallTime) : "");
+                           std::isfinite(diff) ? fmt::format("{:+.0f}", diff) : "", wall);
     }
     out += fmt::format("| field (Huang 2010) | | | | {} | {} | | |\n\n", fmtNumber(r.fieldRunout),
                        fmtNumber(r.fieldFallHeight));

@@ -79,8 +79,11 @@ TEST(Sweep, BookkeepingWithAFakeMetricFunction) {
                       o.at("simulate.shear_stiffness_n_per_m"));
             runout += o.at("simulate.normal_stiffness_n_per_m") == 2e11 ? 50 : 0;
         }
-        return nlohmann::json{
-            {"runout_m", runout}, {"fall_height_m", 1300 + 100 * mu}, {"wall_time_s", 2.0}};
+        // The first variant of the second group repeats an earlier run: nothing re-runs.
+        const bool repeat = o.count("simulate.normal_stiffness_n_per_m") && o.at("simulate.normal_stiffness_n_per_m") == 2e10;
+        return nlohmann::json{{"runout_m", runout},
+                              {"fall_height_m", 1300 + 100 * mu},
+                              {"wall_time_s", repeat ? 0.01 : 2.0}};
     };
     const SweepResult r = runSweep(s, fake);
     ASSERT_EQ(r.rows.size(), 6u);
@@ -99,6 +102,10 @@ TEST(Sweep, BookkeepingWithAFakeMetricFunction) {
     EXPECT_NE(csv.find("\"wall friction\",0.2,4200.0,1320.0,4175,1362"), std::string::npos);
     EXPECT_NE(csv.find("\"contact stiffness\",2e+10,4200.0,1320.0,4125,\n"), std::string::npos);
     const std::string md = table4Markdown(r);
+    EXPECT_NE(md.find("| wall friction | 0.1 | 4500 |"), std::string::npos) << md;  // no unit "1"
+    EXPECT_NE(md.find("| 2e+07 kN/m |"), std::string::npos) << md;
+    EXPECT_NE(md.find("| shared (same run as above) |"), std::string::npos) << md;
+    EXPECT_NE(md.find("| 2 |"), std::string::npos) << md;
     EXPECT_NE(md.find("wall friction: expected decreasing, **holds**"), std::string::npos);
     EXPECT_NE(md.find("contact stiffness: expected increasing, **does not hold**"),
               std::string::npos);
