@@ -186,7 +186,8 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt) {
                 const Vec3 d = xi - Vec3(pj.x, pj.y, pj.z);
                 const double rj = pj.r;
                 const double rs = ri + rj;
-                const double d2 = d.squaredNorm();
+                // The same expression as the filter's, so a pair it kept has a positive overlap.
+                const double d2 = d.x() * d.x() + d.y() * d.y() + d.z() * d.z();
                 const double dist = std::sqrt(d2);
                 const Vec3 nrm = dist > 0.0 ? Vec3(d * (1.0 / dist)) : Vec3(0.0, 0.0, 1.0);
                 const double delta = rs - dist;
