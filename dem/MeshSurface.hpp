@@ -13,7 +13,7 @@ namespace rockslide::dem {
 
 class MeshSurface {
 public:
-    explicit MeshSurface(const WallMesh& mesh);
+    explicit MeshSurface(const WallMesh& mesh);  // keeps a reference: the mesh must outlive it
 
     // Highest elevation of the mesh over (x, y) (m), NaN where no triangle covers the point.
     double heightAt(double x, double y) const;
