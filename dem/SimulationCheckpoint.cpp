@@ -191,9 +191,10 @@ void Simulation::loadCheckpoint(const std::filesystem::path& path) {
     // The run goes on with the timestep it was using: prepare() derives one from the current
     // state (modules' stiffness can change, e.g. bonds break), which would make a resumed run
     // differ from an uninterrupted one.
-    if (!(dtSaved > 0.0) || dtSaved > criticalTimestep() * (1.0 + 1e-12))
+    const double dtCritical = criticalTimestep();
+    if (!(dtSaved > 0.0) || dtSaved > dtCritical * (1.0 + 1e-12))
         throw IoError(path.string(), fmt::format("checkpoint timestep {:.6g} s is not usable here "
-                                                 "(critical timestep {:.6g} s)", dtSaved, criticalTimestep()),
+                                                 "(critical timestep {:.6g} s)", dtSaved, dtCritical),
                       "resume with the settings and modules of the run that wrote it");
     s.dt = dtSaved;
     s.deriveListData(*this);

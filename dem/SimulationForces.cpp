@@ -138,12 +138,14 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt) {
     const WallMesh& mesh = sim.m_mesh;
     const int nPlanes = static_cast<int>(planes.size());
     pairOut.resize(pairJ.size());
+    if (touchScratch.size() < static_cast<std::size_t>(nt)) touchScratch.resize(static_cast<std::size_t>(nt));
     // Pass 1: pairs, each once. First a branch-free sweep over the block's list entries keeps
     // the touching ones (most entries are not touching, and an unpredictable branch per entry
     // costs more than the distance check), then the contacts are computed from that short list.
 #pragma omp parallel num_threads(nt)
     {
-    std::vector<std::int32_t> touchK, touchI;
+    std::vector<std::int32_t>& touchK = touchScratch[static_cast<std::size_t>(omp_get_thread_num())].k;
+    std::vector<std::int32_t>& touchI = touchScratch[static_cast<std::size_t>(omp_get_thread_num())].i;
     Vec3 fLoc[kBlock], tLoc[kBlock];  // the block's sums: gravity, own pairs, walls
     WallHit hits[kMaxHits];
 #pragma omp for schedule(static)

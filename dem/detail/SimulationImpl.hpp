@@ -89,6 +89,12 @@ struct Simulation::Impl {
         double meff, rEff;
     };
     std::vector<PairConst> pairConst;
+    // Per-thread scratch of the pair pass (touching slots and their first particles), kept
+    // between steps so the force evaluation allocates nothing once warm.
+    struct TouchScratch {
+        std::vector<std::int32_t> k, i;
+    };
+    std::vector<TouchScratch> touchScratch;
     // What the pair kernel reads of a neighbour, in two records: position and radius (32 bytes,
     // all a distance check needs, and most list entries are not touching) and motion (64 bytes,
     // read only for a contact). Refreshed from the public arrays at each force evaluation.
