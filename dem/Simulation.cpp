@@ -327,9 +327,11 @@ std::int64_t Simulation::run(std::int64_t steps, const StepCallback& callback, s
     if (!s.forcesValid) {
         // Forces at the start state: no time has passed, so no shear increment, no dissipation.
         s.ensureLists(*this, nt);
+        if (s.splitThreads != nt) s.planPartition(*this, nt);
         s.computeForces(*this, nt, 0.0);
         s.forcesValid = true;
     }
+    if (s.splitThreads != nt) s.planPartition(*this, nt);
     const double dt = s.dt;
     const double half = 0.5 * dt;
     const auto n = static_cast<std::int64_t>(size());
@@ -343,24 +345,29 @@ std::int64_t Simulation::run(std::int64_t steps, const StepCallback& callback, s
         // last list build.
         double maxDisp2 = 0.0;
         const bool pend = pendingKick;
-#pragma omp parallel for num_threads(nt) schedule(static) reduction(max : maxDisp2)
-        for (std::int64_t i = 0; i < n; ++i) {
-            const std::uint8_t fl = m_flags[i];
-            if (fl & FlagFixed) continue;
-            const double hm = half * m_invM[i];
-            if (pend) m_v[i] += hm * m_f[i];
-            m_v[i] += hm * m_f[i];
-            m_x[i] += dt * m_v[i];
-            if (!(fl & FlagRotationLocked)) {
-                const double hi = half * m_invI[i];
-                if (pend) m_w[i] += hi * m_t[i];
-                m_w[i] += hi * m_t[i];
+#pragma omp parallel num_threads(nt) reduction(max : maxDisp2)
+        for (int part = omp_get_thread_num(); part < s.splitThreads; part += omp_get_num_threads()) {
+            std::int64_t i0, i1;
+            s.threadRange(n, part, i0, i1);
+            for (std::int64_t i = i0; i < i1; ++i) {
+                const std::uint8_t fl = m_flags[i];
+                if (fl & FlagFixed) continue;
+                const double hm = half * m_invM[i];
+                if (pend) m_v[i] += hm * m_f[i];
+                m_v[i] += hm * m_f[i];
+                m_x[i] += dt * m_v[i];
+                if (!(fl & FlagRotationLocked)) {
+                    const double hi = half * m_invI[i];
+                    if (pend) m_w[i] += hi * m_t[i];
+                    m_w[i] += hi * m_t[i];
+                }
+                maxDisp2 = std::max(maxDisp2, (m_x[i] - s.xRef[i]).squaredNorm());
             }
-            maxDisp2 = std::max(maxDisp2, (m_x[i] - s.xRef[i]).squaredNorm());
         }
         pendingKick = false;
         if (maxDisp2 > 0.25 * s.skin * s.skin) s.listsValid = false;
         s.ensureLists(*this, nt);
+        if (s.splitThreads != nt) s.planPartition(*this, nt);
         s.computeForces(*this, nt, dt);
         ++m_step;
         m_time += dt;
@@ -368,12 +375,16 @@ std::int64_t Simulation::run(std::int64_t steps, const StepCallback& callback, s
         const bool callbackDue = callback && every > 0 && m_step % every == 0;
         if (guardDue || callbackDue || done + 1 == steps) {
             // Second kick now: full-step velocities.
-#pragma omp parallel for num_threads(nt) schedule(static)
-            for (std::int64_t i = 0; i < n; ++i) {
-                const std::uint8_t fl = m_flags[i];
-                if (fl & FlagFixed) continue;
-                m_v[i] += half * m_invM[i] * m_f[i];
-                if (!(fl & FlagRotationLocked)) m_w[i] += half * m_invI[i] * m_t[i];
+#pragma omp parallel num_threads(nt)
+            for (int part = omp_get_thread_num(); part < s.splitThreads; part += omp_get_num_threads()) {
+                std::int64_t i0, i1;
+                s.threadRange(n, part, i0, i1);
+                for (std::int64_t i = i0; i < i1; ++i) {
+                    const std::uint8_t fl = m_flags[i];
+                    if (fl & FlagFixed) continue;
+                    m_v[i] += half * m_invM[i] * m_f[i];
+                    if (!(fl & FlagRotationLocked)) m_w[i] += half * m_invI[i] * m_t[i];
+                }
             }
         } else {
             pendingKick = true;

@@ -197,7 +197,7 @@ void Simulation::loadCheckpoint(const std::filesystem::path& path) {
                                                  "(critical timestep {:.6g} s)", dtSaved, dtCritical),
                       "resume with the settings and modules of the run that wrote it");
     s.dt = dtSaved;
-    s.deriveListData(*this);
+    s.deriveListData(*this, threads());
     s.listsValid = lv != 0;
     s.forcesValid = fv != 0;
 }

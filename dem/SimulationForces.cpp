@@ -23,7 +23,7 @@
 namespace rockslide::dem {
 namespace {
 
-constexpr std::int64_t kBlock = 128;  // particles per energy-tally block
+constexpr std::int64_t kBlock = kParticleBlock;
 
 struct Tally {
     double friction = 0.0, damping = 0.0;
@@ -137,19 +137,19 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt) {
     const Vec3 g = sim.m_settings.gravity;
     const WallMesh& mesh = sim.m_mesh;
     const int nPlanes = static_cast<int>(planes.size());
-    pairOut.resize(pairJ.size());
     if (touchScratch.size() < static_cast<std::size_t>(nt)) touchScratch.resize(static_cast<std::size_t>(nt));
     // Pass 1: pairs, each once. First a branch-free sweep over the block's list entries keeps
     // the touching ones (most entries are not touching, and an unpredictable branch per entry
     // costs more than the distance check), then the contacts are computed from that short list.
 #pragma omp parallel num_threads(nt)
     {
-    std::vector<std::int32_t>& touchK = touchScratch[static_cast<std::size_t>(omp_get_thread_num())].k;
-    std::vector<std::int32_t>& touchI = touchScratch[static_cast<std::size_t>(omp_get_thread_num())].i;
+    const int tid = omp_get_thread_num();
+    std::vector<std::int32_t>& touchK = touchScratch[static_cast<std::size_t>(tid)].k;
+    std::vector<std::int32_t>& touchI = touchScratch[static_cast<std::size_t>(tid)].i;
     Vec3 fLoc[kBlock], tLoc[kBlock];  // the block's sums: gravity, own pairs, walls
     WallHit hits[kMaxHits];
-#pragma omp for schedule(static)
-    for (std::int64_t b = 0; b < nb; ++b) {
+    for (int part = tid; part < splitThreads; part += omp_get_num_threads()) {
+    for (std::int64_t b = threadBlock[part]; b < std::min(nb, threadBlock[part + 1]); ++b) {
         Tally pairTally;
         const std::int64_t iEnd = std::min(n, (b + 1) * kBlock);
         const std::int32_t kBegin = pairStart[b * kBlock], kEnd = pairStart[iEnd];
@@ -169,8 +169,10 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt) {
                 const bool touching = dx * dx + dy * dy + dz * dz < rs * rs;
                 const std::uint8_t was = pairTouch[k];
                 pairTouch[k] = touching;
-                if (static_cast<int>(was) > static_cast<int>(touching))  // separated: history ends (rare)
-                    pairShear[k].setZero();
+                if (static_cast<int>(was) > static_cast<int>(touching)) {  // separated (rare)
+                    pairShear[k].setZero();  // the history ends
+                    pairOut[revPos[k]] = {Vec3::Zero(), Vec3::Zero()};
+                }
                 touchK[nTouch] = k;
                 touchI[nTouch] = static_cast<std::int32_t>(i);
                 nTouch += touching;
@@ -221,7 +223,7 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt) {
                 const std::int64_t li = i - b * kBlock;
                 fLoc[li] += force;
                 tLoc[li] -= ti;
-                pairOut[k] = {force, tj};
+                pairOut[revPos[k]] = {force, tj};
             }
         }
         // Walls, per particle of the block (they do not depend on the pairs).
@@ -352,21 +354,24 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt) {
         blockDamping[b] = pairTally.damping + tally.damping;
     }
     }
+#pragma omp barrier
     // Pass 2: each particle takes its share of the pairs where it is the second particle
     // (ascending first particle), after its own pairs and walls: a fixed order.
-#pragma omp parallel for num_threads(nt) schedule(static)
-    for (std::int64_t i = 0; i < n; ++i) {
-        const std::int32_t q0 = revStart[i], q1 = revStart[i + 1];
-        if (q0 == q1) continue;
-        Vec3 f = sim.m_f[i], t = sim.m_t[i];
-        for (std::int32_t q = q0; q < q1; ++q) {
-            const std::int32_t k = revK[q];
-            if (!pairTouch[k]) continue;
-            f -= pairOut[k].f;
-            t -= pairOut[k].tj;
+    for (int part = tid; part < splitThreads; part += omp_get_num_threads()) {
+        std::int64_t i0, i1;
+        threadRange(n, part, i0, i1);
+        for (std::int64_t i = i0; i < i1; ++i) {
+            const std::int32_t q0 = revStart[i], q1 = revStart[i + 1];
+            if (q0 == q1) continue;
+            Vec3 f = sim.m_f[i], t = sim.m_t[i];
+            for (std::int32_t q = q0; q < q1; ++q) {
+                f -= pairOut[q].f;
+                t -= pairOut[q].tj;
+            }
+            sim.m_f[i] = f;
+            sim.m_t[i] = t;
         }
-        sim.m_f[i] = f;
-        sim.m_t[i] = t;
+    }
     }
 }
 
@@ -378,11 +383,15 @@ void Simulation::Impl::computeForces(Simulation& sim, int nt, double stepDt) {
     blockDamping.assign(static_cast<std::size_t>(nb), 0.0);
     posr.resize(static_cast<std::size_t>(n));
     motion.resize(static_cast<std::size_t>(n));
-#pragma omp parallel for num_threads(nt) schedule(static)
-    for (std::int64_t i = 0; i < n; ++i) {
-        const Vec3 &x = sim.m_x[i], &v = sim.m_v[i], &w = sim.m_w[i];
-        posr[i] = {x.x(), x.y(), x.z(), sim.m_r[i]};
-        motion[i] = {v.x(), v.y(), v.z(), w.x(), w.y(), w.z(), 0.0, 0.0};
+#pragma omp parallel num_threads(nt)
+    for (int part = omp_get_thread_num(); part < splitThreads; part += omp_get_num_threads()) {
+        std::int64_t i0, i1;
+        threadRange(n, part, i0, i1);
+        for (std::int64_t i = i0; i < i1; ++i) {
+            const Vec3 &x = sim.m_x[i], &v = sim.m_v[i], &w = sim.m_w[i];
+            posr[i] = {x.x(), x.y(), x.z(), sim.m_r[i]};
+            motion[i] = {v.x(), v.y(), v.z(), w.x(), w.y(), w.z(), 0.0, 0.0};
+        }
     }
     // One kernel per model combination, chosen here, outside the loops.
     bool anyHertz = false, anyLinear = false;

@@ -279,8 +279,6 @@ void Simulation::Impl::ensureLists(Simulation& sim, int nt) {
         }
     }
 
-    deriveListData(sim);
-
     // Wall candidates.
     const WallMesh& mesh = sim.m_mesh;
     detail::buildCsr(n, nt, wallStart, wallTri, [&](std::int64_t i, std::vector<std::int32_t>& out) {
@@ -292,20 +290,26 @@ void Simulation::Impl::ensureLists(Simulation& sim, int nt) {
         slotShear.resize(static_cast<std::size_t>(n) * kWallSlots, Vec3::Zero());
         slotEnergy.resize(static_cast<std::size_t>(n) * kWallSlots, 0.0);
     }
-    xRef = sim.m_x;
+    deriveListData(sim, nt);
+    xRef.resize(static_cast<std::size_t>(n));
+#pragma omp parallel for num_threads(nt) schedule(static)
+    for (std::int64_t i = 0; i < n; ++i) xRef[i] = sim.m_x[i];
     listsValid = true;
     ++sim.m_rebuilds;
 }
 
-void Simulation::Impl::deriveListData(const Simulation& sim) {
+void Simulation::Impl::deriveListData(const Simulation& sim, int nt) {
     const auto n = static_cast<std::int64_t>(sim.size());
     if (pairStart.size() != static_cast<std::size_t>(n + 1)) {  // no list yet
         pairConst.clear();
+        pairOut.clear();
         revStart.assign(static_cast<std::size_t>(n + 1), 0);
-        revK.clear();
+        revPos.clear();
+        planPartition(sim, nt);
         return;
     }
     pairConst.resize(pairJ.size());
+#pragma omp parallel for num_threads(nt) schedule(static)
     for (std::int64_t i = 0; i < n; ++i)
         for (std::int32_t k = pairStart[i]; k < pairStart[i + 1]; ++k) {
             const std::int32_t j = pairJ[k];
@@ -317,9 +321,44 @@ void Simulation::Impl::deriveListData(const Simulation& sim) {
     revStart.assign(static_cast<std::size_t>(n + 1), 0);
     for (std::int32_t j : pairJ) ++revStart[j + 1];
     for (std::int64_t j = 0; j < n; ++j) revStart[j + 1] += revStart[j];
-    revK.resize(pairJ.size());
+    revPos.resize(pairJ.size());
     std::vector<std::int32_t> fill(revStart.begin(), revStart.end() - 1);
-    for (std::size_t k = 0; k < pairJ.size(); ++k) revK[fill[pairJ[k]]++] = static_cast<std::int32_t>(k);
+    for (std::size_t k = 0; k < pairJ.size(); ++k) revPos[k] = fill[pairJ[k]]++;
+    // Every share is rewritten while its pair touches and zeroed when it separates.
+    pairOut.assign(pairJ.size(), PairOut{Vec3::Zero(), Vec3::Zero()});
+    planPartition(sim, nt);
+}
+
+void Simulation::Impl::planPartition(const Simulation& sim, int nt) {
+    const auto n = static_cast<std::int64_t>(sim.size());
+    const std::int64_t nb = (n + kParticleBlock - 1) / kParticleBlock;
+    nt = std::max(nt, 1);
+    splitThreads = nt;
+    threadBlock.assign(static_cast<std::size_t>(nt + 1), nb);
+    threadBlock[0] = 0;
+    const bool lists = pairStart.size() == static_cast<std::size_t>(n + 1) &&
+                       wallStart.size() == static_cast<std::size_t>(n + 1);
+    // Predicted cost of a block, in units of one list entry's distance check: a particle's own
+    // update, its list entries, its touching pairs (the contact law) and its wall candidates.
+    std::vector<double> cost(static_cast<std::size_t>(nb), 0.0);
+    double total = 0.0;
+    for (std::int64_t b = 0; b < nb; ++b) {
+        const std::int64_t i0 = b * kParticleBlock, i1 = std::min(n, i0 + kParticleBlock);
+        double c = 4.0 * static_cast<double>(i1 - i0);
+        if (lists) {
+            c += static_cast<double>(pairStart[i1] - pairStart[i0]);
+            for (std::int32_t k = pairStart[i0]; k < pairStart[i1]; ++k) c += 6.0 * pairTouch[k];
+            c += 8.0 * static_cast<double>(wallStart[i1] - wallStart[i0]);
+        }
+        cost[b] = c;
+        total += c;
+    }
+    double acc = 0.0;
+    int t = 1;
+    for (std::int64_t b = 0; b < nb && t < nt; ++b) {
+        acc += cost[b];
+        while (t < nt && acc >= total * static_cast<double>(t) / static_cast<double>(nt)) threadBlock[t++] = b + 1;
+    }
 }
 
 std::vector<std::pair<std::int32_t, std::int32_t>> Simulation::neighbourPairs(double gap) const {

@@ -1,6 +1,7 @@
 #pragma once
 // Private state of Simulation: neighbour lists, contact histories, wall topology, compiled
 // contact laws. Not part of the public API.
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -48,6 +49,7 @@ struct Plane {
 };
 
 constexpr int kWallSlots = 4;  // wall contacts with tangential history per particle
+constexpr std::int64_t kParticleBlock = 128;  // particles per block (energy tallies, partition)
 
 struct Simulation::Impl {
     // Contact laws, indexed by material pair (materials and wall materials share ids).
@@ -62,27 +64,36 @@ struct Simulation::Impl {
     double dt = 0.0;
 
     // Neighbour list: a HALF list (each pair once, as (i, j) with j > i, j ascending per i) and
-    // its transpose (for each j, the pair slots k with pairJ[k] == j, i ascending). A force
-    // evaluation has two passes: (1) per block of particles, each pair's force and torques are
-    // computed once, the first particle's share summed at once (after gravity, before walls)
-    // and the second's stored in the pair's slot; (2) each particle subtracts its stored shares
-    // in ascending partner order. Every sum runs in an order fixed by the lists and only its
+    // its transpose (for each j, the pair slots k with pairJ[k] == j, i ascending, at positions
+    // revStart[j] .. revStart[j+1]; revPos[k] is slot k's position there). A force evaluation
+    // has two passes: (1) per block of particles, each pair's force and torques are computed
+    // once, the first particle's share summed at once (after gravity, before walls) and the
+    // second's stored at the slot's transposed position; (2) each particle subtracts its
+    // stored shares, a contiguous run, in ascending partner order. Every sum runs in an order fixed by the lists and only its
     // owner writes it, so results are bit-identical for any number of threads, with no atomics
     // and no reduction; Newton's third law holds bit for bit.
     bool listsValid = false;
     double skin = 0.0;
     std::vector<Vec3> xRef;  // positions at the last build
     std::vector<std::int32_t> pairStart, pairJ;
-    std::vector<std::int32_t> revStart, revK;  // transpose of the half list (derived)
+    std::vector<std::int32_t> revStart, revPos;  // transpose of the half list (derived)
     std::vector<std::uint16_t> pairLaw;
     std::vector<Vec3> pairShear;  // incremental shear force on i (history)
     std::vector<std::uint8_t> pairTouch;
-    // Pass-1 result of a touching pair for its second particle j: the force on i (on j it is
-    // -f) and j's torque decrement.
+    // Pass-1 result of a pair for its second particle j: the force on i (on j it is -f) and j's
+    // torque decrement; indexed by transposed position, so pass 2 reads each particle's shares
+    // in one contiguous run. +0 for a pair not touching (x - (+0) == x: subtracting it changes
+    // no bit), so pass 2 needs no test.
     struct PairOut {
         Vec3 f, tj;
     };
     std::vector<PairOut> pairOut;
+    // Work partition of the particle blocks among threads (threadBlock[t] .. threadBlock[t+1]
+    // for thread t of splitThreads), balanced by the work the lists predict and redrawn at each
+    // list build. Every particle loop of a step uses it, so a thread keeps the same particles
+    // (and their cache lines) through a step; results do not depend on it.
+    std::vector<std::int64_t> threadBlock;
+    int splitThreads = 0;
     // Per pair slot, constant while the list lives: effective mass m_i m_j / (m_i + m_j) and
     // radius r_i r_j / (r_i + r_j) (two divisions per contact saved; same operands, same bits).
     struct PairConst {
@@ -123,9 +134,16 @@ struct Simulation::Impl {
 
     // Rebuilds the neighbour and wall candidate lists if invalid (SimulationNeighbours.cpp).
     void ensureLists(Simulation& sim, int nt);
-    // Derives revStart/revK and pairConst from pairStart/pairJ (after a list build or a
-    // checkpoint load).
-    void deriveListData(const Simulation& sim);
+    // Derives revStart/revPos, pairConst, the cleared pairOut and the thread partition from
+    // pairStart/pairJ (after a list build or a checkpoint load).
+    void deriveListData(const Simulation& sim, int nt);
+    // Redraws threadBlock for nt threads from the current lists.
+    void planPartition(const Simulation& sim, int nt);
+    // Particle range [i0, i1) of thread t in the partition (planned for nt threads).
+    void threadRange(std::int64_t n, int t, std::int64_t& i0, std::int64_t& i1) const {
+        i0 = std::min(n, threadBlock[t] * kParticleBlock);
+        i1 = std::min(n, threadBlock[t + 1] * kParticleBlock);
+    }
     // Zeroes forces and torques, adds gravity, contacts, walls, modules, local damping.
     // stepDt: the time since the last evaluation (shear increments, dissipation); 0 at start.
     void computeForces(Simulation& sim, int nt, double stepDt);
