@@ -138,6 +138,7 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt) {
     const WallMesh& mesh = sim.m_mesh;
     const int nPlanes = static_cast<int>(planes.size());
     if (touchScratch.size() < static_cast<std::size_t>(nt)) touchScratch.resize(static_cast<std::size_t>(nt));
+    if (blockSeconds.size() != static_cast<std::size_t>(nb)) blockSeconds.assign(static_cast<std::size_t>(nb), 0.0);
     // Pass 1: pairs, each once. First a branch-free sweep over the block's list entries keeps
     // the touching ones (most entries are not touching, and an unpredictable branch per entry
     // costs more than the distance check), then the contacts are computed from that short list.
@@ -150,6 +151,7 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt) {
     WallHit hits[kMaxHits];
     for (int part = tid; part < splitThreads; part += omp_get_num_threads()) {
     for (std::int64_t b = threadBlock[part]; b < std::min(nb, threadBlock[part + 1]); ++b) {
+        const double clock0 = omp_get_wtime();
         Tally pairTally;
         const std::int64_t iEnd = std::min(n, (b + 1) * kBlock);
         const std::int32_t kBegin = pairStart[b * kBlock], kEnd = pairStart[iEnd];
@@ -352,6 +354,7 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt) {
         }
         blockFriction[b] = pairTally.friction + tally.friction;
         blockDamping[b] = pairTally.damping + tally.damping;
+        blockSeconds[b] += omp_get_wtime() - clock0;
     }
     }
 #pragma omp barrier

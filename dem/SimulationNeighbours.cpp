@@ -338,21 +338,33 @@ void Simulation::Impl::planPartition(const Simulation& sim, int nt) {
     threadBlock[0] = 0;
     const bool lists = pairStart.size() == static_cast<std::size_t>(n + 1) &&
                        wallStart.size() == static_cast<std::size_t>(n + 1);
-    // Predicted cost of a block, in units of one list entry's distance check: a particle's own
-    // update, its list entries, its touching pairs (the contact law) and its wall candidates.
     std::vector<double> cost(static_cast<std::size_t>(nb), 0.0);
+    double measured = 0.0;
+    if (blockSeconds.size() == static_cast<std::size_t>(nb))
+        for (double t : blockSeconds) measured += t;
     double total = 0.0;
     for (std::int64_t b = 0; b < nb; ++b) {
         const std::int64_t i0 = b * kParticleBlock, i1 = std::min(n, i0 + kParticleBlock);
-        double c = 4.0 * static_cast<double>(i1 - i0);
-        if (lists) {
-            c += static_cast<double>(pairStart[i1] - pairStart[i0]);
-            for (std::int32_t k = pairStart[i0]; k < pairStart[i1]; ++k) c += 6.0 * pairTouch[k];
-            c += 8.0 * static_cast<double>(wallStart[i1] - wallStart[i0]);
+        const double share = static_cast<double>(i1 - i0) / static_cast<double>(kParticleBlock);
+        double c;
+        if (measured > 0.0) {
+            // The measured pass-1 time, plus the per-particle loops (integration, pass 2,
+            // refresh), about a quarter of pass 1 and the same for every particle.
+            c = blockSeconds[b] + 0.25 * share * measured / static_cast<double>(nb);
+        } else {
+            // Before any measurement, a model in units of one list entry's distance check: a
+            // particle's own update, its list entries, touching pairs and wall candidates.
+            c = 4.0 * static_cast<double>(i1 - i0);
+            if (lists) {
+                c += static_cast<double>(pairStart[i1] - pairStart[i0]);
+                for (std::int32_t k = pairStart[i0]; k < pairStart[i1]; ++k) c += 6.0 * pairTouch[k];
+                c += 8.0 * static_cast<double>(wallStart[i1] - wallStart[i0]);
+            }
         }
         cost[b] = c;
         total += c;
     }
+    blockSeconds.assign(static_cast<std::size_t>(nb), 0.0);
     double acc = 0.0;
     int t = 1;
     for (std::int64_t b = 0; b < nb && t < nt; ++b) {

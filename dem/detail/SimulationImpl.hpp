@@ -94,6 +94,9 @@ struct Simulation::Impl {
     // (and their cache lines) through a step; results do not depend on it.
     std::vector<std::int64_t> threadBlock;
     int splitThreads = 0;
+    // Measured seconds of pass 1 per block since the last plan: the next plan balances these
+    // (a clock only moves work between threads, never changes a result).
+    std::vector<double> blockSeconds;
     // Per pair slot, constant while the list lives: effective mass m_i m_j / (m_i + m_j) and
     // radius r_i r_j / (r_i + r_j) (two divisions per contact saved; same operands, same bits).
     struct PairConst {
