@@ -8,12 +8,16 @@
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
+#include <limits>
 #include <numbers>
 
 #include "dem/detail/SimulationImpl.hpp"
 #include "pipeline/Errors.hpp"
 
 namespace rockslide::dem {
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+}  // namespace
 
 Simulation::Simulation(SimulationSettings settings)
     : m_settings(std::move(settings)), m_impl(std::make_unique<Impl>()) {}
@@ -344,8 +348,9 @@ std::int64_t Simulation::run(std::int64_t steps, const StepCallback& callback, s
         // (Deferred second kick,) first kick and drift, with the largest displacement since the
         // last list build.
         double maxDisp2 = 0.0;
+        double lx = kInf, ly = kInf, lz = kInf, hx = -kInf, hy = -kInf, hz = -kInf;  // bounds of the displacements
         const bool pend = pendingKick;
-#pragma omp parallel num_threads(nt) reduction(max : maxDisp2)
+#pragma omp parallel num_threads(nt) reduction(max : maxDisp2, hx, hy, hz) reduction(min : lx, ly, lz)
         for (int part = omp_get_thread_num(); part < s.splitThreads; part += omp_get_num_threads()) {
             std::int64_t i0, i1;
             s.threadRange(n, part, i0, i1);
@@ -361,11 +366,30 @@ std::int64_t Simulation::run(std::int64_t steps, const StepCallback& callback, s
                     if (pend) m_w[i] += hi * m_t[i];
                     m_w[i] += hi * m_t[i];
                 }
-                maxDisp2 = std::max(maxDisp2, (m_x[i] - s.xRef[i]).squaredNorm());
+                const Vec3 d = m_x[i] - s.xRef[i];
+                maxDisp2 = std::max(maxDisp2, d.squaredNorm());
+                lx = std::min(lx, d.x());
+                ly = std::min(ly, d.y());
+                lz = std::min(lz, d.z());
+                hx = std::max(hx, d.x());
+                hy = std::max(hy, d.y());
+                hz = std::max(hz, d.z());
             }
         }
         pendingKick = false;
-        if (maxDisp2 > 0.25 * s.skin * s.skin) s.listsValid = false;
+        // When the lists must be rebuilt (min/max are exact, so the decision does not depend on
+        // the thread count). Wall candidates hold every triangle within r + skin of a particle:
+        // valid while no particle has moved more than the skin. A pair list holds every pair
+        // within r_i + r_j + skin: valid while |dx_i - dx_j| <= skin for all pairs, and
+        // |dx_i - dx_j| <= |dx_i - u| + |dx_j - u| for any u; with u = 0 (the usual test,
+        // max |dx| <= skin/2) or u = the centre of the box bounding all displacements (max
+        // |dx - u| <= its half-diagonal), whichever bound is smaller. A flowing mass moves
+        // together, so the second is often about half the first: about half the rebuilds.
+        if (n > 0) {
+            const double halfDiag2 = 0.25 * ((hx - lx) * (hx - lx) + (hy - ly) * (hy - ly) + (hz - lz) * (hz - lz));
+            const double pairBound2 = std::min(maxDisp2, halfDiag2);
+            if (maxDisp2 > s.skin * s.skin || pairBound2 > 0.25 * s.skin * s.skin) s.listsValid = false;
+        }
         s.ensureLists(*this, nt);
         if (s.splitThreads != nt) s.planPartition(*this, nt);
         s.computeForces(*this, nt, dt);

@@ -88,12 +88,18 @@ inline std::int64_t cellKey(std::int64_t ix, std::int64_t iy, std::int64_t iz) {
 }  // namespace
 
 void buildTriangleGrid(const WallMesh& mesh, MeshTopology& topo, double cell) {
-    topo.cells.clear();
+    topo.cellTable.clear();
+    topo.cellTris.clear();
+    topo.triCentre.clear();
+    topo.triRadius.clear();
     if (mesh.triangles.empty()) return;
     Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity());
     for (const auto& v : mesh.vertices) lo = lo.cwiseMin(v);
     topo.origin = lo;
     topo.cell = cell;
+    std::vector<std::pair<std::int64_t, std::int32_t>> cells;  // (cell key, triangle)
+    topo.triCentre.resize(mesh.triangles.size());
+    topo.triRadius.resize(mesh.triangles.size());
     for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
         const auto& tri = mesh.triangles[t];
         Vec3 a = mesh.vertices[tri[0]], b = a;
@@ -101,32 +107,67 @@ void buildTriangleGrid(const WallMesh& mesh, MeshTopology& topo, double cell) {
             a = a.cwiseMin(mesh.vertices[tri[k]]);
             b = b.cwiseMax(mesh.vertices[tri[k]]);
         }
+        const Vec3 centre = (mesh.vertices[tri[0]] + mesh.vertices[tri[1]] + mesh.vertices[tri[2]]) / 3.0;
+        double rad = 0.0;
+        for (int k = 0; k < 3; ++k) rad = std::max(rad, (mesh.vertices[tri[k]] - centre).norm());
+        topo.triCentre[t] = centre;
+        topo.triRadius[t] = rad * (1.0 + 1e-12) + 1e-12 * cell;  // never below the true radius
         const Vec3 ca = (a - lo) / cell, cb = (b - lo) / cell;
         for (std::int64_t ix = clampCell(ca.x()); ix <= clampCell(cb.x()); ++ix)
             for (std::int64_t iy = clampCell(ca.y()); iy <= clampCell(cb.y()); ++iy)
                 for (std::int64_t iz = clampCell(ca.z()); iz <= clampCell(cb.z()); ++iz)
-                    topo.cells.push_back({cellKey(ix, iy, iz), static_cast<std::int32_t>(t)});
+                    cells.push_back({cellKey(ix, iy, iz), static_cast<std::int32_t>(t)});
     }
-    std::sort(topo.cells.begin(), topo.cells.end());
+    std::sort(cells.begin(), cells.end());
+    std::size_t occupied = 0;
+    for (std::size_t k = 0; k < cells.size(); ++k)
+        if (k == 0 || cells[k].first != cells[k - 1].first) ++occupied;
+    std::size_t cap = 16;
+    while (cap < 2 * occupied) cap *= 2;
+    topo.cellTable.assign(cap, MeshTopology::CellSlot{});
+    topo.cellTris.resize(cells.size());
+    for (std::size_t k = 0; k < cells.size();) {
+        std::size_t e = k;
+        while (e < cells.size() && cells[e].first == cells[k].first) {
+            topo.cellTris[e] = cells[e].second;
+            ++e;
+        }
+        const std::int64_t key = cells[k].first;
+        for (std::size_t h = (static_cast<std::uint64_t>(key) * 0x9E3779B97F4A7C15ull) >> 20 & (cap - 1);;
+             h = (h + 1) & (cap - 1))
+            if (topo.cellTable[h].key < 0) {
+                topo.cellTable[h] = {key, static_cast<std::int32_t>(k), static_cast<std::int32_t>(e)};
+                break;
+            }
+        k = e;
+    }
 }
 
 // Triangles whose distance to the sphere (centre c, radius reach) may be below reach.
 void queryTriangles(const WallMesh& mesh, const MeshTopology& topo, const Vec3& c, double reach,
                     std::vector<std::int32_t>& out) {
     out.clear();
-    if (topo.cells.empty()) return;
+    if (topo.cellTable.empty()) return;
     const Vec3 ca = (c - Vec3::Constant(reach) - topo.origin) / topo.cell;
     const Vec3 cb = (c + Vec3::Constant(reach) - topo.origin) / topo.cell;
+    int cellsHit = 0;
     for (std::int64_t ix = clampCell(ca.x()); ix <= clampCell(cb.x()); ++ix)
         for (std::int64_t iy = clampCell(ca.y()); iy <= clampCell(cb.y()); ++iy)
             for (std::int64_t iz = clampCell(ca.z()); iz <= clampCell(cb.z()); ++iz) {
-                const std::int64_t key = cellKey(ix, iy, iz);
-                auto it = std::lower_bound(topo.cells.begin(), topo.cells.end(),
-                                           std::pair<std::int64_t, std::int32_t>{key, -1});
-                for (; it != topo.cells.end() && it->first == key; ++it) out.push_back(it->second);
+                std::int32_t b, e;
+                topo.findCell(cellKey(ix, iy, iz), b, e);
+                if (b == e) continue;
+                ++cellsHit;
+                for (std::int32_t k = b; k < e; ++k) {
+                    const std::int32_t t = topo.cellTris[k];
+                    const double lim = reach + topo.triRadius[t];
+                    if ((c - topo.triCentre[t]).squaredNorm() <= lim * lim) out.push_back(t);
+                }
             }
-    std::sort(out.begin(), out.end());
-    out.erase(std::unique(out.begin(), out.end()), out.end());
+    if (cellsHit > 1) {
+        std::sort(out.begin(), out.end());
+        out.erase(std::unique(out.begin(), out.end()), out.end());
+    }
     const double r2 = reach * reach;
     std::size_t w = 0;
     for (std::int32_t t : out) {

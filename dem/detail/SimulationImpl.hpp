@@ -37,10 +37,36 @@ struct MeshTopology {
     std::vector<std::int32_t> vertexEdgeStart;             // vertex -> incident edge directions
     std::vector<Vec3> vertexEdgeDir;                       // unit, from the vertex outward
     std::vector<std::int32_t> triMaterial;                 // resolved per triangle
-    // Hashed grid over triangles: sorted (cell key, triangle).
+    // Hashed grid over triangles: the triangles of each occupied cell (cellTris, grouped by
+    // cell, ascending within a cell), found through an open-addressing table keyed by cell.
     double cell = 1.0;
     Vec3 origin = Vec3::Zero();
-    std::vector<std::pair<std::int64_t, std::int32_t>> cells;
+    struct CellSlot {
+        std::int64_t key = -1;  // -1: empty (keys are >= 0)
+        std::int32_t begin = 0, end = 0;
+    };
+    std::vector<CellSlot> cellTable;  // size a power of two
+    std::vector<std::int32_t> cellTris;
+    // Bounding sphere of each triangle (centroid, radius): a cheap rejection before the
+    // closest-point test.
+    std::vector<Vec3> triCentre;
+    std::vector<double> triRadius;
+    // The triangles of a cell: [begin, end) into cellTris (empty if none).
+    void findCell(std::int64_t key, std::int32_t& begin, std::int32_t& end) const {
+        begin = end = 0;
+        if (cellTable.empty()) return;
+        const std::size_t mask = cellTable.size() - 1;
+        for (std::size_t h = (static_cast<std::uint64_t>(key) * 0x9E3779B97F4A7C15ull) >> 20 & mask;;
+             h = (h + 1) & mask) {
+            const CellSlot& slot = cellTable[h];
+            if (slot.key == key) {
+                begin = slot.begin;
+                end = slot.end;
+                return;
+            }
+            if (slot.key < 0) return;
+        }
+    }
 };
 
 struct Plane {

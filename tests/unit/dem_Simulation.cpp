@@ -85,6 +85,78 @@ TEST(Simulation, ResultsIdenticalForAnyThreadCount) {
     EXPECT_EQ(a->energy().dissipatedDamping, b->energy().dissipatedDamping);
 }
 
+// The lists only decide which pairs and triangles are tested, never a force: a run must give
+// the same bits whether they are rebuilt almost every step (tiny skin) or rarely (a wide skin,
+// where the moving-together test of the rebuild decides). A too lax rebuild test misses a
+// contact and fails this.
+TEST(Simulation, ResultsDoNotDependOnTheSkin) {
+    std::vector<std::unique_ptr<Simulation>> runs;
+    for (double skin : {1e-4, 0.004, 0.03}) {
+        auto s = makeAvalanche(1);
+        s->settings().skin = skin;
+        s->run(400);
+        runs.push_back(std::move(s));
+    }
+    ASSERT_GT(runs[0]->coordinationNumber(), 0.25);
+    EXPECT_GT(runs[0]->neighbourRebuilds(), 4 * runs[2]->neighbourRebuilds());
+    for (std::size_t k = 1; k < runs.size(); ++k) {
+        EXPECT_TRUE(bitEqual(runs[0]->positions(), runs[k]->positions())) << k;
+        EXPECT_TRUE(bitEqual(runs[0]->angularVelocities(), runs[k]->angularVelocities())) << k;
+        EXPECT_EQ(runs[0]->energy().dissipatedFriction, runs[k]->energy().dissipatedFriction) << k;
+    }
+    // Particles streaming along x at 3 m/s, with end walls (triangles) at x = -0.08 and 2.08,
+    // more than the skin away from every particle at the start. (a) Counter-streaming (each
+    // +-3 m/s at random): pairs close at twice a particle's speed from every gap, and the pair
+    // test must call the rebuild. (b) All at +3 m/s: the particles keep their gaps, and only
+    // the wall test can call the rebuild before one reaches the wall.
+    for (bool counter : {true, false}) {
+        std::vector<std::unique_ptr<Simulation>> streams;
+        for (double skin : {1e-4, 0.03}) {
+            SimulationSettings st;
+            st.threads = 1;
+            st.gravity = Vec3::Zero();
+            st.timestepSafety = 0.2;
+            st.skin = skin;
+            auto c = std::make_unique<Simulation>(st);
+            c->setContactLaw(0, 0, ContactLaw::linear(1e5, 5e4, 0.4, 0.5));
+            c->setContactLaw(0, 1, ContactLaw::linear(1e5, 5e4, 0.3, 0.5));
+            WallMesh ends;
+            for (double xw : {-0.08, 2.08}) {
+                const auto v0 = static_cast<std::int32_t>(ends.vertices.size());
+                for (double z : {-0.1, 0.35})
+                    for (double y : {-0.1, 0.35}) ends.vertices.emplace_back(xw, y, z);
+                ends.triangles.push_back({v0, v0 + 1, v0 + 3});
+                ends.triangles.push_back({v0, v0 + 3, v0 + 2});
+                ends.surfaceIds.insert(ends.surfaceIds.end(), {0, 0});
+            }
+            c->setWallMesh(ends);
+            c->setSurfaceMaterial(0, 1);
+            std::mt19937_64 rng(7);
+            std::uniform_real_distribution<double> u(0.0, 1.0);
+            for (int iz = 0; iz < 5; ++iz)
+                for (int iy = 0; iy < 5; ++iy)
+                    for (int ix = 0; ix < 40; ++ix) {
+                        if (u(rng) < 0.5) continue;
+                        const Vec3 p(0.05 * ix + 0.02 * u(rng), 0.05 * iy + 0.02 * u(rng), 0.05 * iz + 0.02 * u(rng));
+                        const auto id = c->addParticle(p, 0.012, 2600.0);
+                        c->velocities()[id] = Vec3(!counter || u(rng) < 0.5 ? 3.0 : -3.0, 0.0, 0.0);
+                    }
+            c->run(1500);
+            streams.push_back(std::move(c));
+        }
+        double xMin = 1.0, xMax = 1.0;
+        for (const Vec3& p : streams[0]->positions()) {
+            xMin = std::min(xMin, p.x());
+            xMax = std::max(xMax, p.x());
+        }
+        ASSERT_GT(xMax, 2.0) << counter;  // some reached a wall ...
+        ASSERT_LT(xMax, 2.08) << counter;  // ... and it held them
+        ASSERT_GT(xMin, -0.08) << counter;
+        EXPECT_TRUE(bitEqual(streams[0]->positions(), streams[1]->positions())) << counter;
+        EXPECT_TRUE(bitEqual(streams[0]->velocities(), streams[1]->velocities())) << counter;
+    }
+}
+
 TEST(Simulation, NewtonsThirdLawIsExact) {
     auto a = makeAvalanche(2);
     a->settings().gravity = Vec3::Zero();
