@@ -9,5 +9,5 @@ target_link_libraries(rockslide_dem PUBLIC rockslide_pipeline Eigen3::Eigen Open
 target_compile_options(rockslide_dem PRIVATE ${ROCKSLIDE_WARNINGS})
 # Mirrored pair arithmetic must stay exact (no fused multiply-add contraction): see
 # detail/SimulationImpl.hpp.
-target_compile_options(rockslide_dem PRIVATE -ffp-contract=off)
+target_compile_options(rockslide_dem PRIVATE -ffp-contract=off -fno-math-errno)
 target_compile_definitions(rockslide_dem PRIVATE ROCKSLIDE_BENCH_DATA_DIR="${CMAKE_SOURCE_DIR}/bench/data")

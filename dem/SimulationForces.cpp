@@ -231,13 +231,12 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt) {
         // Walls, per particle of the block (they do not depend on the pairs).
         Tally tally;
         for (std::int64_t i = b * kBlock; i < iEnd; ++i) {
-            const double ri = sim.m_r[i];
+            const PosR& pr = posr[i];
+            const double ri = pr.r;
             Vec3 f = fLoc[i - b * kBlock];
             Vec3 t = tLoc[i - b * kBlock];
-            const Vec3 vi = sim.m_v[i], wi = sim.m_w[i];
-            const double mi = sim.m_m[i];
             // Walls: collect touching features.
-            const Vec3 c = sim.m_x[i];
+            const Vec3 c(pr.x, pr.y, pr.z);
             int nh = 0;
             for (int p = 0; p < nPlanes; ++p) {
                 const Plane& pl = planes[p];
@@ -303,11 +302,19 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt) {
                 }
                 nh = w;
             }
+            const int nOld = slotCount[i];
+            if (nh == 0 && nOld == 0) {  // no wall contact now or before (most particles)
+                sim.m_f[i] = f;
+                sim.m_t[i] = t;
+                continue;
+            }
+            const Motion& qm = motion[i];
+            const Vec3 vi(qm.vx, qm.vy, qm.vz), wi(qm.wx, qm.wy, qm.wz);
+            const double mi = sim.m_m[i];
             // Tangential history: each contact takes over the old slot with the closest normal
             // (cos > 0.5), so a contact that slides from one triangle onto the next keeps it.
             Vec3 oldN[kWallSlots], oldS[kWallSlots];
             bool claimed[kWallSlots] = {false, false, false, false};
-            const int nOld = slotCount[i];
             for (int a = 0; a < nOld; ++a) {
                 oldN[a] = slotNormal[i * kWallSlots + a];
                 oldS[a] = slotShear[i * kWallSlots + a];
