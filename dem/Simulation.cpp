@@ -336,6 +336,8 @@ std::int64_t Simulation::run(std::int64_t steps, const StepCallback& callback, s
         s.forcesValid = true;
     }
     if (s.splitThreads != nt) s.planPartition(*this, nt);
+    s.posr.resize(size());  // written by the integration loop below
+    s.motion.resize(size());
     const double dt = s.dt;
     const double half = 0.5 * dt;
     const auto n = static_cast<std::int64_t>(size());
@@ -356,16 +358,22 @@ std::int64_t Simulation::run(std::int64_t steps, const StepCallback& callback, s
             s.threadRange(n, part, i0, i1);
             for (std::int64_t i = i0; i < i1; ++i) {
                 const std::uint8_t fl = m_flags[i];
-                if (fl & FlagFixed) continue;
-                const double hm = half * m_invM[i];
-                if (pend) m_v[i] += hm * m_f[i];
-                m_v[i] += hm * m_f[i];
-                m_x[i] += dt * m_v[i];
-                if (!(fl & FlagRotationLocked)) {
-                    const double hi = half * m_invI[i];
-                    if (pend) m_w[i] += hi * m_t[i];
-                    m_w[i] += hi * m_t[i];
+                if (!(fl & FlagFixed)) {
+                    const double hm = half * m_invM[i];
+                    if (pend) m_v[i] += hm * m_f[i];
+                    m_v[i] += hm * m_f[i];
+                    m_x[i] += dt * m_v[i];
+                    if (!(fl & FlagRotationLocked)) {
+                        const double hi = half * m_invI[i];
+                        if (pend) m_w[i] += hi * m_t[i];
+                        m_w[i] += hi * m_t[i];
+                    }
                 }
+                // What the force pass reads (refreshed here, while the particle is in cache).
+                const Vec3 &x = m_x[i], &v = m_v[i], &w = m_w[i];
+                s.posr[i] = {x.x(), x.y(), x.z(), m_r[i]};
+                s.motion[i] = {v.x(), v.y(), v.z(), w.x(), w.y(), w.z(), 0.0, 0.0};
+                // Fixed particles count too (one moved by hand has moved).
                 const Vec3 d = m_x[i] - s.xRef[i];
                 maxDisp2 = std::max(maxDisp2, d.squaredNorm());
                 lx = std::min(lx, d.x());
@@ -377,6 +385,7 @@ std::int64_t Simulation::run(std::int64_t steps, const StepCallback& callback, s
             }
         }
         pendingKick = false;
+        s.motionFresh = true;
         // When the lists must be rebuilt (min/max are exact, so the decision does not depend on
         // the thread count). Wall candidates hold every triangle within r + skin of a particle:
         // valid while no particle has moved more than the skin. A pair list holds every pair

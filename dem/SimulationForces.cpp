@@ -391,18 +391,21 @@ void Simulation::Impl::computeForces(Simulation& sim, int nt, double stepDt) {
     const std::int64_t nb = (n + kBlock - 1) / kBlock;
     blockFriction.assign(static_cast<std::size_t>(nb), 0.0);
     blockDamping.assign(static_cast<std::size_t>(nb), 0.0);
-    posr.resize(static_cast<std::size_t>(n));
-    motion.resize(static_cast<std::size_t>(n));
+    if (!motionFresh) {  // else the integration loop has just written them
+        posr.resize(static_cast<std::size_t>(n));
+        motion.resize(static_cast<std::size_t>(n));
 #pragma omp parallel num_threads(nt)
-    for (int part = omp_get_thread_num(); part < splitThreads; part += omp_get_num_threads()) {
-        std::int64_t i0, i1;
-        threadRange(n, part, i0, i1);
-        for (std::int64_t i = i0; i < i1; ++i) {
-            const Vec3 &x = sim.m_x[i], &v = sim.m_v[i], &w = sim.m_w[i];
-            posr[i] = {x.x(), x.y(), x.z(), sim.m_r[i]};
-            motion[i] = {v.x(), v.y(), v.z(), w.x(), w.y(), w.z(), 0.0, 0.0};
+        for (int part = omp_get_thread_num(); part < splitThreads; part += omp_get_num_threads()) {
+            std::int64_t i0, i1;
+            threadRange(n, part, i0, i1);
+            for (std::int64_t i = i0; i < i1; ++i) {
+                const Vec3 &x = sim.m_x[i], &v = sim.m_v[i], &w = sim.m_w[i];
+                posr[i] = {x.x(), x.y(), x.z(), sim.m_r[i]};
+                motion[i] = {v.x(), v.y(), v.z(), w.x(), w.y(), w.z(), 0.0, 0.0};
+            }
         }
     }
+    motionFresh = false;
     // One kernel per model combination, chosen here, outside the loops.
     bool anyHertz = false, anyLinear = false;
     for (std::size_t k = 0; k < compiled.size(); ++k)

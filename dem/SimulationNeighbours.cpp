@@ -386,12 +386,9 @@ void Simulation::Impl::planPartition(const Simulation& sim, int nt) {
     double total = 0.0;
     for (std::int64_t b = 0; b < nb; ++b) {
         const std::int64_t i0 = b * kParticleBlock, i1 = std::min(n, i0 + kParticleBlock);
-        const double share = static_cast<double>(i1 - i0) / static_cast<double>(kParticleBlock);
         double c;
         if (measured > 0.0) {
-            // The measured pass-1 time, plus the per-particle loops (integration, pass 2,
-            // refresh), about a quarter of pass 1 and the same for every particle.
-            c = blockSeconds[b] + 0.25 * share * measured / static_cast<double>(nb);
+            c = blockSeconds[b];
         } else {
             // Before any measurement, a model in units of one list entry's distance check: a
             // particle's own update, its list entries, touching pairs and wall candidates.

@@ -114,10 +114,11 @@ struct Simulation::Impl {
         Vec3 f, tj;
     };
     std::vector<PairOut> pairOut;
-    // Work partition of the particle blocks among threads (threadBlock[t] .. threadBlock[t+1]
-    // for thread t of splitThreads), balanced by the work the lists predict and redrawn at each
-    // list build. Every particle loop of a step uses it, so a thread keeps the same particles
-    // (and their cache lines) through a step; results do not depend on it.
+    // Work partition of the particle blocks among threads for pass 1 (threadBlock[t] ..
+    // threadBlock[t+1] for thread t of splitThreads), balanced by its measured (else predicted)
+    // cost and redrawn at each list build. The per-particle loops (integration, refresh, pass
+    // 2), whose cost is the same for every particle, split the blocks evenly (threadRange).
+    // Each loop ends at a barrier, so each is balanced on its own; results depend on neither.
     std::vector<std::int64_t> threadBlock;
     int splitThreads = 0;
     // Measured seconds of pass 1 per block since the last plan: the next plan balances these
@@ -146,6 +147,7 @@ struct Simulation::Impl {
     };
     std::vector<PosR> posr;
     std::vector<Motion> motion;
+    bool motionFresh = false;  // posr/motion written by the integration loop since the last pass
 
     // Wall candidates (CSR per particle) and history slots.
     std::vector<std::int32_t> wallStart, wallTri;
@@ -168,10 +170,11 @@ struct Simulation::Impl {
     void deriveListData(const Simulation& sim, int nt);
     // Redraws threadBlock for nt threads from the current lists.
     void planPartition(const Simulation& sim, int nt);
-    // Particle range [i0, i1) of thread t in the partition (planned for nt threads).
+    // Particle range [i0, i1) of thread t of splitThreads in the even split.
     void threadRange(std::int64_t n, int t, std::int64_t& i0, std::int64_t& i1) const {
-        i0 = std::min(n, threadBlock[t] * kParticleBlock);
-        i1 = std::min(n, threadBlock[t + 1] * kParticleBlock);
+        const std::int64_t nb = (n + kParticleBlock - 1) / kParticleBlock;
+        i0 = std::min(n, t * nb / splitThreads * kParticleBlock);
+        i1 = std::min(n, (t + 1) * nb / splitThreads * kParticleBlock);
     }
     // Zeroes forces and torques, adds gravity, contacts, walls, modules, local damping.
     // stepDt: the time since the last evaluation (shear increments, dissipation); 0 at start.
