@@ -48,11 +48,12 @@ int main(int argc, char** argv) {
         std::printf("particles=%zu steps=%lld loop_time_s=%.3f rebuilds=%lld Z=%.3f bytes_per_particle=%.0f\n",
                     r.particles, static_cast<long long>(r.steps), r.loopSeconds,
                     static_cast<long long>(r.rebuilds), r.coordinationNumber, r.bytesPerParticle);
-        std::printf("list_pairs_per_particle=%.2f wall_candidates_per_particle=%.2f\n", r.pairsPerParticle,
-                    r.wallCandidatesPerParticle);
+        std::printf("list_pairs_per_particle=%.2f wall_candidates_per_particle=%.2f wall_contacts_per_particle=%.2f\n",
+                    r.pairsPerParticle, r.wallCandidatesPerParticle, r.wallContactsPerParticle);
         std::printf("omp_wait_policy=%s gomp_spincount=%s\n", std::getenv("OMP_WAIT_POLICY") ? std::getenv("OMP_WAIT_POLICY") : "default",
                     std::getenv("GOMP_SPINCOUNT") ? std::getenv("GOMP_SPINCOUNT") : "default");
         std::printf("mean_downslope_velocity_m_s=%.3f (peers at step 20000: 31.2)\n", r.meanDownslopeVelocity);
+        std::printf("state_hash=%016llx\n", static_cast<unsigned long long>(r.stateHash));
         std::printf("avalanche-bench threads=%d particle_steps_per_s=%.4g\n", r.threads, r.particleStepsPerSecond);
     } catch (const std::exception& e) {
         std::fprintf(stderr, "rockslide-bench: %s\n", e.what());

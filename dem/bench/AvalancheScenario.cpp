@@ -95,10 +95,17 @@ AvalancheResult runAvalanche(const std::filesystem::path& dataDir, int threads, 
     }
     res.meanDownslopeVelocity = mv / m;
     res.coordinationNumber = sim->coordinationNumber();
+    std::uint64_t h = 1469598103934665603ull;
+    for (auto span : {sim->positions(), sim->velocities(), sim->angularVelocities()}) {
+        const auto* bytes = reinterpret_cast<const unsigned char*>(span.data());
+        for (std::size_t b = 0; b < span.size() * sizeof(Vec3); ++b) h = (h ^ bytes[b]) * 1099511628211ull;
+    }
+    res.stateHash = h;
     res.bytesPerParticle = sim->bytesPerParticle();
     res.rebuilds = sim->neighbourRebuilds();
     res.pairsPerParticle = sim->listStats().pairsPerParticle;
     res.wallCandidatesPerParticle = sim->listStats().wallCandidatesPerParticle;
+    res.wallContactsPerParticle = static_cast<double>(sim->wallContactCount()) / static_cast<double>(sim->size());
     return res;
 }
 

@@ -27,9 +27,13 @@ struct AvalancheResult {
     double particleStepsPerSecond = 0.0;
     double meanDownslopeVelocity = 0.0;  // mass-weighted mean v_x at the end (m/s)
     double coordinationNumber = 0.0;
+    // FNV-1a over the bytes of the final positions, velocities and spins: two builds or thread
+    // counts that print the same hash ran the same flow bit for bit.
+    std::uint64_t stateHash = 0;
     double bytesPerParticle = 0.0;
     std::int64_t rebuilds = 0;
     double pairsPerParticle = 0.0, wallCandidatesPerParticle = 0.0;  // list lengths at the end
+    double wallContactsPerParticle = 0.0;  // mesh and plane contacts at the end
 };
 
 // Runs `steps` steps and times the loop only (set-up excluded, as the peers' "Loop time").

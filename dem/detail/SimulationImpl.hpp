@@ -95,9 +95,11 @@ struct Simulation::Impl {
     // has two passes: (1) per block of particles, each pair's force and torques are computed
     // once, the first particle's share summed at once (after gravity, before walls) and the
     // second's stored at the slot's transposed position; (2) each particle subtracts its
-    // stored shares, a contiguous run, in ascending partner order. Every sum runs in an order fixed by the lists and only its
-    // owner writes it, so results are bit-identical for any number of threads, with no atomics
-    // and no reduction; Newton's third law holds bit for bit.
+    // stored shares, a contiguous run, in ascending partner order. Every sum runs in an order
+    // fixed by the lists and only its owner writes it, so results are bit-identical for any
+    // number of threads, with no atomics and no reduction; Newton's third law holds bit for
+    // bit. Which pairs a list holds beyond the touching ones changes no sum (a pair not
+    // touching adds nothing), so neither does when it is rebuilt.
     bool listsValid = false;
     double skin = 0.0;
     std::vector<Vec3> xRef;  // positions at the last build
