@@ -166,6 +166,7 @@ std::int32_t Simulation::addPlane(const Vec3& point, const Vec3& normal, std::in
         throw ConfigError("", "walls.plane", "a plane needs a finite point and non-zero normal", "");
     m_impl->planes.push_back({point, normal.normalized(), material});
     m_impl->prepared = false;
+    m_impl->listsValid = false;  // the plane candidates
     return static_cast<std::int32_t>(m_impl->planes.size() - 1);
 }
 
@@ -177,6 +178,7 @@ void Simulation::setPlane(std::int32_t index, const Vec3& point, const Vec3& nor
         throw ConfigError("", "walls.plane", "a plane needs a finite point and non-zero normal", "");
     planes[index].point = point;
     planes[index].normal = normal.normalized();
+    m_impl->listsValid = false;  // the plane candidates
 }
 
 std::size_t Simulation::planeCount() const { return m_impl->planes.size(); }

@@ -238,7 +238,11 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt) {
             // Walls: collect touching features.
             const Vec3 c(pr.x, pr.y, pr.z);
             int nh = 0;
+            // Planes: the candidates of the lists, in ascending order (all of them before
+            // the first build).
+            const std::uint32_t mask = i < static_cast<std::int64_t>(planeMask.size()) ? planeMask[i] : ~std::uint32_t{0};
             for (int p = 0; p < nPlanes; ++p) {
+                if (p < static_cast<int>(kMaskPlanes) && !((mask >> p) & 1u)) continue;
                 const Plane& pl = planes[p];
                 const double sd = (c - pl.point).dot(pl.normal);
                 if (sd < ri && nh < kMaxHits)

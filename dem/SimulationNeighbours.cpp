@@ -335,6 +335,7 @@ void Simulation::Impl::ensureLists(Simulation& sim, int nt) {
     xRef.resize(static_cast<std::size_t>(n));
 #pragma omp parallel for num_threads(nt) schedule(static)
     for (std::int64_t i = 0; i < n; ++i) xRef[i] = sim.m_x[i];
+    buildPlaneMask(sim);
     listsValid = true;
     ++sim.m_rebuilds;
 }
@@ -368,6 +369,19 @@ void Simulation::Impl::deriveListData(const Simulation& sim, int nt) {
     // Every share is rewritten while its pair touches and zeroed when it separates.
     pairOut.assign(pairJ.size(), PairOut{Vec3::Zero(), Vec3::Zero()});
     planPartition(sim, nt);
+}
+
+void Simulation::Impl::buildPlaneMask(const Simulation& sim) {
+    // A plane farther than r + skin from a particle at the build cannot touch it before the
+    // next build (the wall test rebuilds once any particle has moved by the skin).
+    planeMask.assign(xRef.size(), ~std::uint32_t{0});
+    if (planes.size() > kMaskPlanes) return;
+    for (std::size_t i = 0; i < xRef.size(); ++i) {
+        std::uint32_t m = 0;
+        for (std::size_t p = 0; p < planes.size(); ++p)
+            if ((xRef[i] - planes[p].point).dot(planes[p].normal) < sim.m_r[i] + skin) m |= std::uint32_t{1} << p;
+        planeMask[i] = m;
+    }
 }
 
 void Simulation::Impl::planPartition(const Simulation& sim, int nt) {

@@ -153,6 +153,11 @@ struct Simulation::Impl {
 
     // Wall candidates (CSR per particle) and history slots.
     std::vector<std::int32_t> wallStart, wallTri;
+    // Plane candidates per particle, built with the lists: bit p set if plane p was within
+    // r + skin of the particle at the build (with at most kMaskPlanes planes; more: all).
+    static constexpr std::size_t kMaskPlanes = 32;
+    std::vector<std::uint32_t> planeMask;
+    void buildPlaneMask(const Simulation& sim);
     std::vector<Vec3> slotNormal, slotShear;  // N * kWallSlots
     std::vector<double> slotEnergy;           // elastic energy of each wall contact
     std::vector<std::uint8_t> slotCount;      // active slots per particle
