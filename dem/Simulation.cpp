@@ -330,14 +330,15 @@ std::int64_t Simulation::run(std::int64_t steps, const StepCallback& callback, s
     // Small systems run on one thread: a parallel region costs more than it saves there (and
     // on a loaded machine a barrier can wait a whole time slice). Results do not depend on it.
     const int nt = size() < 2048 ? 1 : threads();
+    // The thread partition: every list build redraws it for nt; lists kept from an earlier
+    // run() or a checkpoint may carry one for another thread count.
+    if (s.splitThreads != nt) s.planPartition(*this, nt);
     if (!s.forcesValid) {
         // Forces at the start state: no time has passed, so no shear increment, no dissipation.
         s.ensureLists(*this, nt);
-        if (s.splitThreads != nt) s.planPartition(*this, nt);
         s.computeForces(*this, nt, 0.0);
         s.forcesValid = true;
     }
-    if (s.splitThreads != nt) s.planPartition(*this, nt);
     s.posr.resize(size());  // written by the integration loop below
     s.motion.resize(size());
     const double dt = s.dt;
@@ -355,37 +356,30 @@ std::int64_t Simulation::run(std::int64_t steps, const StepCallback& callback, s
         double lx = kInf, ly = kInf, lz = kInf, hx = -kInf, hy = -kInf, hz = -kInf;  // bounds of the displacements
         const bool pend = pendingKick;
 #pragma omp parallel num_threads(nt) reduction(max : maxDisp2, hx, hy, hz) reduction(min : lx, ly, lz)
-        for (int part = omp_get_thread_num(); part < s.splitThreads; part += omp_get_num_threads()) {
-            std::int64_t i0, i1;
-            s.threadRange(n, part, i0, i1);
-            for (std::int64_t i = i0; i < i1; ++i) {
-                const std::uint8_t fl = m_flags[i];
-                if (!(fl & FlagFixed)) {
-                    const double hm = half * m_invM[i];
-                    if (pend) m_v[i] += hm * m_f[i];
-                    m_v[i] += hm * m_f[i];
-                    m_x[i] += dt * m_v[i];
-                    if (!(fl & FlagRotationLocked)) {
-                        const double hi = half * m_invI[i];
-                        if (pend) m_w[i] += hi * m_t[i];
-                        m_w[i] += hi * m_t[i];
-                    }
+        s.forOwnParticles(n, [&](std::int64_t i) {
+            const std::uint8_t fl = m_flags[i];
+            if (!(fl & FlagFixed)) {
+                const double hm = half * m_invM[i];
+                if (pend) m_v[i] += hm * m_f[i];
+                m_v[i] += hm * m_f[i];
+                m_x[i] += dt * m_v[i];
+                if (!(fl & FlagRotationLocked)) {
+                    const double hi = half * m_invI[i];
+                    if (pend) m_w[i] += hi * m_t[i];
+                    m_w[i] += hi * m_t[i];
                 }
-                // What the force pass reads (refreshed here, while the particle is in cache).
-                const Vec3 &x = m_x[i], &v = m_v[i], &w = m_w[i];
-                s.posr[i] = {x.x(), x.y(), x.z(), m_r[i]};
-                s.motion[i] = {v.x(), v.y(), v.z(), w.x(), w.y(), w.z(), 0.0, 0.0};
-                // Fixed particles count too (one moved by hand has moved).
-                const Vec3 d = m_x[i] - s.xRef[i];
-                maxDisp2 = std::max(maxDisp2, d.squaredNorm());
-                lx = std::min(lx, d.x());
-                ly = std::min(ly, d.y());
-                lz = std::min(lz, d.z());
-                hx = std::max(hx, d.x());
-                hy = std::max(hy, d.y());
-                hz = std::max(hz, d.z());
             }
-        }
+            s.refreshRecords(*this, i);  // here, while the particle is in cache
+            // Fixed particles count too (one moved by hand has moved).
+            const Vec3 d = m_x[i] - s.xRef[i];
+            maxDisp2 = std::max(maxDisp2, d.squaredNorm());
+            lx = std::min(lx, d.x());
+            ly = std::min(ly, d.y());
+            lz = std::min(lz, d.z());
+            hx = std::max(hx, d.x());
+            hy = std::max(hy, d.y());
+            hz = std::max(hz, d.z());
+        });
         pendingKick = false;
         s.motionFresh = true;
         // When the lists must be rebuilt (min/max are exact, so the decision does not depend on
@@ -402,7 +396,6 @@ std::int64_t Simulation::run(std::int64_t steps, const StepCallback& callback, s
             if (maxDisp2 > s.skin * s.skin || pairBound2 > 0.25 * s.skin * s.skin) s.listsValid = false;
         }
         s.ensureLists(*this, nt);
-        if (s.splitThreads != nt) s.planPartition(*this, nt);
         s.computeForces(*this, nt, dt);
         ++m_step;
         m_time += dt;
@@ -411,16 +404,12 @@ std::int64_t Simulation::run(std::int64_t steps, const StepCallback& callback, s
         if (guardDue || callbackDue || done + 1 == steps) {
             // Second kick now: full-step velocities.
 #pragma omp parallel num_threads(nt)
-            for (int part = omp_get_thread_num(); part < s.splitThreads; part += omp_get_num_threads()) {
-                std::int64_t i0, i1;
-                s.threadRange(n, part, i0, i1);
-                for (std::int64_t i = i0; i < i1; ++i) {
-                    const std::uint8_t fl = m_flags[i];
-                    if (fl & FlagFixed) continue;
-                    m_v[i] += half * m_invM[i] * m_f[i];
-                    if (!(fl & FlagRotationLocked)) m_w[i] += half * m_invI[i] * m_t[i];
-                }
-            }
+            s.forOwnParticles(n, [&](std::int64_t i) {
+                const std::uint8_t fl = m_flags[i];
+                if (fl & FlagFixed) return;
+                m_v[i] += half * m_invM[i] * m_f[i];
+                if (!(fl & FlagRotationLocked)) m_w[i] += half * m_invI[i] * m_t[i];
+            });
         } else {
             pendingKick = true;
         }

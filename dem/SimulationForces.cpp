@@ -371,21 +371,17 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt) {
 #pragma omp barrier
     // Pass 2: each particle takes its share of the pairs where it is the second particle
     // (ascending first particle), after its own pairs and walls: a fixed order.
-    for (int part = tid; part < splitThreads; part += omp_get_num_threads()) {
-        std::int64_t i0, i1;
-        threadRange(n, part, i0, i1);
-        for (std::int64_t i = i0; i < i1; ++i) {
-            const std::int32_t q0 = revStart[i], q1 = revStart[i + 1];
-            if (q0 == q1) continue;
-            Vec3 f = sim.m_f[i], t = sim.m_t[i];
-            for (std::int32_t q = q0; q < q1; ++q) {
-                f -= pairOut[q].f;
-                t -= pairOut[q].tj;
-            }
-            sim.m_f[i] = f;
-            sim.m_t[i] = t;
+    forOwnParticles(n, [&](std::int64_t i) {
+        const std::int32_t q0 = revStart[i], q1 = revStart[i + 1];
+        if (q0 == q1) return;
+        Vec3 f = sim.m_f[i], t = sim.m_t[i];
+        for (std::int32_t q = q0; q < q1; ++q) {
+            f -= pairOut[q].f;
+            t -= pairOut[q].tj;
         }
-    }
+        sim.m_f[i] = f;
+        sim.m_t[i] = t;
+    });
     }
 }
 
@@ -399,15 +395,7 @@ void Simulation::Impl::computeForces(Simulation& sim, int nt, double stepDt) {
         posr.resize(static_cast<std::size_t>(n));
         motion.resize(static_cast<std::size_t>(n));
 #pragma omp parallel num_threads(nt)
-        for (int part = omp_get_thread_num(); part < splitThreads; part += omp_get_num_threads()) {
-            std::int64_t i0, i1;
-            threadRange(n, part, i0, i1);
-            for (std::int64_t i = i0; i < i1; ++i) {
-                const Vec3 &x = sim.m_x[i], &v = sim.m_v[i], &w = sim.m_w[i];
-                posr[i] = {x.x(), x.y(), x.z(), sim.m_r[i]};
-                motion[i] = {v.x(), v.y(), v.z(), w.x(), w.y(), w.z(), 0.0, 0.0};
-            }
-        }
+        forOwnParticles(n, [&](std::int64_t i) { refreshRecords(sim, i); });
     }
     motionFresh = false;
     // One kernel per model combination, chosen here, outside the loops.

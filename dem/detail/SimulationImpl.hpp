@@ -1,6 +1,8 @@
 #pragma once
 // Private state of Simulation: neighbour lists, contact histories, wall topology, compiled
 // contact laws. Not part of the public API.
+#include <omp.h>
+
 #include <algorithm>
 #include <array>
 #include <cstdint>
@@ -119,7 +121,7 @@ struct Simulation::Impl {
     // Work partition of the particle blocks among threads for pass 1 (threadBlock[t] ..
     // threadBlock[t+1] for thread t of splitThreads), balanced by its measured (else predicted)
     // cost and redrawn at each list build. The per-particle loops (integration, refresh, pass
-    // 2), whose cost is the same for every particle, split the blocks evenly (threadRange).
+    // 2), whose cost is the same for every particle, split the blocks evenly (forOwnParticles).
     // Each loop ends at a barrier, so each is balanced on its own; results depend on neither.
     std::vector<std::int64_t> threadBlock;
     int splitThreads = 0;
@@ -177,11 +179,21 @@ struct Simulation::Impl {
     void deriveListData(const Simulation& sim, int nt);
     // Redraws threadBlock for nt threads from the current lists.
     void planPartition(const Simulation& sim, int nt);
-    // Particle range [i0, i1) of thread t of splitThreads in the even split.
-    void threadRange(std::int64_t n, int t, std::int64_t& i0, std::int64_t& i1) const {
+    // Inside a parallel region: calls f(i) for each particle of the calling thread's share of
+    // the even split (blocks t * nb / splitThreads .. (t + 1) * nb / splitThreads).
+    template <class F>
+    void forOwnParticles(std::int64_t n, F&& f) const {
         const std::int64_t nb = (n + kParticleBlock - 1) / kParticleBlock;
-        i0 = std::min(n, t * nb / splitThreads * kParticleBlock);
-        i1 = std::min(n, (t + 1) * nb / splitThreads * kParticleBlock);
+        for (int t = omp_get_thread_num(); t < splitThreads; t += omp_get_num_threads()) {
+            const std::int64_t i1 = std::min(n, (t + 1) * nb / splitThreads * kParticleBlock);
+            for (std::int64_t i = t * nb / splitThreads * kParticleBlock; i < i1; ++i) f(i);
+        }
+    }
+    // Writes particle i's records of what the force pass reads (posr, motion).
+    void refreshRecords(const Simulation& sim, std::int64_t i) {
+        const Vec3 &x = sim.m_x[i], &v = sim.m_v[i], &w = sim.m_w[i];
+        posr[i] = {x.x(), x.y(), x.z(), sim.m_r[i]};
+        motion[i] = {v.x(), v.y(), v.z(), w.x(), w.y(), w.z(), 0.0, 0.0};
     }
     // Zeroes forces and torques, adds gravity, contacts, walls, modules, local damping.
     // stepDt: the time since the last evaluation (shear increments, dissipation); 0 at start.
