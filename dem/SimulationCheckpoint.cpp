@@ -198,7 +198,6 @@ void Simulation::loadCheckpoint(const std::filesystem::path& path) {
                       "resume with the settings and modules of the run that wrote it");
     s.dt = dtSaved;
     s.deriveListData(*this, threads());
-    s.buildPlaneMask(*this);
     s.listsValid = lv != 0;
     s.forcesValid = fv != 0;
 }

@@ -1,5 +1,5 @@
 // Neighbour search: a cell grid over particles (Verlet half list with skin and its transpose,
-// rebuilt when a particle has moved more than skin/2), a hashed grid over wall triangles, and the wall
+// rebuilt when the test in Simulation::run says so), a hashed grid over wall triangles, and the wall
 // topology (edges, adjacency) used to count a contact at a shared edge or vertex once.
 #include <omp.h>
 
@@ -331,11 +331,10 @@ void Simulation::Impl::ensureLists(Simulation& sim, int nt) {
         slotShear.resize(static_cast<std::size_t>(n) * kWallSlots, Vec3::Zero());
         slotEnergy.resize(static_cast<std::size_t>(n) * kWallSlots, 0.0);
     }
-    deriveListData(sim, nt);
     xRef.resize(static_cast<std::size_t>(n));
 #pragma omp parallel for num_threads(nt) schedule(static)
     for (std::int64_t i = 0; i < n; ++i) xRef[i] = sim.m_x[i];
-    buildPlaneMask(sim);
+    deriveListData(sim, nt);
     listsValid = true;
     ++sim.m_rebuilds;
 }
@@ -368,6 +367,7 @@ void Simulation::Impl::deriveListData(const Simulation& sim, int nt) {
     for (std::size_t k = 0; k < pairJ.size(); ++k) revPos[k] = fill[pairJ[k]]++;
     // Every share is rewritten while its pair touches and zeroed when it separates.
     pairOut.assign(pairJ.size(), PairOut{Vec3::Zero(), Vec3::Zero()});
+    buildPlaneMask(sim);
     planPartition(sim, nt);
 }
 

@@ -174,8 +174,8 @@ struct Simulation::Impl {
 
     // Rebuilds the neighbour and wall candidate lists if invalid (SimulationNeighbours.cpp).
     void ensureLists(Simulation& sim, int nt);
-    // Derives revStart/revPos, pairConst, the cleared pairOut and the thread partition from
-    // pairStart/pairJ (after a list build or a checkpoint load).
+    // Derives revStart/revPos, pairConst, the cleared pairOut, the plane candidates and the
+    // thread partition from pairStart/pairJ and xRef (after a list build or a checkpoint load).
     void deriveListData(const Simulation& sim, int nt);
     // Redraws threadBlock for nt threads from the current lists.
     void planPartition(const Simulation& sim, int nt);
