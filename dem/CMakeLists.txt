@@ -11,3 +11,8 @@ target_compile_options(rockslide_dem PRIVATE ${ROCKSLIDE_WARNINGS})
 # detail/SimulationImpl.hpp.
 target_compile_options(rockslide_dem PRIVATE -ffp-contract=off -fno-math-errno)
 target_compile_definitions(rockslide_dem PRIVATE ROCKSLIDE_BENCH_DATA_DIR="${CMAKE_SOURCE_DIR}/bench/data")
+# The pair kernel runs both sides of each condition and selects one (one SIMD lane per
+# contact); without this GCC keeps a division that only one side uses behind a branch, since
+# it "could trap", and the loop is not vectorized. No value changes: IEEE results are the
+# same, only floating-point exception flags (never read here) may differ.
+set_source_files_properties(PairKernel.cpp PROPERTIES COMPILE_OPTIONS -fno-trapping-math)

@@ -5,13 +5,10 @@
 // in a fixed order and only its owner writes it, so results are bit-identical for any number
 // of threads, with no atomics and no reduction.
 //
-// Contact law (per pair, n from j to i, overlap delta = r_i + r_j - |x_i - x_j|):
-//   normal   Fn = Fe(delta) - c_n v_n,  linear Fe = kn delta, Hertz Fe = 4/3 E* sqrt(R*) delta^1.5
-//   shear    Fs <- rotate(Fs) - k_t v_t dt  (incremental, PFC / Cundall & Strack 1979),
-//            k_t = ks (linear) or 8 G* sqrt(R* delta) (Mindlin 1949 no-slip);
-//            if |Fs| > mu |Fn|: Fs = mu |Fn| Fs/|Fs| (sliding, no dashpot), else Ft = Fs - c_t v_t.
+// The contact law (normal, shear, damping, rolling resistance) is in detail/ContactKernel.hpp;
+// pairs (n from j to i, overlap delta = r_i + r_j - |x_i - x_j|) run it over a batch of the
+// block's touching pairs in SIMD lanes, walls one contact at a time.
 // Torque on each sphere: lever arm to the contact point (r - delta/2 for pairs, |x - p| walls).
-// Rolling resistance (law.muR > 0): rollingTorque() below, added to the torque of each contact.
 #include <omp.h>
 
 #include <algorithm>
@@ -28,80 +25,6 @@ constexpr std::int64_t kBlock = kParticleBlock;
 struct Tally {
     double friction = 0.0, damping = 0.0;
 };
-
-// One contact of a sphere (index i) with a partner whose velocity at the contact point is
-// given (zero for walls). Returns the force on i and writes n x Ft, updates the shear history.
-template <bool Hertz>
-inline void contactForce(const CompiledLaw& law, const Vec3& n, double delta, double rEff,
-                         double meff, const Vec3& vrel, double dt, Vec3& shear, Vec3& force,
-                         Vec3& nxFt, Tally& tally) {
-    const double vn = vrel.dot(n);
-    const Vec3 vt = vrel - vn * n;
-    double fe, kn, kt;
-    if constexpr (Hertz) {
-        const double sq = std::sqrt(rEff * delta);
-        fe = (4.0 / 3.0) * law.eStar * sq * delta;
-        kn = 2.0 * law.eStar * sq;
-        kt = 8.0 * law.gStar * sq;
-    } else {
-        fe = law.kn * delta;
-        kn = law.kn;
-        kt = law.ks;
-    }
-    const double cn = (law.cSqrtN != 0.0 ? law.cSqrtN * std::sqrt(meff * kn) : 0.0) + law.cMassN * meff;
-    const double fn = fe - cn * vn;
-    // Keep the shear force in the current tangent plane (rigid rotation of the contact).
-    Vec3 fs = shear;
-    const double fs2 = fs.squaredNorm();
-    if (fs2 > 0.0) {
-        const double fsn = fs.dot(n);
-        if (fsn != 0.0) {
-            fs -= fsn * n;
-            const double p2 = fs2 - fsn * fsn;  // |fs - (fs.n) n|^2 for a unit n
-            if (p2 > 0.0) fs *= std::sqrt(fs2 / p2);
-        }
-    }
-    fs -= (kt * dt) * vt;
-    const double lim = law.mu * std::abs(fn);
-    const double fsn2 = fs.squaredNorm();
-    Vec3 ft;
-    if (fsn2 > lim * lim) {
-        // Sliding: friction dissipates the work of the tangential force on the relative motion
-        // less what the shear spring stored: D = -Ft.vt dt - (|Fs'|^2 - |Fs|^2) / (2 kt).
-        fs *= lim / std::sqrt(fsn2);
-        ft = fs;
-        tally.friction -= ft.dot(vt) * dt;
-        if (kt > 0.0) tally.friction -= (lim * lim - fs2) / (2.0 * kt);
-        tally.damping += cn * vn * vn * dt;
-    } else {
-        const double ct = (law.cSqrtT != 0.0 ? law.cSqrtT * std::sqrt(meff * kt) : 0.0) + law.cMassT * meff;
-        ft = fs - ct * vt;
-        tally.damping += (cn * vn * vn + ct * vt.squaredNorm()) * dt;
-    }
-    shear = fs;
-    force = fn * n + ft;
-    nxFt = n.cross(ft);
-}
-
-// Rolling resistance, constant directional torque ("type A" of Ai, Chen, Rotter & Ooi 2011,
-// Powder Technol. 206, 269, eq. 5; Zhou et al. 1999):
-//   M_i = -mu_r R* |Fn| w_roll / |w_roll|,  w_roll = (w_i - w_j) - ((w_i - w_j).n) n,
-// the torque on sphere i (sphere j gets -M_i; a wall: w_j = 0). Only the rolling part of the
-// relative spin is resisted (twisting about n is not). On its own this torque flips sign every
-// step once w_roll is near zero (the known oscillation of type A at rest); so it is capped at
-// the torque that brings w_roll to zero within one step, |M| <= |w_roll| / (dt (1/I_i + 1/I_j)),
-// and never reverses the relative rolling. What remains at rest is a creep of the order of the
-// step's own increment, |w_roll| ~ dt x (the unbalanced torque) / I, not an oscillation.
-// Adds the dissipated work M.w_roll dt (>= 0) to `dissipated`; returns M_i.
-inline Vec3 rollingTorque(double muR, double rEff, double fn, const Vec3& n, const Vec3& wRel,
-                          double invInertiaSum, double dt, double& dissipated) {
-    const Vec3 wRoll = wRel - wRel.dot(n) * n;
-    const double w = wRoll.norm();
-    if (w == 0.0) return Vec3::Zero();
-    const double m = std::min(muR * rEff * std::abs(fn), w / (dt * invInertiaSum));
-    dissipated += m * w * dt;
-    return (-m / w) * wRoll;
-}
 
 // A candidate wall contact of one sphere.
 struct WallHit {
@@ -138,6 +61,8 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt) {
     const WallMesh& mesh = sim.m_mesh;
     const int nPlanes = static_cast<int>(planes.size());
     if (touchScratch.size() < static_cast<std::size_t>(nt)) touchScratch.resize(static_cast<std::size_t>(nt));
+    bool anyRolling = false;  // stage 1/I_i + 1/I_j only if a law resists rolling
+    for (std::size_t k = 0; k < compiled.size(); ++k) anyRolling |= lawSet[k] && compiled[k].muR > 0.0;
     if (blockSeconds.size() != static_cast<std::size_t>(nb)) blockSeconds.assign(static_cast<std::size_t>(nb), 0.0);
     // Pass 1: pairs, each once. First a branch-free sweep over the block's list entries keeps
     // the touching ones (most entries are not touching, and an unpredictable branch per entry
@@ -180,53 +105,68 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt) {
                 nTouch += touching;
             }
         }
+        // The touching pairs in structure-of-arrays form, the kernel over all of them at once,
+        // then their results summed and stored in the contacts' order (ascending i, then j):
+        // i's side is summed here, j's side kept for pass 2.
+        detail::PairBatch& batch = touchScratch[static_cast<std::size_t>(tid)].batch;
+        batch.reserve(nTouch);
+        using F = detail::PairBatch::Field;
+        double* const bd = batch.data.data();
+        const std::int64_t cap = batch.cap;
+        std::int32_t uniformLaw = nTouch > 0 ? pairLaw[touchK[0]] : 0;
         for (std::int32_t c = 0; c < nTouch; ++c) {
-            const std::int32_t k = touchK[c], i = touchI[c];
-            const PosR& pi = posr[i];
-            const Motion& qi = motion[i];
-            const Vec3 xi(pi.x, pi.y, pi.z), vi(qi.vx, qi.vy, qi.vz), wi(qi.wx, qi.wy, qi.wz);
-            const double ri = pi.r;
-            {
-                const std::int32_t j = pairJ[k];
-                const PosR& pj = posr[j];
-                const Vec3 d = xi - Vec3(pj.x, pj.y, pj.z);
-                const double rj = pj.r;
-                const double rs = ri + rj;
-                // The same expression as the filter's, so a pair it kept has a positive overlap.
-                const double d2 = d.x() * d.x() + d.y() * d.y() + d.z() * d.z();
-                const double dist = std::sqrt(d2);
-                const Vec3 nrm = dist > 0.0 ? Vec3(d * (1.0 / dist)) : Vec3(0.0, 0.0, 1.0);
-                const double delta = rs - dist;
-                const double h = 0.5 * delta;
-                const Motion& qj = motion[j];
-                const Vec3 vrel = (vi - Vec3(qj.vx, qj.vy, qj.vz)) -
-                                  ((ri - h) * wi + (rj - h) * Vec3(qj.wx, qj.wy, qj.wz)).cross(nrm);
-                const double meff = pairConst[k].meff, rEff = pairConst[k].rEff;
-                const CompiledLaw& law = compiled[pairLaw[k]];
-                Vec3 force, nxFt;
-                if constexpr (Mixed) {
-                    if (law.hertz)
-                        contactForce<true>(law, nrm, delta, rEff, meff, vrel, dt, pairShear[k], force, nxFt, pairTally);
-                    else
-                        contactForce<false>(law, nrm, delta, rEff, meff, vrel, dt, pairShear[k], force, nxFt, pairTally);
-                } else {
-                    contactForce<Hertz>(law, nrm, delta, rEff, meff, vrel, dt, pairShear[k], force, nxFt, pairTally);
-                }
-                // i's side is summed here (contacts come in ascending i, then j); j's side is
-                // kept for pass 2. n x Ft is the same seen from j (both factors change sign).
-                Vec3 ti = (ri - h) * nxFt, tj = (rj - h) * nxFt;
-                if (law.muR > 0.0) {
-                    const Vec3 wj(qj.wx, qj.wy, qj.wz);
-                    const Vec3 mr = rollingTorque(law.muR, rEff, force.dot(nrm), nrm, wi - wj,
-                                                  sim.m_invI[i] + sim.m_invI[j], dt, pairTally.friction);
-                    ti -= mr;  // torque +mr on i, -mr on j
-                    tj += mr;
-                }
-                const std::int64_t li = i - b * kBlock;
-                fLoc[li] += force;
-                tLoc[li] -= ti;
-                pairOut[revPos[k]] = {force, tj};
+            const std::int32_t k = touchK[c], i = touchI[c], j = pairJ[k];
+            const PosR &pi = posr[i], &pj = posr[j];
+            const Motion &qi = motion[i], &qj = motion[j];
+            auto put = [bd, cap, c](F f, double v) { bd[f * cap + c] = v; };
+            put(F::Dx, pi.x - pj.x);
+            put(F::Dy, pi.y - pj.y);
+            put(F::Dz, pi.z - pj.z);
+            put(F::Ri, pi.r);
+            put(F::Rj, pj.r);
+            put(F::Vx, qi.vx - qj.vx);
+            put(F::Vy, qi.vy - qj.vy);
+            put(F::Vz, qi.vz - qj.vz);
+            put(F::Wix, qi.wx);
+            put(F::Wiy, qi.wy);
+            put(F::Wiz, qi.wz);
+            put(F::Wjx, qj.wx);
+            put(F::Wjy, qj.wy);
+            put(F::Wjz, qj.wz);
+            const Vec3& s = pairShear[k];
+            put(F::Sx, s.x());
+            put(F::Sy, s.y());
+            put(F::Sz, s.z());
+            put(F::Meff, pairConst[k].meff);
+            put(F::REff, pairConst[k].rEff);
+            put(F::InvI, anyRolling ? sim.m_invI[i] + sim.m_invI[j] : 0.0);
+            batch.law[static_cast<std::size_t>(c)] = pairLaw[k];
+            if (pairLaw[k] != uniformLaw) uniformLaw = -1;
+        }
+        if constexpr (Mixed) {
+            for (std::int32_t c = 0; c < nTouch; ++c) {
+                const CompiledLaw& law = compiled[batch.law[static_cast<std::size_t>(c)]];
+                if (law.hertz)
+                    detail::pairContact<true>(bd, cap, c, law, dt);
+                else
+                    detail::pairContact<false>(bd, cap, c, law, dt);
             }
+        } else {
+            detail::pairKernel(batch, nTouch, compiled.data(), uniformLaw, Hertz, dt);
+        }
+        for (std::int32_t c = 0; c < nTouch; ++c) {
+            const std::int32_t k = touchK[c];
+            auto get = [bd, cap, c](F f) { return bd[f * cap + c]; };
+            const Vec3 force(get(F::Fx), get(F::Fy), get(F::Fz));
+            const std::int64_t li = touchI[c] - b * kBlock;
+            fLoc[li] += force;
+            tLoc[li] -= Vec3(get(F::Tix), get(F::Tiy), get(F::Tiz));
+            pairOut[revPos[k]] = {force, Vec3(get(F::Tjx), get(F::Tjy), get(F::Tjz))};
+            pairShear[k] = Vec3(get(F::Sx), get(F::Sy), get(F::Sz));
+            pairTally.friction -= get(F::FricA);
+            pairTally.friction -= get(F::FricB);
+            pairTally.friction += get(F::FricC);
+            pairTally.damping += get(F::Damp);
         }
         // Walls, per particle of the block (they do not depend on the pairs).
         Tally tally;
@@ -342,16 +282,29 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt) {
                 const double delta = ri - hit.dist;
                 const Vec3 vrel = vi - lever * wi.cross(hit.normal);
                 const CompiledLaw& law = compiled[sim.m_material[i] * nMaterials + hit.material];
-                Vec3 force, nxFt;
+                const Vec3& nw = hit.normal;
+                const detail::ContactIn in{nw.x(),   nw.y(),   nw.z(),    delta,     ri,       mi,
+                                           vrel.x(), vrel.y(), vrel.z(), shear.x(), shear.y(), shear.z()};
+                detail::ContactOut out;
                 if (law.hertz)
-                    contactForce<true>(law, hit.normal, delta, ri, mi, vrel, dt, shear, force, nxFt, tally);
+                    detail::contactLaw<true>(law, in, dt, out);
                 else
-                    contactForce<false>(law, hit.normal, delta, ri, mi, vrel, dt, shear, force, nxFt, tally);
+                    detail::contactLaw<false>(law, in, dt, out);
+                tally.friction -= out.fricA;
+                tally.friction -= out.fricB;
+                tally.damping += out.damp;
+                shear = Vec3(out.sx, out.sy, out.sz);
+                const Vec3 force(out.fx, out.fy, out.fz);
                 f += force;
-                t -= lever * nxFt;
-                if (law.muR > 0.0)
-                    t += rollingTorque(law.muR, ri, force.dot(hit.normal), hit.normal, wi, sim.m_invI[i], dt,
-                                       tally.friction);
+                t -= lever * Vec3(out.tx, out.ty, out.tz);
+                if (law.muR > 0.0) {
+                    Vec3 m;
+                    double diss;
+                    detail::rollingLaw(law.muR, ri, force.dot(nw), nw.x(), nw.y(), nw.z(), wi.x(), wi.y(), wi.z(),
+                                       sim.m_invI[i], dt, m.x(), m.y(), m.z(), diss);
+                    t += m;
+                    tally.friction += diss;
+                }
                 if (nNew < kWallSlots) {
                     slotNormal[i * kWallSlots + nNew] = hit.normal;
                     slotShear[i * kWallSlots + nNew] = shear;

@@ -12,6 +12,8 @@ function(rockslide_add_tests label)
       set(lib rockslide_pipeline)
     elseif(name MATCHES "^dem_")
       set(lib rockslide_dem)
+      # The engine's arithmetic (no fused multiply-add), for tests that compare its bits.
+      target_compile_options(${exe} PRIVATE -ffp-contract=off)
     elseif(name MATCHES "^terrain_")
       set(lib rockslide_terrain)
     elseif(name MATCHES "^render_")

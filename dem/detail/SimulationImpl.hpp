@@ -9,22 +9,9 @@
 #include <vector>
 
 #include "dem/Simulation.hpp"
+#include "dem/detail/ContactKernel.hpp"
 
 namespace rockslide::dem {
-
-// A contact law reduced to the coefficients the kernels use.
-//  Normal elastic force: linear  Fe = kn delta;  Hertz  Fe = kh sqrt(delta) delta,
-//  kh = 4/3 E* sqrt(R*). Damping coefficient c = cSqrt sqrt(m* k) + cMass m*, where k is kn
-//  (linear) or the tangent stiffness S_n = 2 E* sqrt(R* delta) (Hertz); likewise for shear.
-struct CompiledLaw {
-    bool hertz = false;
-    double kn = 0.0, ks = 0.0;  // linear
-    double eStar = 0.0, gStar = 0.0;
-    double mu = 0.0;
-    double cSqrtN = 0.0, cMassN = 0.0;
-    double cSqrtT = 0.0, cMassT = 0.0;
-    double muR = 0.0;  // rolling resistance coefficient (0 = free rolling)
-};
 
 // Which part of a triangle is closest to a point.
 enum class TriFeature : std::uint8_t { Face, Edge0, Edge1, Edge2, Vertex0, Vertex1, Vertex2 };
@@ -138,6 +125,7 @@ struct Simulation::Impl {
     // between steps so the force evaluation allocates nothing once warm.
     struct TouchScratch {
         std::vector<std::int32_t> k, i;
+        detail::PairBatch batch;
     };
     std::vector<TouchScratch> touchScratch;
     // What the pair kernel reads of a neighbour, in two records: position and radius (32 bytes,

@@ -1,0 +1,248 @@
+#pragma once
+// The contact law on plain doubles, branch-free, shared by the pair kernel (one SIMD lane per
+// contact, dem/PairKernel.cpp) and the wall contacts (one call per contact).
+//
+// Per contact (n the unit normal towards sphere i, overlap delta, relative velocity of the
+// contact point v = v_i - v_j - (l_i w_i + l_j w_j) x n):
+//   normal   Fn = Fe(delta) - c_n v_n,  linear Fe = kn delta, Hertz Fe = 4/3 E* sqrt(R*) delta^1.5
+//   shear    Fs <- rotate(Fs) - k_t v_t dt  (incremental, PFC / Cundall & Strack 1979),
+//            k_t = ks (linear) or 8 G* sqrt(R* delta) (Mindlin 1949 no-slip);
+//            if |Fs| > mu |Fn|: Fs = mu |Fn| Fs/|Fs| (sliding, no dashpot), else Ft = Fs - c_t v_t.
+//   damping  c = cSqrt sqrt(m* k) + cMass m*, k = kn (linear) or S_n = 2 E* sqrt(R* delta) (Hertz).
+// Both sides of every condition are computed and one is selected, so the compiler can run
+// many contacts at once in vector registers. Each value is the same IEEE operation sequence
+// as the branching form (dot products left to right, as Eigen's Vector3d::dot), so the
+// result does not depend on whether the loop ran in SIMD or scalar code, nor on the width.
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+namespace rockslide::dem {
+
+// A contact law reduced to the coefficients the kernels use.
+//  Normal elastic force: linear  Fe = kn delta;  Hertz  Fe = kh sqrt(delta) delta,
+//  kh = 4/3 E* sqrt(R*). Damping coefficient c = cSqrt sqrt(m* k) + cMass m*, where k is kn
+//  (linear) or the tangent stiffness S_n = 2 E* sqrt(R* delta) (Hertz); likewise for shear.
+struct CompiledLaw {
+    bool hertz = false;
+    double kn = 0.0, ks = 0.0;  // linear
+    double eStar = 0.0, gStar = 0.0;
+    double mu = 0.0;
+    double cSqrtN = 0.0, cMassN = 0.0;
+    double cSqrtT = 0.0, cMassT = 0.0;
+    double muR = 0.0;  // rolling resistance coefficient (0 = free rolling)
+};
+
+namespace detail {
+
+struct ContactIn {
+    double nx, ny, nz;  // unit normal, towards sphere i
+    double delta;       // overlap (> 0)
+    double rEff, meff;  // effective radius and mass
+    double vx, vy, vz;  // velocity of i relative to the partner at the contact point
+    double sx, sy, sz;  // shear force history on i
+};
+
+struct ContactOut {
+    double fx, fy, fz;        // force on i
+    double tx, ty, tz;        // n x Ft (torque on i is -lever * this)
+    double sx, sy, sz;        // updated shear history
+    double fricA, fricB;      // friction tally: -= fricA, then -= fricB (0 when sticking)
+    double damp;              // damping tally: += damp
+};
+
+template <bool Hertz>
+[[gnu::always_inline]] inline void contactLaw(const CompiledLaw& law, const ContactIn& in, double dt, ContactOut& out) {
+    const double nx = in.nx, ny = in.ny, nz = in.nz;
+    const double vn = in.vx * nx + in.vy * ny + in.vz * nz;
+    const double vtx = in.vx - vn * nx, vty = in.vy - vn * ny, vtz = in.vz - vn * nz;
+    double fe, kn, kt;
+    if constexpr (Hertz) {
+        const double sq = std::sqrt(in.rEff * in.delta);
+        fe = (4.0 / 3.0) * law.eStar * sq * in.delta;
+        kn = 2.0 * law.eStar * sq;
+        kt = 8.0 * law.gStar * sq;
+    } else {
+        fe = law.kn * in.delta;
+        kn = law.kn;
+        kt = law.ks;
+    }
+    const double cnRoot = law.cSqrtN * std::sqrt(in.meff * kn);
+    const double cn = (law.cSqrtN != 0.0 ? cnRoot : 0.0) + law.cMassN * in.meff;
+    const double fn = fe - cn * vn;
+    // Keep the shear force in the current tangent plane (rigid rotation of the contact):
+    // remove its normal part and restore its length.
+    double sx = in.sx, sy = in.sy, sz = in.sz;
+    const double fs2 = sx * sx + sy * sy + sz * sz;
+    const double fsn = sx * nx + sy * ny + sz * nz;
+    const bool rotate = (fs2 > 0.0) & (fsn != 0.0);
+    const double p2 = fs2 - fsn * fsn;  // |fs - (fs.n) n|^2 for a unit n
+    const bool rescale = rotate & (p2 > 0.0);
+    const double scale = std::sqrt(fs2 / p2);
+    const double rx = sx - fsn * nx, ry = sy - fsn * ny, rz = sz - fsn * nz;
+    const double qx = rx * scale, qy = ry * scale, qz = rz * scale;
+    sx = rescale ? qx : (rotate ? rx : sx);
+    sy = rescale ? qy : (rotate ? ry : sy);
+    sz = rescale ? qz : (rotate ? rz : sz);
+    const double ktdt = kt * dt;
+    sx -= ktdt * vtx;
+    sy -= ktdt * vty;
+    sz -= ktdt * vtz;
+    const double lim = law.mu * std::abs(fn);
+    const double fsn2 = sx * sx + sy * sy + sz * sz;
+    const bool slide = fsn2 > lim * lim;
+    // Sliding: Fs = mu |Fn| Fs/|Fs|; friction dissipates the work of the tangential force on
+    // the relative motion less what the shear spring stored: D = -Ft.vt dt - (|Fs'|^2 - |Fs|^2) / (2 kt).
+    const double cut = lim / std::sqrt(fsn2);
+    const double gx = sx * cut, gy = sy * cut, gz = sz * cut;
+    // Sticking: Ft = Fs - c_t v_t.
+    const double ctRoot = law.cSqrtT * std::sqrt(in.meff * kt);
+    const double ct = (law.cSqrtT != 0.0 ? ctRoot : 0.0) + law.cMassT * in.meff;
+    const double fnDamp = cn * vn * vn;
+    const double vt2 = vtx * vtx + vty * vty + vtz * vtz;
+    const double hx = sx - ct * vtx, hy = sy - ct * vty, hz = sz - ct * vtz;
+    const double ftx = slide ? gx : hx, fty = slide ? gy : hy, ftz = slide ? gz : hz;
+    out.sx = slide ? gx : sx;
+    out.sy = slide ? gy : sy;
+    out.sz = slide ? gz : sz;
+    const double work = (gx * vtx + gy * vty + gz * vtz) * dt;
+    const double stored = (lim * lim - fs2) / (2.0 * kt);
+    out.fricA = slide ? work : 0.0;
+    out.fricB = (slide & (kt > 0.0)) ? stored : 0.0;
+    const double dampSlide = fnDamp * dt, dampStick = (fnDamp + ct * vt2) * dt;
+    out.damp = slide ? dampSlide : dampStick;
+    out.fx = fn * nx + ftx;
+    out.fy = fn * ny + fty;
+    out.fz = fn * nz + ftz;
+    out.tx = ny * ftz - nz * fty;
+    out.ty = nz * ftx - nx * ftz;
+    out.tz = nx * fty - ny * ftx;
+}
+
+// Rolling resistance, constant directional torque ("type A" of Ai, Chen, Rotter & Ooi 2011,
+// Powder Technol. 206, 269, eq. 5; Zhou et al. 1999):
+//   M_i = -mu_r R* |Fn| w_roll / |w_roll|,  w_roll = (w_i - w_j) - ((w_i - w_j).n) n,
+// the torque on sphere i (sphere j gets -M_i; a wall: w_j = 0). Only the rolling part of the
+// relative spin is resisted (twisting about n is not). On its own this torque flips sign every
+// step once w_roll is near zero (the known oscillation of type A at rest); so it is capped at
+// the torque that brings w_roll to zero within one step, |M| <= |w_roll| / (dt (1/I_i + 1/I_j)),
+// and never reverses the relative rolling. What remains at rest is a creep of the order of the
+// step's own increment, |w_roll| ~ dt x (the unbalanced torque) / I, not an oscillation.
+// Writes M_i and the dissipated work M.w_roll dt (>= 0), both 0 if w_roll = 0.
+[[gnu::always_inline]] inline void rollingLaw(double muR, double rEff, double fn, double nx, double ny, double nz, double wx,
+                       double wy, double wz, double invInertiaSum, double dt, double& mx, double& my,
+                       double& mz, double& dissipated) {
+    const double wn = wx * nx + wy * ny + wz * nz;
+    const double rx = wx - wn * nx, ry = wy - wn * ny, rz = wz - wn * nz;
+    const double w = std::sqrt(rx * rx + ry * ry + rz * rz);
+    const double cap = w / (dt * invInertiaSum);
+    const double full = muR * rEff * std::abs(fn);
+    const double m = cap < full ? cap : full;
+    const double s = -m / w;
+    const double sx = s * rx, sy = s * ry, sz = s * rz, work = m * w * dt;
+    const bool rolling = w != 0.0;
+    mx = rolling ? sx : 0.0;
+    my = rolling ? sy : 0.0;
+    mz = rolling ? sz : 0.0;
+    dissipated = rolling ? work : 0.0;
+}
+
+// The touching pairs of a block in structure-of-arrays form: what the kernel reads, gathered
+// from the particle records and pair slots, and what it writes, one entry per contact.
+struct PairBatch {
+    enum Field : int {
+        // inputs
+        Dx, Dy, Dz,           // x_i - x_j
+        Ri, Rj,               // radii
+        Vx, Vy, Vz,           // v_i - v_j
+        Wix, Wiy, Wiz, Wjx, Wjy, Wjz,
+        Sx, Sy, Sz,           // shear history (updated in place)
+        Meff, REff, InvI,     // effective mass, radius; 1/I_i + 1/I_j (rolling only)
+        // outputs
+        Fx, Fy, Fz,           // force on i
+        Tix, Tiy, Tiz,        // torque decrement of i
+        Tjx, Tjy, Tjz,        // torque decrement of j
+        FricA, FricB, FricC,  // friction tally: -= A, -= B, += C (rolling)
+        Damp,                 // damping tally: += Damp
+        kFields
+    };
+    std::vector<double> data;
+    std::vector<std::int32_t> law;  // compiled law index of each contact
+    std::int64_t cap = 0;
+    void reserve(std::int64_t n) {
+        if (n <= cap) return;
+        cap = (n + 63) / 64 * 64;
+        data.assign(static_cast<std::size_t>(cap * kFields), 0.0);
+        law.assign(static_cast<std::size_t>(cap), 0);
+    }
+    double* field(Field f) { return data.data() + f * cap; }
+};
+
+// Contact c of a batch: geometry (normal, overlap, contact point velocity), the law, the
+// torques with their lever arms r - delta/2, and rolling resistance.
+template <bool Hertz>
+[[gnu::always_inline]] inline void pairContact(double* d, std::int64_t cap, std::int64_t c, const CompiledLaw& law, double dt) {
+    const double dx = d[PairBatch::Dx * cap + c], dy = d[PairBatch::Dy * cap + c], dz = d[PairBatch::Dz * cap + c];
+    const double ri = d[PairBatch::Ri * cap + c], rj = d[PairBatch::Rj * cap + c];
+    // The same expression as the list filter's, so a pair it kept has a positive overlap.
+    const double d2 = dx * dx + dy * dy + dz * dz;
+    const double dist = std::sqrt(d2);
+    const double inv = 1.0 / dist;
+    const bool apart = dist > 0.0;
+    const double ux = dx * inv, uy = dy * inv, uz = dz * inv;
+    ContactIn in;
+    in.nx = apart ? ux : 0.0;
+    in.ny = apart ? uy : 0.0;
+    in.nz = apart ? uz : 1.0;
+    in.delta = (ri + rj) - dist;
+    const double h = 0.5 * in.delta;
+    const double li = ri - h, lj = rj - h;
+    const double wix = d[PairBatch::Wix * cap + c], wiy = d[PairBatch::Wiy * cap + c], wiz = d[PairBatch::Wiz * cap + c];
+    const double wjx = d[PairBatch::Wjx * cap + c], wjy = d[PairBatch::Wjy * cap + c], wjz = d[PairBatch::Wjz * cap + c];
+    const double ax = li * wix + lj * wjx, ay = li * wiy + lj * wjy, az = li * wiz + lj * wjz;
+    in.vx = d[PairBatch::Vx * cap + c] - (ay * in.nz - az * in.ny);
+    in.vy = d[PairBatch::Vy * cap + c] - (az * in.nx - ax * in.nz);
+    in.vz = d[PairBatch::Vz * cap + c] - (ax * in.ny - ay * in.nx);
+    in.rEff = d[PairBatch::REff * cap + c];
+    in.meff = d[PairBatch::Meff * cap + c];
+    in.sx = d[PairBatch::Sx * cap + c];
+    in.sy = d[PairBatch::Sy * cap + c];
+    in.sz = d[PairBatch::Sz * cap + c];
+    ContactOut out;
+    contactLaw<Hertz>(law, in, dt, out);
+    d[PairBatch::Sx * cap + c] = out.sx;
+    d[PairBatch::Sy * cap + c] = out.sy;
+    d[PairBatch::Sz * cap + c] = out.sz;
+    d[PairBatch::Fx * cap + c] = out.fx;
+    d[PairBatch::Fy * cap + c] = out.fy;
+    d[PairBatch::Fz * cap + c] = out.fz;
+    d[PairBatch::FricA * cap + c] = out.fricA;
+    d[PairBatch::FricB * cap + c] = out.fricB;
+    d[PairBatch::Damp * cap + c] = out.damp;
+    // n x Ft is the same seen from j (both factors change sign).
+    double tix = li * out.tx, tiy = li * out.ty, tiz = li * out.tz;
+    double tjx = lj * out.tx, tjy = lj * out.ty, tjz = lj * out.tz;
+    double mx, my, mz, diss;
+    const double fn = out.fx * in.nx + out.fy * in.ny + out.fz * in.nz;
+    rollingLaw(law.muR, in.rEff, fn, in.nx, in.ny, in.nz, wix - wjx, wiy - wjy, wiz - wjz, d[PairBatch::InvI * cap + c],
+               dt, mx, my, mz, diss);
+    const bool roll = law.muR > 0.0;  // torque +M on i, -M on j
+    const double uix = tix - mx, uiy = tiy - my, uiz = tiz - mz;
+    const double ujx = tjx + mx, ujy = tjy + my, ujz = tjz + mz;
+    d[PairBatch::Tix * cap + c] = roll ? uix : tix;
+    d[PairBatch::Tiy * cap + c] = roll ? uiy : tiy;
+    d[PairBatch::Tiz * cap + c] = roll ? uiz : tiz;
+    d[PairBatch::Tjx * cap + c] = roll ? ujx : tjx;
+    d[PairBatch::Tjy * cap + c] = roll ? ujy : tjy;
+    d[PairBatch::Tjz * cap + c] = roll ? ujz : tjz;
+    d[PairBatch::FricC * cap + c] = roll ? diss : 0.0;
+}
+
+// Runs pairContact over contacts [0, n) of a batch, in SIMD lanes where the CPU has them
+// (AVX-512, AVX2; chosen at run time). uniformLaw >= 0: every contact uses that law;
+// otherwise each its own (PairBatch::law). hertz: the normal model of all of them.
+void pairKernel(PairBatch& batch, std::int64_t n, const CompiledLaw* laws, std::int32_t uniformLaw, bool hertz,
+                double dt);
+
+}  // namespace detail
+}  // namespace rockslide::dem
