@@ -72,6 +72,7 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt) {
     const int tid = omp_get_thread_num();
     std::vector<std::int32_t>& touchK = touchScratch[static_cast<std::size_t>(tid)].k;
     std::vector<std::int32_t>& touchI = touchScratch[static_cast<std::size_t>(tid)].i;
+    std::vector<std::uint8_t>& code = touchScratch[static_cast<std::size_t>(tid)].code;
     Vec3 fLoc[kBlock], tLoc[kBlock];  // the block's sums: gravity, own pairs, walls
     WallHit hits[kMaxHits];
     for (int part = tid; part < splitThreads; part += omp_get_num_threads()) {
@@ -86,24 +87,18 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt) {
         }
         touchK.resize(static_cast<std::size_t>(kEnd - kBegin));
         touchI.resize(static_cast<std::size_t>(kEnd - kBegin));
+        code.resize(static_cast<std::size_t>(kEnd - kBegin));
+        detail::touchingPairs(&posr.data()->x, pairI.data(), pairJ.data(), pairTouch.data(), kBegin, kEnd, code.data());
         std::int32_t nTouch = 0;
-        for (std::int64_t i = b * kBlock; i < iEnd; ++i) {
-            const PosR pi = posr[i];
-            for (std::int32_t k = pairStart[i]; k < pairStart[i + 1]; ++k) {
-                const PosR& pj = posr[pairJ[k]];
-                const double dx = pi.x - pj.x, dy = pi.y - pj.y, dz = pi.z - pj.z;
-                const double rs = pi.r + pj.r;
-                const bool touching = dx * dx + dy * dy + dz * dz < rs * rs;
-                const std::uint8_t was = pairTouch[k];
-                pairTouch[k] = touching;
-                if (static_cast<int>(was) > static_cast<int>(touching)) {  // separated (rare)
-                    pairShear[k].setZero();  // the history ends
-                    pairOut[revPos[k]] = {Vec3::Zero(), Vec3::Zero()};
-                }
-                touchK[nTouch] = k;
-                touchI[nTouch] = static_cast<std::int32_t>(i);
-                nTouch += touching;
+        for (std::int32_t k = kBegin; k < kEnd; ++k) {
+            const std::uint8_t c = code[static_cast<std::size_t>(k - kBegin)];
+            if (c & 2) {  // separated (rare): the history ends
+                pairShear[k].setZero();
+                pairOut[revPos[k]] = {Vec3::Zero(), Vec3::Zero()};
             }
+            touchK[nTouch] = k;
+            touchI[nTouch] = pairI[k];
+            nTouch += c & 1;
         }
         // The touching pairs in structure-of-arrays form, the kernel over all of them at once,
         // then their results summed and stored in the contacts' order (ascending i, then j):

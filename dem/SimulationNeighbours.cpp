@@ -343,6 +343,7 @@ void Simulation::Impl::deriveListData(const Simulation& sim, int nt) {
     const auto n = static_cast<std::int64_t>(sim.size());
     if (pairStart.size() != static_cast<std::size_t>(n + 1)) {  // no list yet
         pairConst.clear();
+        pairI.clear();
         pairOut.clear();
         revStart.assign(static_cast<std::size_t>(n + 1), 0);
         revPos.clear();
@@ -350,12 +351,14 @@ void Simulation::Impl::deriveListData(const Simulation& sim, int nt) {
         return;
     }
     pairConst.resize(pairJ.size());
+    pairI.resize(pairJ.size());
 #pragma omp parallel for num_threads(nt) schedule(static)
     for (std::int64_t i = 0; i < n; ++i)
         for (std::int32_t k = pairStart[i]; k < pairStart[i + 1]; ++k) {
             const std::int32_t j = pairJ[k];
             const double mi = sim.m_m[i], mj = sim.m_m[j], ri = sim.m_r[i], rj = sim.m_r[j];
             pairConst[k] = {mi * mj / (mi + mj), ri * rj / (ri + rj)};
+            pairI[k] = static_cast<std::int32_t>(i);
         }
     // Counting sort of the slots by partner; slots are visited in ascending k, i.e. ascending
     // first particle, so each partner's slots come out in ascending i.

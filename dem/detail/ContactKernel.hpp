@@ -244,5 +244,12 @@ template <bool Hertz>
 void pairKernel(PairBatch& batch, std::int64_t n, const CompiledLaw* laws, std::int32_t uniformLaw, bool hertz,
                 double dt);
 
+// Which pairs of list entries [k0, k1) overlap now: |x_i - x_j| < r_i + r_j, from records of
+// (x, y, z, r) per particle (posr, 4 doubles each). Writes code[k - k0] = touching now (bit 0)
+// | touched at the last call but not now (bit 1: the history ends), and the new touching flag
+// to touch[k]. In SIMD lanes like pairKernel.
+void touchingPairs(const double* posr, const std::int32_t* pairI, const std::int32_t* pairJ, std::uint8_t* touch,
+                   std::int64_t k0, std::int64_t k1, std::uint8_t* code);
+
 }  // namespace detail
 }  // namespace rockslide::dem

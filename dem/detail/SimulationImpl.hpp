@@ -93,6 +93,7 @@ struct Simulation::Impl {
     double skin = 0.0;
     std::vector<Vec3> xRef;  // positions at the last build
     std::vector<std::int32_t> pairStart, pairJ;
+    std::vector<std::int32_t> pairI;  // first particle of each slot (derived)
     std::vector<std::int32_t> revStart, revPos;  // transpose of the half list (derived)
     std::vector<std::uint16_t> pairLaw;
     std::vector<Vec3> pairShear;  // incremental shear force on i (history)
@@ -125,6 +126,7 @@ struct Simulation::Impl {
     // between steps so the force evaluation allocates nothing once warm.
     struct TouchScratch {
         std::vector<std::int32_t> k, i;
+        std::vector<std::uint8_t> code;  // touchingPairs() of the block's list entries
         detail::PairBatch batch;
     };
     std::vector<TouchScratch> touchScratch;
@@ -162,7 +164,7 @@ struct Simulation::Impl {
 
     // Rebuilds the neighbour and wall candidate lists if invalid (SimulationNeighbours.cpp).
     void ensureLists(Simulation& sim, int nt);
-    // Derives revStart/revPos, pairConst, the cleared pairOut, the plane candidates and the
+    // Derives pairI, revStart/revPos, pairConst, the cleared pairOut, the plane candidates and the
     // thread partition from pairStart/pairJ and xRef (after a list build or a checkpoint load).
     void deriveListData(const Simulation& sim, int nt);
     // Redraws threadBlock for nt threads from the current lists.
