@@ -8,18 +8,18 @@
 namespace rockslide::dem::detail {
 namespace {
 
-template <bool Hertz>
-[[gnu::always_inline]] inline void runBatch(PairBatch& batch, std::int64_t n, const CompiledLaw* laws, std::int32_t uniformLaw, double dt) {
-    double* d = batch.data.data();
+template <bool Hertz, bool Rolling>
+[[gnu::always_inline]] inline void runBatch(const PairSource& src, std::int64_t n, const CompiledLaw* laws,
+                                            std::int32_t uniformLaw, double dt, PairBatch& batch) {
+    double* out = batch.data.data();
     const std::int64_t cap = batch.cap;
     if (uniformLaw >= 0) {
         const CompiledLaw law = laws[uniformLaw];
 #pragma omp simd
-        for (std::int64_t c = 0; c < n; ++c) pairContact<Hertz>(d, cap, c, law, dt);
+        for (std::int64_t c = 0; c < n; ++c) pairContact<Hertz, Rolling>(src, out, cap, c, law, dt);
     } else {
-        const std::int32_t* lawOf = batch.law.data();
 #pragma omp simd
-        for (std::int64_t c = 0; c < n; ++c) pairContact<Hertz>(d, cap, c, laws[lawOf[c]], dt);
+        for (std::int64_t c = 0; c < n; ++c) pairContact<Hertz, Rolling>(src, out, cap, c, laws[src.law[src.k[c]]], dt);
     }
 }
 
@@ -28,12 +28,17 @@ template <bool Hertz>
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 __attribute__((target_clones("avx512f", "avx2", "default")))
 #endif
-void pairKernel(PairBatch& batch, std::int64_t n, const CompiledLaw* laws, std::int32_t uniformLaw, bool hertz,
-                double dt) {
-    if (hertz)
-        runBatch<true>(batch, n, laws, uniformLaw, dt);
+void pairKernel(const PairSource& src, std::int64_t n, const CompiledLaw* laws, std::int32_t uniformLaw, bool hertz,
+                bool rolling, double dt, PairBatch& batch) {
+    batch.reserve(n);
+    if (hertz && rolling)
+        runBatch<true, true>(src, n, laws, uniformLaw, dt, batch);
+    else if (hertz)
+        runBatch<true, false>(src, n, laws, uniformLaw, dt, batch);
+    else if (rolling)
+        runBatch<false, true>(src, n, laws, uniformLaw, dt, batch);
     else
-        runBatch<false>(batch, n, laws, uniformLaw, dt);
+        runBatch<false, false>(src, n, laws, uniformLaw, dt, batch);
 }
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
@@ -43,10 +48,10 @@ void touchingPairs(const double* posr, const std::int32_t* pairI, const std::int
                    std::int64_t k0, std::int64_t k1, std::uint8_t* code) {
 #pragma omp simd
     for (std::int64_t k = k0; k < k1; ++k) {
-        const double* pi = posr + 4 * static_cast<std::int64_t>(pairI[k]);
-        const double* pj = posr + 4 * static_cast<std::int64_t>(pairJ[k]);
-        const double dx = pi[0] - pj[0], dy = pi[1] - pj[1], dz = pi[2] - pj[2];
-        const double rs = pi[3] + pj[3];
+        const std::int32_t i = pairI[k], j = pairJ[k];  // base[index] form: gathers
+        const double dx = posr[4 * i] - posr[4 * j], dy = posr[4 * i + 1] - posr[4 * j + 1],
+                     dz = posr[4 * i + 2] - posr[4 * j + 2];
+        const double rs = posr[4 * i + 3] + posr[4 * j + 3];
         const std::uint8_t now = dx * dx + dy * dy + dz * dz < rs * rs;
         const std::uint8_t was = touch[k];
         touch[k] = now;

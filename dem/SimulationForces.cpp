@@ -72,6 +72,7 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt) {
     const int tid = omp_get_thread_num();
     std::vector<std::int32_t>& touchK = touchScratch[static_cast<std::size_t>(tid)].k;
     std::vector<std::int32_t>& touchI = touchScratch[static_cast<std::size_t>(tid)].i;
+    std::vector<std::int32_t>& touchJ = touchScratch[static_cast<std::size_t>(tid)].j;
     std::vector<std::uint8_t>& code = touchScratch[static_cast<std::size_t>(tid)].code;
     Vec3 fLoc[kBlock], tLoc[kBlock];  // the block's sums: gravity, own pairs, walls
     WallHit hits[kMaxHits];
@@ -87,6 +88,7 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt) {
         }
         touchK.resize(static_cast<std::size_t>(kEnd - kBegin));
         touchI.resize(static_cast<std::size_t>(kEnd - kBegin));
+        touchJ.resize(static_cast<std::size_t>(kEnd - kBegin));
         code.resize(static_cast<std::size_t>(kEnd - kBegin));
         detail::touchingPairs(&posr.data()->x, pairI.data(), pairJ.data(), pairTouch.data(), kBegin, kEnd, code.data());
         std::int32_t nTouch = 0;
@@ -98,60 +100,32 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt) {
             }
             touchK[nTouch] = k;
             touchI[nTouch] = pairI[k];
+            touchJ[nTouch] = pairJ[k];
             nTouch += c & 1;
         }
-        // The touching pairs in structure-of-arrays form, the kernel over all of them at once,
-        // then their results summed and stored in the contacts' order (ascending i, then j):
-        // i's side is summed here, j's side kept for pass 2.
+        // The kernel over all the block's touching pairs at once (it reads their inputs in
+        // place), then their results summed and stored in the contacts' order (ascending i,
+        // then j): i's side is summed here, j's side kept for pass 2.
+        const detail::PairSource src{touchK.data(),           touchI.data(),        touchJ.data(),
+                                     &posr.data()->x,         &motion.data()->vx,   sim.m_invI.data(),
+                                     pairShear.data()->data(), &pairConst.data()->meff, pairLaw.data()};
         detail::PairBatch& batch = touchScratch[static_cast<std::size_t>(tid)].batch;
-        batch.reserve(nTouch);
-        using F = detail::PairBatch::Field;
-        double* const bd = batch.data.data();
-        const std::int64_t cap = batch.cap;
-        std::int32_t uniformLaw = nTouch > 0 ? pairLaw[touchK[0]] : 0;
-        for (std::int32_t c = 0; c < nTouch; ++c) {
-            const std::int32_t k = touchK[c], i = touchI[c], j = pairJ[k];
-            const PosR &pi = posr[i], &pj = posr[j];
-            const Motion &qi = motion[i], &qj = motion[j];
-            auto put = [bd, cap, c](F f, double v) { bd[f * cap + c] = v; };
-            put(F::Dx, pi.x - pj.x);
-            put(F::Dy, pi.y - pj.y);
-            put(F::Dz, pi.z - pj.z);
-            put(F::Ri, pi.r);
-            put(F::Rj, pj.r);
-            put(F::Vx, qi.vx - qj.vx);
-            put(F::Vy, qi.vy - qj.vy);
-            put(F::Vz, qi.vz - qj.vz);
-            put(F::Wix, qi.wx);
-            put(F::Wiy, qi.wy);
-            put(F::Wiz, qi.wz);
-            put(F::Wjx, qj.wx);
-            put(F::Wjy, qj.wy);
-            put(F::Wjz, qj.wz);
-            const Vec3& s = pairShear[k];
-            put(F::Sx, s.x());
-            put(F::Sy, s.y());
-            put(F::Sz, s.z());
-            put(F::Meff, pairConst[k].meff);
-            put(F::REff, pairConst[k].rEff);
-            put(F::InvI, anyRolling ? sim.m_invI[i] + sim.m_invI[j] : 0.0);
-            batch.law[static_cast<std::size_t>(c)] = pairLaw[k];
-            if (pairLaw[k] != uniformLaw) uniformLaw = -1;
-        }
         if constexpr (Mixed) {
+            batch.reserve(nTouch);
             for (std::int32_t c = 0; c < nTouch; ++c) {
-                const CompiledLaw& law = compiled[batch.law[static_cast<std::size_t>(c)]];
+                const CompiledLaw& law = compiled[pairLaw[touchK[c]]];
                 if (law.hertz)
-                    detail::pairContact<true>(bd, cap, c, law, dt);
+                    detail::pairContact<true, true>(src, batch.data.data(), batch.cap, c, law, dt);
                 else
-                    detail::pairContact<false>(bd, cap, c, law, dt);
+                    detail::pairContact<false, true>(src, batch.data.data(), batch.cap, c, law, dt);
             }
         } else {
-            detail::pairKernel(batch, nTouch, compiled.data(), uniformLaw, Hertz, dt);
+            detail::pairKernel(src, nTouch, compiled.data(), uniformPairLaw, Hertz, anyRolling, dt, batch);
         }
+        using F = detail::PairBatch::Field;
         for (std::int32_t c = 0; c < nTouch; ++c) {
             const std::int32_t k = touchK[c];
-            auto get = [bd, cap, c](F f) { return bd[f * cap + c]; };
+            auto get = [&batch, c](F f) { return batch.get(f, c); };
             const Vec3 force(get(F::Fx), get(F::Fy), get(F::Fz));
             const std::int64_t li = touchI[c] - b * kBlock;
             fLoc[li] += force;

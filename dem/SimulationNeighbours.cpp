@@ -352,6 +352,9 @@ void Simulation::Impl::deriveListData(const Simulation& sim, int nt) {
     }
     pairConst.resize(pairJ.size());
     pairI.resize(pairJ.size());
+    uniformPairLaw = pairLaw.empty() ? 0 : pairLaw[0];
+    for (std::uint16_t law : pairLaw)
+        if (law != uniformPairLaw) uniformPairLaw = -1;
 #pragma omp parallel for num_threads(nt) schedule(static)
     for (std::int64_t i = 0; i < n; ++i)
         for (std::int32_t k = pairStart[i]; k < pairStart[i + 1]; ++k) {

@@ -147,18 +147,22 @@ template <bool Hertz>
     dissipated = rolling ? work : 0.0;
 }
 
-// The touching pairs of a block in structure-of-arrays form: what the kernel reads, gathered
-// from the particle records and pair slots, and what it writes, one entry per contact.
+// Where the pair kernel reads its inputs, in place: contact c is list slot k[c] of particles
+// i[c] and j[c]; the rest is read through those indices (gathers in SIMD code).
+struct PairSource {
+    const std::int32_t *k, *i, *j;
+    const double* posr;       // x, y, z, r per particle (4 doubles)
+    const double* motion;     // vx, vy, vz, wx, wy, wz, -, - per particle (8 doubles)
+    const double* invI;       // 1/I per particle (read only with rolling resistance)
+    const double* shear;      // shear history per slot (3 doubles)
+    const double* pairConst;  // m*, R* per slot (2 doubles)
+    const std::uint16_t* law; // compiled law per slot
+};
+
+// What the pair kernel writes, in structure-of-arrays form, one entry per contact.
 struct PairBatch {
     enum Field : int {
-        // inputs
-        Dx, Dy, Dz,           // x_i - x_j
-        Ri, Rj,               // radii
-        Vx, Vy, Vz,           // v_i - v_j
-        Wix, Wiy, Wiz, Wjx, Wjy, Wjz,
-        Sx, Sy, Sz,           // shear history (updated in place)
-        Meff, REff, InvI,     // effective mass, radius; 1/I_i + 1/I_j (rolling only)
-        // outputs
+        Sx, Sy, Sz,           // updated shear history
         Fx, Fy, Fz,           // force on i
         Tix, Tiy, Tiz,        // torque decrement of i
         Tjx, Tjy, Tjz,        // torque decrement of j
@@ -167,23 +171,25 @@ struct PairBatch {
         kFields
     };
     std::vector<double> data;
-    std::vector<std::int32_t> law;  // compiled law index of each contact
     std::int64_t cap = 0;
     void reserve(std::int64_t n) {
         if (n <= cap) return;
         cap = (n + 63) / 64 * 64;
         data.assign(static_cast<std::size_t>(cap * kFields), 0.0);
-        law.assign(static_cast<std::size_t>(cap), 0);
     }
-    double* field(Field f) { return data.data() + f * cap; }
+    double get(Field f, std::int64_t c) const { return data[static_cast<std::size_t>(f * cap + c)]; }
 };
 
-// Contact c of a batch: geometry (normal, overlap, contact point velocity), the law, the
-// torques with their lever arms r - delta/2, and rolling resistance.
-template <bool Hertz>
-[[gnu::always_inline]] inline void pairContact(double* d, std::int64_t cap, std::int64_t c, const CompiledLaw& law, double dt) {
-    const double dx = d[PairBatch::Dx * cap + c], dy = d[PairBatch::Dy * cap + c], dz = d[PairBatch::Dz * cap + c];
-    const double ri = d[PairBatch::Ri * cap + c], rj = d[PairBatch::Rj * cap + c];
+// Contact c: geometry (normal, overlap, contact point velocity), the law, the torques with
+// their lever arms r - delta/2, and rolling resistance (Rolling: some law has it).
+template <bool Hertz, bool Rolling>
+[[gnu::always_inline]] inline void pairContact(const PairSource& src, double* out, std::int64_t cap,
+                                               std::int64_t c, const CompiledLaw& law, double dt) {
+    // 32-bit indices, base[index] form: what the compiler turns into gathers.
+    const std::int32_t k = src.k[c], i = src.i[c], j = src.j[c];
+    const double* p = src.posr;
+    const double dx = p[4 * i] - p[4 * j], dy = p[4 * i + 1] - p[4 * j + 1], dz = p[4 * i + 2] - p[4 * j + 2];
+    const double ri = p[4 * i + 3], rj = p[4 * j + 3];
     // The same expression as the list filter's, so a pair it kept has a positive overlap.
     const double d2 = dx * dx + dy * dy + dz * dz;
     const double dist = std::sqrt(d2);
@@ -197,52 +203,65 @@ template <bool Hertz>
     in.delta = (ri + rj) - dist;
     const double h = 0.5 * in.delta;
     const double li = ri - h, lj = rj - h;
-    const double wix = d[PairBatch::Wix * cap + c], wiy = d[PairBatch::Wiy * cap + c], wiz = d[PairBatch::Wiz * cap + c];
-    const double wjx = d[PairBatch::Wjx * cap + c], wjy = d[PairBatch::Wjy * cap + c], wjz = d[PairBatch::Wjz * cap + c];
+    const double* q = src.motion;
+    const double wix = q[8 * i + 3], wiy = q[8 * i + 4], wiz = q[8 * i + 5];
+    const double wjx = q[8 * j + 3], wjy = q[8 * j + 4], wjz = q[8 * j + 5];
     const double ax = li * wix + lj * wjx, ay = li * wiy + lj * wjy, az = li * wiz + lj * wjz;
-    in.vx = d[PairBatch::Vx * cap + c] - (ay * in.nz - az * in.ny);
-    in.vy = d[PairBatch::Vy * cap + c] - (az * in.nx - ax * in.nz);
-    in.vz = d[PairBatch::Vz * cap + c] - (ax * in.ny - ay * in.nx);
-    in.rEff = d[PairBatch::REff * cap + c];
-    in.meff = d[PairBatch::Meff * cap + c];
-    in.sx = d[PairBatch::Sx * cap + c];
-    in.sy = d[PairBatch::Sy * cap + c];
-    in.sz = d[PairBatch::Sz * cap + c];
-    ContactOut out;
-    contactLaw<Hertz>(law, in, dt, out);
-    d[PairBatch::Sx * cap + c] = out.sx;
-    d[PairBatch::Sy * cap + c] = out.sy;
-    d[PairBatch::Sz * cap + c] = out.sz;
-    d[PairBatch::Fx * cap + c] = out.fx;
-    d[PairBatch::Fy * cap + c] = out.fy;
-    d[PairBatch::Fz * cap + c] = out.fz;
-    d[PairBatch::FricA * cap + c] = out.fricA;
-    d[PairBatch::FricB * cap + c] = out.fricB;
-    d[PairBatch::Damp * cap + c] = out.damp;
+    in.vx = (q[8 * i] - q[8 * j]) - (ay * in.nz - az * in.ny);
+    in.vy = (q[8 * i + 1] - q[8 * j + 1]) - (az * in.nx - ax * in.nz);
+    in.vz = (q[8 * i + 2] - q[8 * j + 2]) - (ax * in.ny - ay * in.nx);
+    in.meff = src.pairConst[2 * k];
+    in.rEff = src.pairConst[2 * k + 1];
+    in.sx = src.shear[3 * k];
+    in.sy = src.shear[3 * k + 1];
+    in.sz = src.shear[3 * k + 2];
+    ContactOut o;
+    contactLaw<Hertz>(law, in, dt, o);
+    auto put = [out, cap, c](PairBatch::Field f, double v) { out[f * cap + c] = v; };
+    put(PairBatch::Sx, o.sx);
+    put(PairBatch::Sy, o.sy);
+    put(PairBatch::Sz, o.sz);
+    put(PairBatch::Fx, o.fx);
+    put(PairBatch::Fy, o.fy);
+    put(PairBatch::Fz, o.fz);
+    put(PairBatch::FricA, o.fricA);
+    put(PairBatch::FricB, o.fricB);
+    put(PairBatch::Damp, o.damp);
     // n x Ft is the same seen from j (both factors change sign).
-    double tix = li * out.tx, tiy = li * out.ty, tiz = li * out.tz;
-    double tjx = lj * out.tx, tjy = lj * out.ty, tjz = lj * out.tz;
-    double mx, my, mz, diss;
-    const double fn = out.fx * in.nx + out.fy * in.ny + out.fz * in.nz;
-    rollingLaw(law.muR, in.rEff, fn, in.nx, in.ny, in.nz, wix - wjx, wiy - wjy, wiz - wjz, d[PairBatch::InvI * cap + c],
-               dt, mx, my, mz, diss);
-    const bool roll = law.muR > 0.0;  // torque +M on i, -M on j
-    const double uix = tix - mx, uiy = tiy - my, uiz = tiz - mz;
-    const double ujx = tjx + mx, ujy = tjy + my, ujz = tjz + mz;
-    d[PairBatch::Tix * cap + c] = roll ? uix : tix;
-    d[PairBatch::Tiy * cap + c] = roll ? uiy : tiy;
-    d[PairBatch::Tiz * cap + c] = roll ? uiz : tiz;
-    d[PairBatch::Tjx * cap + c] = roll ? ujx : tjx;
-    d[PairBatch::Tjy * cap + c] = roll ? ujy : tjy;
-    d[PairBatch::Tjz * cap + c] = roll ? ujz : tjz;
-    d[PairBatch::FricC * cap + c] = roll ? diss : 0.0;
+    const double tix = li * o.tx, tiy = li * o.ty, tiz = li * o.tz;
+    const double tjx = lj * o.tx, tjy = lj * o.ty, tjz = lj * o.tz;
+    if constexpr (Rolling) {
+        double mx, my, mz, diss;
+        const double fn = o.fx * in.nx + o.fy * in.ny + o.fz * in.nz;
+        rollingLaw(law.muR, in.rEff, fn, in.nx, in.ny, in.nz, wix - wjx, wiy - wjy, wiz - wjz,
+                   src.invI[i] + src.invI[j], dt, mx, my, mz, diss);
+        const bool roll = law.muR > 0.0;  // torque +M on i, -M on j
+        const double uix = tix - mx, uiy = tiy - my, uiz = tiz - mz;
+        const double ujx = tjx + mx, ujy = tjy + my, ujz = tjz + mz;
+        put(PairBatch::Tix, roll ? uix : tix);
+        put(PairBatch::Tiy, roll ? uiy : tiy);
+        put(PairBatch::Tiz, roll ? uiz : tiz);
+        put(PairBatch::Tjx, roll ? ujx : tjx);
+        put(PairBatch::Tjy, roll ? ujy : tjy);
+        put(PairBatch::Tjz, roll ? ujz : tjz);
+        put(PairBatch::FricC, roll ? diss : 0.0);
+    } else {  // no law resists rolling
+        put(PairBatch::Tix, tix);
+        put(PairBatch::Tiy, tiy);
+        put(PairBatch::Tiz, tiz);
+        put(PairBatch::Tjx, tjx);
+        put(PairBatch::Tjy, tjy);
+        put(PairBatch::Tjz, tjz);
+        put(PairBatch::FricC, 0.0);
+    }
 }
 
-// Runs pairContact over contacts [0, n) of a batch, in SIMD lanes where the CPU has them
+// Runs pairContact over contacts [0, n) into batch, in SIMD lanes where the CPU has them
 // (AVX-512, AVX2; chosen at run time). uniformLaw >= 0: every contact uses that law;
-// otherwise each its own (PairBatch::law). hertz: the normal model of all of them.
-void pairKernel(PairBatch& batch, std::int64_t n, const CompiledLaw* laws, std::int32_t uniformLaw, bool hertz,
-                double dt);
+// otherwise each its own (src.law). hertz: the normal model of all of them; rolling: whether
+// any law resists rolling (else src.invI is not read).
+void pairKernel(const PairSource& src, std::int64_t n, const CompiledLaw* laws, std::int32_t uniformLaw, bool hertz,
+                bool rolling, double dt, PairBatch& batch);
 
 // Which pairs of list entries [k0, k1) overlap now: |x_i - x_j| < r_i + r_j, from records of
 // (x, y, z, r) per particle (posr, 4 doubles each). Writes code[k - k0] = touching now (bit 0)

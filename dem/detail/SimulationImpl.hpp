@@ -96,6 +96,7 @@ struct Simulation::Impl {
     std::vector<std::int32_t> pairI;  // first particle of each slot (derived)
     std::vector<std::int32_t> revStart, revPos;  // transpose of the half list (derived)
     std::vector<std::uint16_t> pairLaw;
+    std::int32_t uniformPairLaw = -1;  // the law of every slot if they share one, else -1 (derived)
     std::vector<Vec3> pairShear;  // incremental shear force on i (history)
     std::vector<std::uint8_t> pairTouch;
     // Pass-1 result of a pair for its second particle j: the force on i (on j it is -f) and j's
@@ -122,10 +123,11 @@ struct Simulation::Impl {
         double meff, rEff;
     };
     std::vector<PairConst> pairConst;
-    // Per-thread scratch of the pair pass (touching slots and their first particles), kept
+    // Per-thread scratch of the pair pass (touching slots and their particles, the filter's
+    // codes, the kernel's results), kept
     // between steps so the force evaluation allocates nothing once warm.
-    struct TouchScratch {
-        std::vector<std::int32_t> k, i;
+    struct alignas(64) TouchScratch {  // one cache line of its own per thread (resize writes it)
+        std::vector<std::int32_t> k, i, j;
         std::vector<std::uint8_t> code;  // touchingPairs() of the block's list entries
         detail::PairBatch batch;
     };

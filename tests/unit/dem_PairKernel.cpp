@@ -23,8 +23,9 @@ using F = PairBatch::Field;
 
 // One contact, out of line: no loop for the compiler to run in SIMD lanes.
 template <bool Hertz>
-[[gnu::noinline]] void oneContact(double* d, std::int64_t cap, std::int64_t c, const CompiledLaw& law, double dt) {
-    detail::pairContact<Hertz>(d, cap, c, law, dt);
+[[gnu::noinline]] void oneContact(const detail::PairSource& src, double* out, std::int64_t cap, std::int64_t c,
+                                  const CompiledLaw& law, double dt) {
+    detail::pairContact<Hertz, true>(src, out, cap, c, law, dt);
 }
 
 std::vector<CompiledLaw> makeLaws(bool hertz) {
@@ -44,29 +45,55 @@ std::vector<CompiledLaw> makeLaws(bool hertz) {
     return laws;
 }
 
-// A batch of n contacts, each of a kind chosen by its index.
-PairBatch makeBatch(std::int64_t n, bool hertz, std::mt19937_64& rng) {
+// n contacts, each of a kind chosen by its index, between particles and in list slots numbered
+// out of order (the kernel reads them through indices).
+struct Contacts {
+    std::vector<double> posr, motion, invI;         // per particle
+    std::vector<double> shear, pairConst;           // per slot
+    std::vector<std::uint16_t> law;                 // per slot
+    std::vector<std::int32_t> k, i, j;              // per contact
+    detail::PairSource source() const {
+        return {k.data(), i.data(), j.data(), posr.data(), motion.data(), invI.data(), shear.data(), pairConst.data(),
+                law.data()};
+    }
+};
+
+Contacts makeContacts(std::int64_t n, bool hertz, std::mt19937_64& rng) {
     std::uniform_real_distribution<double> u(-1.0, 1.0);
-    PairBatch b;
-    b.reserve(n);
-    double* d = b.data.data();
-    const std::int64_t cap = b.cap;
-    auto put = [&](F f, std::int64_t c, double v) { d[f * cap + c] = v; };
+    Contacts s;
+    const std::int64_t np = 2 * n;
+    s.posr.assign(static_cast<std::size_t>(4 * np), 0.0);
+    s.motion.assign(static_cast<std::size_t>(8 * np), 0.0);
+    s.invI.assign(static_cast<std::size_t>(np), 0.0);
+    s.shear.assign(static_cast<std::size_t>(3 * n), 0.0);
+    s.pairConst.assign(static_cast<std::size_t>(2 * n), 0.0);
+    s.law.assign(static_cast<std::size_t>(n), 0);
+    for (std::int64_t c = 0; c < n; ++c) {  // slot and particles of contact c: a permutation
+        s.k.push_back(static_cast<std::int32_t>((c * 37) % n));
+        s.i.push_back(static_cast<std::int32_t>((2 * c * 53) % np));
+        s.j.push_back(static_cast<std::int32_t>((2 * c * 53 + 1) % np));
+    }
     for (std::int64_t c = 0; c < n; ++c) {
+        const std::size_t k = static_cast<std::size_t>(s.k[c]), i = static_cast<std::size_t>(s.i[c]),
+                          j = static_cast<std::size_t>(s.j[c]);
         const double ri = 0.5 + 0.2 * u(rng), rj = 0.5 + 0.2 * u(rng);
         const double overlap = (hertz ? 1e-4 : 1e-2) * (1.5 + u(rng));
         double nx = u(rng), ny = u(rng), nz = u(rng);
         const double len = std::sqrt(nx * nx + ny * ny + nz * nz);
         nx /= len, ny /= len, nz /= len;
         const double dist = c % 17 == 3 ? 0.0 : ri + rj - overlap;  // coincident centres
-        put(F::Dx, c, dist * nx);
-        put(F::Dy, c, dist * ny);
-        put(F::Dz, c, dist * nz);
-        put(F::Ri, c, ri);
-        put(F::Rj, c, rj);
-        for (F f : {F::Vx, F::Vy, F::Vz}) put(f, c, 3.0 * u(rng));
-        for (F f : {F::Wix, F::Wiy, F::Wiz}) put(f, c, 2.0 * u(rng));
-        for (F f : {F::Wjx, F::Wjy, F::Wjz}) put(f, c, c % 5 == 1 ? d[(f - 3) * cap + c] : 2.0 * u(rng));  // no rolling
+        const double xi[3] = {100.0 * u(rng), 100.0 * u(rng), 100.0 * u(rng)};
+        for (std::size_t a = 0; a < 3; ++a) {
+            s.posr[4 * i + a] = xi[a];
+            s.posr[4 * j + a] = xi[a] - dist * (a == 0 ? nx : a == 1 ? ny : nz);
+        }
+        s.posr[4 * i + 3] = ri;
+        s.posr[4 * j + 3] = rj;
+        for (std::size_t a = 0; a < 6; ++a) {
+            s.motion[8 * i + a] = (a < 3 ? 3.0 : 2.0) * u(rng);
+            // no relative rolling for every fifth contact
+            s.motion[8 * j + a] = a >= 3 && c % 5 == 1 ? s.motion[8 * i + a] : (a < 3 ? 3.0 : 2.0) * u(rng);
+        }
         // Shear history: none, in the tangent plane, or of a size that slides or sticks.
         const double scale = c % 3 == 0 ? 1e9 : 1e3;
         double sx = scale * u(rng), sy = scale * u(rng), sz = scale * u(rng);
@@ -75,23 +102,23 @@ PairBatch makeBatch(std::int64_t n, bool hertz, std::mt19937_64& rng) {
             const double sn = sx * nx + sy * ny + sz * nz;
             sx -= sn * nx, sy -= sn * ny, sz -= sn * nz;
         }
-        put(F::Sx, c, sx);
-        put(F::Sy, c, sy);
-        put(F::Sz, c, sz);
+        s.shear[3 * k] = sx;
+        s.shear[3 * k + 1] = sy;
+        s.shear[3 * k + 2] = sz;
         const double mi = 1000.0 * (1.0 + 0.5 * u(rng)), mj = 1000.0 * (1.0 + 0.5 * u(rng));
-        put(F::Meff, c, mi * mj / (mi + mj));
-        put(F::REff, c, ri * rj / (ri + rj));
-        put(F::InvI, c, 1.0 / (0.4 * mi * ri * ri) + 1.0 / (0.4 * mj * rj * rj));
-        b.law[static_cast<std::size_t>(c)] = static_cast<std::int32_t>(c % 3);
+        s.pairConst[2 * k] = mi * mj / (mi + mj);
+        s.pairConst[2 * k + 1] = ri * rj / (ri + rj);
+        s.invI[i] = 1.0 / (0.4 * mi * ri * ri);
+        s.invI[j] = 1.0 / (0.4 * mj * rj * rj);
+        s.law[k] = static_cast<std::uint16_t>(c % 3);
     }
-    return b;
+    return s;
 }
 
 void expectSameBits(const PairBatch& a, const PairBatch& b, std::int64_t n) {
     for (int f = 0; f < F::kFields; ++f)
         for (std::int64_t c = 0; c < n; ++c) {
-            const double x = a.data[static_cast<std::size_t>(f * a.cap + c)];
-            const double y = b.data[static_cast<std::size_t>(f * b.cap + c)];
+            const double x = a.get(static_cast<F>(f), c), y = b.get(static_cast<F>(f), c);
             ASSERT_EQ(std::bit_cast<std::uint64_t>(x), std::bit_cast<std::uint64_t>(y))
                 << "field " << f << " contact " << c << ": " << x << " vs " << y;
         }
@@ -105,25 +132,30 @@ TEST_P(PairKernelTest, SimdLanesGiveTheBitsOfOneContactAtATime) {
     const double dt = hertz ? 1e-6 : 1e-4;
     std::mt19937_64 rng(hertz ? 7 : 11);
     const std::int64_t n = 203;  // not a multiple of any vector width: the remainder loop too
-    const PairBatch input = makeBatch(n, hertz, rng);
-    // Every law of its own, then all contacts with law 1.
+    const Contacts contacts = makeContacts(n, hertz, rng);
+    const detail::PairSource src = contacts.source();
+    // Every contact with its own law, then all with law 1.
     for (std::int32_t uniform : {-1, 1}) {
-        PairBatch simd = input, scalar = input;
-        detail::pairKernel(simd, n, laws.data(), uniform, hertz, dt);
+        PairBatch simd, scalar;
+        detail::pairKernel(src, n, laws.data(), uniform, hertz, true, dt, simd);
+        scalar.reserve(n);
         for (std::int64_t c = 0; c < n; ++c) {
-            const CompiledLaw& law = laws[uniform >= 0 ? uniform : scalar.law[static_cast<std::size_t>(c)]];
+            const CompiledLaw& law = laws[uniform >= 0 ? uniform : contacts.law[static_cast<std::size_t>(src.k[c])]];
             if (hertz)
-                oneContact<true>(scalar.data.data(), scalar.cap, c, law, dt);
+                oneContact<true>(src, scalar.data.data(), scalar.cap, c, law, dt);
             else
-                oneContact<false>(scalar.data.data(), scalar.cap, c, law, dt);
+                oneContact<false>(src, scalar.data.data(), scalar.cap, c, law, dt);
         }
         expectSameBits(simd, scalar, n);
         // Some contacts slide and some stick, and the Coulomb limit holds for all.
         int sliding = 0;
         for (std::int64_t c = 0; c < n; ++c) {
-            auto at = [&](F f) { return simd.data[static_cast<std::size_t>(f * simd.cap + c)]; };
-            const CompiledLaw& law = laws[uniform >= 0 ? uniform : simd.law[static_cast<std::size_t>(c)]];
-            const double dx = at(F::Dx), dy = at(F::Dy), dz = at(F::Dz);
+            auto at = [&](F f) { return simd.get(f, c); };
+            const CompiledLaw& law = laws[uniform >= 0 ? uniform : contacts.law[static_cast<std::size_t>(src.k[c])]];
+            const std::size_t i = static_cast<std::size_t>(src.i[c]), j = static_cast<std::size_t>(src.j[c]);
+            const double dx = contacts.posr[4 * i] - contacts.posr[4 * j];
+            const double dy = contacts.posr[4 * i + 1] - contacts.posr[4 * j + 1];
+            const double dz = contacts.posr[4 * i + 2] - contacts.posr[4 * j + 2];
             const double dist = std::sqrt(dx * dx + dy * dy + dz * dz);
             const double nx = dist > 0.0 ? dx / dist : 0.0, ny = dist > 0.0 ? dy / dist : 0.0,
                          nz = dist > 0.0 ? dz / dist : 1.0;
