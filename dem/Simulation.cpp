@@ -542,11 +542,17 @@ double Simulation::bytesPerParticle() const {
     bytes += 5.0 * sizeof(double) * m_r.capacity();
     bytes += 2.0 * sizeof(std::int32_t) * m_material.capacity() + m_flags.capacity();
     bytes += sizeof(Vec3) * s.xRef.capacity();
-    bytes += sizeof(std::int32_t) * (s.pairStart.capacity() + s.pairJ.capacity());
+    bytes += sizeof(std::int32_t) * (s.pairStart.capacity() + s.pairJ.capacity() + s.pairI.capacity());
+    bytes += sizeof(std::int32_t) * (s.revStart.capacity() + s.revPos.capacity());
+    bytes += sizeof(Impl::PairOut) * s.pairOut.capacity() + sizeof(Impl::PairConst) * s.pairConst.capacity();
     bytes += sizeof(std::uint16_t) * s.pairLaw.capacity() + s.pairTouch.capacity();
     bytes += sizeof(Vec3) * s.pairShear.capacity();
     bytes += sizeof(std::int32_t) * (s.wallStart.capacity() + s.wallTri.capacity());
     bytes += sizeof(Vec3) * (s.slotNormal.capacity() + s.slotShear.capacity()) + s.slotCount.capacity();
+    bytes += sizeof(double) * s.slotEnergy.capacity() + sizeof(std::uint32_t) * s.planeMask.capacity();
+    for (const auto& scratch : s.touchScratch)  // the pair pass's per-thread scratch
+        bytes += sizeof(std::int32_t) * (scratch.k.capacity() + scratch.i.capacity() + scratch.j.capacity()) +
+                 scratch.code.capacity() + sizeof(double) * scratch.batch.data.capacity();
     bytes += sizeof(std::int32_t) * (s.cellStart.capacity() + s.cellParticles.capacity());
     bytes += sizeof(Impl::PosR) * s.posr.capacity() + sizeof(Impl::Motion) * s.motion.capacity();
     return bytes / n;
