@@ -9,8 +9,9 @@ namespace rockslide::dem::detail {
 namespace {
 
 template <bool Hertz, bool Rolling>
-[[gnu::always_inline]] inline void runBatch(const PairSource& src, std::int64_t n, const CompiledLaw* laws,
-                                            std::int32_t uniformLaw, double dt, PairBatch& batch) {
+[[gnu::always_inline]] inline void runBatch(const PairSource& src, std::int64_t n,
+                                            const CompiledLaw* laws, std::int32_t uniformLaw,
+                                            double dt, PairBatch& batch) {
     double* out = batch.data.data();
     const std::int64_t cap = batch.cap;
     if (uniformLaw >= 0) {
@@ -19,7 +20,8 @@ template <bool Hertz, bool Rolling>
         for (std::int64_t c = 0; c < n; ++c) pairContact<Hertz, Rolling>(src, out, cap, c, law, dt);
     } else {
 #pragma omp simd
-        for (std::int64_t c = 0; c < n; ++c) pairContact<Hertz, Rolling>(src, out, cap, c, laws[src.law[src.k[c]]], dt);
+        for (std::int64_t c = 0; c < n; ++c)
+            pairContact<Hertz, Rolling>(src, out, cap, c, laws[src.law[src.k[c]]], dt);
     }
 }
 

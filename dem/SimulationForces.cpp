@@ -61,7 +61,7 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt) {
     const WallMesh& mesh = sim.m_mesh;
     const int nPlanes = static_cast<int>(planes.size());
     if (touchScratch.size() < static_cast<std::size_t>(nt)) touchScratch.resize(static_cast<std::size_t>(nt));
-    bool anyRolling = false;  // stage 1/I_i + 1/I_j only if a law resists rolling
+    bool anyRolling = false;  // the kernel reads 1/I only if a law resists rolling
     for (std::size_t k = 0; k < compiled.size(); ++k) anyRolling |= lawSet[k] && compiled[k].muR > 0.0;
     if (blockSeconds.size() != static_cast<std::size_t>(nb)) blockSeconds.assign(static_cast<std::size_t>(nb), 0.0);
     // Pass 1: pairs, each once. First a branch-free sweep over the block's list entries keeps

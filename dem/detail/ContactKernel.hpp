@@ -44,15 +44,16 @@ struct ContactIn {
 };
 
 struct ContactOut {
-    double fx, fy, fz;        // force on i
-    double tx, ty, tz;        // n x Ft (torque on i is -lever * this)
-    double sx, sy, sz;        // updated shear history
-    double fricA, fricB;      // friction tally: -= fricA, then -= fricB (0 when sticking)
-    double damp;              // damping tally: += damp
+    double fx, fy, fz;    // force on i
+    double tx, ty, tz;    // n x Ft (torque on i is -lever * this)
+    double sx, sy, sz;    // updated shear history
+    double fricA, fricB;  // friction tally: -= fricA, then -= fricB (0 when sticking)
+    double damp;          // damping tally: += damp
 };
 
 template <bool Hertz>
-[[gnu::always_inline]] inline void contactLaw(const CompiledLaw& law, const ContactIn& in, double dt, ContactOut& out) {
+[[gnu::always_inline]] inline void contactLaw(const CompiledLaw& law, const ContactIn& in,
+                                              double dt, ContactOut& out) {
     const double nx = in.nx, ny = in.ny, nz = in.nz;
     const double vn = in.vx * nx + in.vy * ny + in.vz * nz;
     const double vtx = in.vx - vn * nx, vty = in.vy - vn * ny, vtz = in.vz - vn * nz;
@@ -92,7 +93,8 @@ template <bool Hertz>
     const double fsn2 = sx * sx + sy * sy + sz * sz;
     const bool slide = fsn2 > lim * lim;
     // Sliding: Fs = mu |Fn| Fs/|Fs|; friction dissipates the work of the tangential force on
-    // the relative motion less what the shear spring stored: D = -Ft.vt dt - (|Fs'|^2 - |Fs|^2) / (2 kt).
+    // the relative motion less what the shear spring stored:
+    //   D = -Ft.vt dt - (|Fs'|^2 - |Fs|^2) / (2 kt).
     const double cut = lim / std::sqrt(fsn2);
     const double gx = sx * cut, gy = sy * cut, gz = sz * cut;
     // Sticking: Ft = Fs - c_t v_t.
@@ -129,9 +131,10 @@ template <bool Hertz>
 // and never reverses the relative rolling. What remains at rest is a creep of the order of the
 // step's own increment, |w_roll| ~ dt x (the unbalanced torque) / I, not an oscillation.
 // Writes M_i and the dissipated work M.w_roll dt (>= 0), both 0 if w_roll = 0.
-[[gnu::always_inline]] inline void rollingLaw(double muR, double rEff, double fn, double nx, double ny, double nz, double wx,
-                       double wy, double wz, double invInertiaSum, double dt, double& mx, double& my,
-                       double& mz, double& dissipated) {
+[[gnu::always_inline]] inline void rollingLaw(double muR, double rEff, double fn, double nx,
+                                              double ny, double nz, double wx, double wy, double wz,
+                                              double invInertiaSum, double dt, double& mx,
+                                              double& my, double& mz, double& dissipated) {
     const double wn = wx * nx + wy * ny + wz * nz;
     const double rx = wx - wn * nx, ry = wy - wn * ny, rz = wz - wn * nz;
     const double w = std::sqrt(rx * rx + ry * ry + rz * rz);
@@ -151,16 +154,17 @@ template <bool Hertz>
 // i[c] and j[c]; the rest is read through those indices (gathers in SIMD code).
 struct PairSource {
     const std::int32_t *k, *i, *j;
-    const double* posr;       // x, y, z, r per particle (4 doubles)
-    const double* motion;     // vx, vy, vz, wx, wy, wz, -, - per particle (8 doubles)
-    const double* invI;       // 1/I per particle (read only with rolling resistance)
-    const double* shear;      // shear history per slot (3 doubles)
-    const double* pairConst;  // m*, R* per slot (2 doubles)
-    const std::uint16_t* law; // compiled law per slot
+    const double* posr;        // x, y, z, r per particle (4 doubles)
+    const double* motion;      // vx, vy, vz, wx, wy, wz, -, - per particle (8 doubles)
+    const double* invI;        // 1/I per particle (read only with rolling resistance)
+    const double* shear;       // shear history per slot (3 doubles)
+    const double* pairConst;   // m*, R* per slot (2 doubles)
+    const std::uint16_t* law;  // compiled law per slot
 };
 
 // What the pair kernel writes, in structure-of-arrays form, one entry per contact.
 struct PairBatch {
+    // clang-format off
     enum Field : int {
         Sx, Sy, Sz,           // updated shear history
         Fx, Fy, Fz,           // force on i
@@ -170,6 +174,7 @@ struct PairBatch {
         Damp,                 // damping tally: += Damp
         kFields
     };
+    // clang-format on
     std::vector<double> data;
     std::int64_t cap = 0;
     void reserve(std::int64_t n) {
@@ -177,7 +182,9 @@ struct PairBatch {
         cap = (n + 63) / 64 * 64;
         data.assign(static_cast<std::size_t>(cap * kFields), 0.0);
     }
-    double get(Field f, std::int64_t c) const { return data[static_cast<std::size_t>(f * cap + c)]; }
+    double get(Field f, std::int64_t c) const {
+        return data[static_cast<std::size_t>(f * cap + c)];
+    }
 };
 
 // Contact c: geometry (normal, overlap, contact point velocity), the law, the torques with
@@ -188,7 +195,8 @@ template <bool Hertz, bool Rolling>
     // 32-bit indices, base[index] form: what the compiler turns into gathers.
     const std::int32_t k = src.k[c], i = src.i[c], j = src.j[c];
     const double* p = src.posr;
-    const double dx = p[4 * i] - p[4 * j], dy = p[4 * i + 1] - p[4 * j + 1], dz = p[4 * i + 2] - p[4 * j + 2];
+    const double dx = p[4 * i] - p[4 * j], dy = p[4 * i + 1] - p[4 * j + 1],
+                 dz = p[4 * i + 2] - p[4 * j + 2];
     const double ri = p[4 * i + 3], rj = p[4 * j + 3];
     // The same expression as the list filter's, so a pair it kept has a positive overlap.
     const double d2 = dx * dx + dy * dy + dz * dz;
@@ -260,15 +268,15 @@ template <bool Hertz, bool Rolling>
 // (AVX-512, AVX2; chosen at run time). uniformLaw >= 0: every contact uses that law;
 // otherwise each its own (src.law). hertz: the normal model of all of them; rolling: whether
 // any law resists rolling (else src.invI is not read).
-void pairKernel(const PairSource& src, std::int64_t n, const CompiledLaw* laws, std::int32_t uniformLaw, bool hertz,
-                bool rolling, double dt, PairBatch& batch);
+void pairKernel(const PairSource& src, std::int64_t n, const CompiledLaw* laws,
+                std::int32_t uniformLaw, bool hertz, bool rolling, double dt, PairBatch& batch);
 
 // Which pairs of list entries [k0, k1) overlap now: |x_i - x_j| < r_i + r_j, from records of
 // (x, y, z, r) per particle (posr, 4 doubles each). Writes code[k - k0] = touching now (bit 0)
 // | touched at the last call but not now (bit 1: the history ends), and the new touching flag
 // to touch[k]. In SIMD lanes like pairKernel.
-void touchingPairs(const double* posr, const std::int32_t* pairI, const std::int32_t* pairJ, std::uint8_t* touch,
-                   std::int64_t k0, std::int64_t k1, std::uint8_t* code);
+void touchingPairs(const double* posr, const std::int32_t* pairI, const std::int32_t* pairJ,
+                   std::uint8_t* touch, std::int64_t k0, std::int64_t k1, std::uint8_t* code);
 
 }  // namespace detail
 }  // namespace rockslide::dem

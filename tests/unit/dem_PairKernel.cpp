@@ -23,16 +23,17 @@ using F = PairBatch::Field;
 
 // One contact, out of line: no loop for the compiler to run in SIMD lanes.
 template <bool Hertz>
-[[gnu::noinline]] void oneContact(const detail::PairSource& src, double* out, std::int64_t cap, std::int64_t c,
-                                  const CompiledLaw& law, double dt) {
+[[gnu::noinline]] void oneContact(const detail::PairSource& src, double* out, std::int64_t cap,
+                                  std::int64_t c, const CompiledLaw& law, double dt) {
     detail::pairContact<Hertz, true>(src, out, cap, c, law, dt);
 }
 
 std::vector<CompiledLaw> makeLaws(bool hertz) {
     std::vector<CompiledLaw> laws;
     for (int k = 0; k < 3; ++k) {
-        ContactLaw law = hertz ? ContactLaw::hertzMindlin(7e10, 0.3, 7e10, 0.3, 0.3 + 0.1 * k, 0.5)
-                               : ContactLaw::linear(2e8 * (k + 1), 1e8 * (k + 1), 0.35 + 0.1 * k, 0.3);
+        ContactLaw law =
+            hertz ? ContactLaw::hertzMindlin(7e10, 0.3, 7e10, 0.3, 0.3 + 0.1 * k, 0.5)
+                  : ContactLaw::linear(2e8 * (k + 1), 1e8 * (k + 1), 0.35 + 0.1 * k, 0.3);
         if (k == 1) {  // mass-proportional damping, no shear damping, rolling resistance
             law.damping = DampingModel::MassProportional;
             law.dampingRate = 200.0;
@@ -48,13 +49,13 @@ std::vector<CompiledLaw> makeLaws(bool hertz) {
 // n contacts, each of a kind chosen by its index, between particles and in list slots numbered
 // out of order (the kernel reads them through indices).
 struct Contacts {
-    std::vector<double> posr, motion, invI;         // per particle
-    std::vector<double> shear, pairConst;           // per slot
-    std::vector<std::uint16_t> law;                 // per slot
-    std::vector<std::int32_t> k, i, j;              // per contact
+    std::vector<double> posr, motion, invI;  // per particle
+    std::vector<double> shear, pairConst;    // per slot
+    std::vector<std::uint16_t> law;          // per slot
+    std::vector<std::int32_t> k, i, j;       // per contact
     detail::PairSource source() const {
-        return {k.data(), i.data(), j.data(), posr.data(), motion.data(), invI.data(), shear.data(), pairConst.data(),
-                law.data()};
+        return {k.data(),    i.data(),     j.data(),         posr.data(), motion.data(),
+                invI.data(), shear.data(), pairConst.data(), law.data()};
     }
 };
 
@@ -74,7 +75,8 @@ Contacts makeContacts(std::int64_t n, bool hertz, std::mt19937_64& rng) {
         s.j.push_back(static_cast<std::int32_t>((2 * c * 53 + 1) % np));
     }
     for (std::int64_t c = 0; c < n; ++c) {
-        const std::size_t k = static_cast<std::size_t>(s.k[c]), i = static_cast<std::size_t>(s.i[c]),
+        const std::size_t k = static_cast<std::size_t>(s.k[c]),
+                          i = static_cast<std::size_t>(s.i[c]),
                           j = static_cast<std::size_t>(s.j[c]);
         const double ri = 0.5 + 0.2 * u(rng), rj = 0.5 + 0.2 * u(rng);
         const double overlap = (hertz ? 1e-4 : 1e-2) * (1.5 + u(rng));
@@ -92,7 +94,8 @@ Contacts makeContacts(std::int64_t n, bool hertz, std::mt19937_64& rng) {
         for (std::size_t a = 0; a < 6; ++a) {
             s.motion[8 * i + a] = (a < 3 ? 3.0 : 2.0) * u(rng);
             // no relative rolling for every fifth contact
-            s.motion[8 * j + a] = a >= 3 && c % 5 == 1 ? s.motion[8 * i + a] : (a < 3 ? 3.0 : 2.0) * u(rng);
+            s.motion[8 * j + a] =
+                a >= 3 && c % 5 == 1 ? s.motion[8 * i + a] : (a < 3 ? 3.0 : 2.0) * u(rng);
         }
         // Shear history: none, in the tangent plane, or of a size that slides or sticks.
         const double scale = c % 3 == 0 ? 1e9 : 1e3;
@@ -140,7 +143,8 @@ TEST_P(PairKernelTest, SimdLanesGiveTheBitsOfOneContactAtATime) {
         detail::pairKernel(src, n, laws.data(), uniform, hertz, true, dt, simd);
         scalar.reserve(n);
         for (std::int64_t c = 0; c < n; ++c) {
-            const CompiledLaw& law = laws[uniform >= 0 ? uniform : contacts.law[static_cast<std::size_t>(src.k[c])]];
+            const CompiledLaw& law =
+                laws[uniform >= 0 ? uniform : contacts.law[static_cast<std::size_t>(src.k[c])]];
             if (hertz)
                 oneContact<true>(src, scalar.data.data(), scalar.cap, c, law, dt);
             else
@@ -151,8 +155,10 @@ TEST_P(PairKernelTest, SimdLanesGiveTheBitsOfOneContactAtATime) {
         int sliding = 0;
         for (std::int64_t c = 0; c < n; ++c) {
             auto at = [&](F f) { return simd.get(f, c); };
-            const CompiledLaw& law = laws[uniform >= 0 ? uniform : contacts.law[static_cast<std::size_t>(src.k[c])]];
-            const std::size_t i = static_cast<std::size_t>(src.i[c]), j = static_cast<std::size_t>(src.j[c]);
+            const CompiledLaw& law =
+                laws[uniform >= 0 ? uniform : contacts.law[static_cast<std::size_t>(src.k[c])]];
+            const std::size_t i = static_cast<std::size_t>(src.i[c]),
+                              j = static_cast<std::size_t>(src.j[c]);
             const double dx = contacts.posr[4 * i] - contacts.posr[4 * j];
             const double dy = contacts.posr[4 * i + 1] - contacts.posr[4 * j + 1];
             const double dz = contacts.posr[4 * i + 2] - contacts.posr[4 * j + 2];
@@ -178,7 +184,9 @@ TEST_P(PairKernelTest, SimdLanesGiveTheBitsOfOneContactAtATime) {
 }
 
 INSTANTIATE_TEST_SUITE_P(LinearAndHertz, PairKernelTest, testing::Values(false, true),
-                         [](const testing::TestParamInfo<bool>& p) { return p.param ? "Hertz" : "Linear"; });
+                         [](const testing::TestParamInfo<bool>& p) {
+                             return p.param ? "Hertz" : "Linear";
+                         });
 
 }  // namespace
 }  // namespace rockslide::dem
