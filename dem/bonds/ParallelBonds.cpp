@@ -26,25 +26,40 @@ Section section(double rBar) {
     return {kPi * r2, kPi * r2 * r2 / 4.0, kPi * r2 * r2 / 2.0};
 }
 
-// Turns a vector lying in the old bond plane into the new one: the smallest rotation taking
+// Turns vectors lying in the old bond plane into the new one: the smallest rotation taking
 // nOld to nNew, then the mean spin of the two particles about the new normal (PFC's update
 // of the stored shear force, Itasca PFC3D manual, "contact force update"). The result is
-// projected on the new plane so round-off cannot build a normal component.
-Vec3 turnWithPlane(const Vec3& v, const Vec3& nOld, const Vec3& nNew, double spin) {
-    Vec3 out = v;
-    const Vec3 axis = nOld.cross(nNew);
-    const double s = axis.norm();
-    if (s > 1e-14) {
-        const double c = std::clamp(nOld.dot(nNew), -1.0, 1.0);
-        const Vec3 k = axis / s;
-        out = v * c + k.cross(v) * s + k * (k.dot(v)) * (1.0 - c);
+// projected on the new plane so round-off cannot build a normal component. The rotation is
+// set up once per bond and step (its axis, and the cosine and sine of both angles) and then
+// applied to the shear force and the bending moment.
+class PlaneTurn {
+public:
+    PlaneTurn(const Vec3& nOld, const Vec3& nNew, double spin) : m_n(nNew) {
+        const Vec3 axis = nOld.cross(nNew);
+        m_s = axis.norm();
+        m_tilt = m_s > 1e-14;
+        if (m_tilt) {
+            m_c = std::clamp(nOld.dot(nNew), -1.0, 1.0);
+            m_k = axis / m_s;
+        }
+        m_spin = spin != 0.0;
+        if (m_spin) {
+            m_cs = std::cos(spin);
+            m_sn = std::sin(spin);
+        }
     }
-    if (spin != 0.0) {
-        const double cs = std::cos(spin), sn = std::sin(spin);
-        out = out * cs + nNew.cross(out) * sn + nNew * (nNew.dot(out)) * (1.0 - cs);
+    Vec3 operator()(const Vec3& v) const {
+        Vec3 out = v;
+        if (m_tilt) out = v * m_c + m_k.cross(v) * m_s + m_k * (m_k.dot(v)) * (1.0 - m_c);
+        if (m_spin) out = out * m_cs + m_n.cross(out) * m_sn + m_n * (m_n.dot(out)) * (1.0 - m_cs);
+        return out - m_n * m_n.dot(out);
     }
-    return out - nNew * nNew.dot(out);
-}
+
+private:
+    Vec3 m_n, m_k = Vec3::Zero();
+    double m_s = 0.0, m_c = 1.0, m_cs = 1.0, m_sn = 0.0;
+    bool m_tilt = false, m_spin = false;
+};
 
 template <typename T>
 void put(std::ostream& out, const T& v) {
@@ -144,8 +159,9 @@ void ParallelBonds::step(const BondParticleView& p, double time, double dt, int 
         const Vec3& wB = p.angularVelocity[s.b];
 
         const double spin = 0.5 * (wA + wB).dot(n) * dt;
-        s.shearForce = turnWithPlane(s.shearForce, s.normal, n, spin);
-        s.bendMoment = turnWithPlane(s.bendMoment, s.normal, n, spin);
+        const PlaneTurn turn(s.normal, n, spin);
+        s.shearForce = turn(s.shearForce);
+        s.bendMoment = turn(s.bendMoment);
         s.normal = n;
 
         // The velocities describe the motion over the step just taken, so the relative motion
