@@ -551,8 +551,8 @@ double Simulation::bytesPerParticle() const {
     bytes += sizeof(Vec3) * (s.slotNormal.capacity() + s.slotShear.capacity()) + s.slotCount.capacity();
     bytes += sizeof(double) * s.slotEnergy.capacity() + sizeof(std::uint32_t) * s.planeMask.capacity();
     for (const auto& scratch : s.touchScratch)  // the pair pass's per-thread scratch
-        bytes += sizeof(std::int32_t) * (scratch.k.capacity() + scratch.i.capacity() + scratch.j.capacity()) +
-                 scratch.code.capacity() + sizeof(double) * scratch.batch.data.capacity();
+        bytes += sizeof(std::int32_t) * scratch.k.capacity() + scratch.code.capacity() +
+                 sizeof(double) * scratch.batch.data.capacity();
     bytes += sizeof(std::int32_t) * (s.cellStart.capacity() + s.cellParticles.capacity());
     bytes += sizeof(Impl::PosR) * s.posr.capacity() + sizeof(Impl::Motion) * s.motion.capacity();
     return bytes / n;

@@ -71,8 +71,6 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt) {
     {
     const int tid = omp_get_thread_num();
     std::vector<std::int32_t>& touchK = touchScratch[static_cast<std::size_t>(tid)].k;
-    std::vector<std::int32_t>& touchI = touchScratch[static_cast<std::size_t>(tid)].i;
-    std::vector<std::int32_t>& touchJ = touchScratch[static_cast<std::size_t>(tid)].j;
     std::vector<std::uint8_t>& code = touchScratch[static_cast<std::size_t>(tid)].code;
     Vec3 fLoc[kBlock], tLoc[kBlock];  // the block's sums: gravity, own pairs, walls
     WallHit hits[kMaxHits];
@@ -87,8 +85,6 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt) {
             tLoc[i - b * kBlock].setZero();
         }
         touchK.resize(static_cast<std::size_t>(kEnd - kBegin));
-        touchI.resize(static_cast<std::size_t>(kEnd - kBegin));
-        touchJ.resize(static_cast<std::size_t>(kEnd - kBegin));
         code.resize(static_cast<std::size_t>(kEnd - kBegin));
         detail::touchingPairs(&posr.data()->x, pairI.data(), pairJ.data(), pairTouch.data(), kBegin, kEnd, code.data());
         std::int32_t nTouch = 0;
@@ -99,14 +95,12 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt) {
                 pairOut[revPos[k]] = {Vec3::Zero(), Vec3::Zero()};
             }
             touchK[nTouch] = k;
-            touchI[nTouch] = pairI[k];
-            touchJ[nTouch] = pairJ[k];
             nTouch += c & 1;
         }
         // The kernel over all the block's touching pairs at once (it reads their inputs in
         // place), then their results summed and stored in the contacts' order (ascending i,
         // then j): i's side is summed here, j's side kept for pass 2.
-        const detail::PairSource src{touchK.data(),           touchI.data(),        touchJ.data(),
+        const detail::PairSource src{touchK.data(),           pairI.data(),         pairJ.data(),
                                      &posr.data()->x,         &motion.data()->vx,   sim.m_invI.data(),
                                      pairShear.data()->data(), &pairConst.data()->meff, pairLaw.data()};
         detail::PairBatch& batch = touchScratch[static_cast<std::size_t>(tid)].batch;
@@ -127,7 +121,7 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt) {
             const std::int32_t k = touchK[c];
             auto get = [&batch, c](F f) { return batch.get(f, c); };
             const Vec3 force(get(F::Fx), get(F::Fy), get(F::Fz));
-            const std::int64_t li = touchI[c] - b * kBlock;
+            const std::int64_t li = pairI[k] - b * kBlock;
             fLoc[li] += force;
             tLoc[li] -= Vec3(get(F::Tix), get(F::Tiy), get(F::Tiz));
             pairOut[revPos[k]] = {force, Vec3(get(F::Tjx), get(F::Tjy), get(F::Tjz))};

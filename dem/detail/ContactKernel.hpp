@@ -150,8 +150,8 @@ template <bool Hertz>
     dissipated = rolling ? work : 0.0;
 }
 
-// Where the pair kernel reads its inputs, in place: contact c is list slot k[c] of particles
-// i[c] and j[c]; the rest is read through those indices (gathers in SIMD code).
+// Where the pair kernel reads its inputs, in place: contact c is list slot k[c], of particles
+// i[k] and j[k]; the rest is read through those indices (gathers in SIMD code).
 struct PairSource {
     const std::int32_t *k, *i, *j;
     const double* posr;        // x, y, z, r per particle (4 doubles)
@@ -193,7 +193,7 @@ template <bool Hertz, bool Rolling>
 [[gnu::always_inline]] inline void pairContact(const PairSource& src, double* out, std::int64_t cap,
                                                std::int64_t c, const CompiledLaw& law, double dt) {
     // 32-bit indices, base[index] form: what the compiler turns into gathers.
-    const std::int32_t k = src.k[c], i = src.i[c], j = src.j[c];
+    const std::int32_t k = src.k[c], i = src.i[k], j = src.j[k];
     const double* p = src.posr;
     const double dx = p[4 * i] - p[4 * j], dy = p[4 * i + 1] - p[4 * j + 1],
                  dz = p[4 * i + 2] - p[4 * j + 2];

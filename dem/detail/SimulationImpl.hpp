@@ -123,11 +123,10 @@ struct Simulation::Impl {
         double meff, rEff;
     };
     std::vector<PairConst> pairConst;
-    // Per-thread scratch of the pair pass (touching slots and their particles, the filter's
-    // codes, the kernel's results), kept
-    // between steps so the force evaluation allocates nothing once warm.
+    // Per-thread scratch of the pair pass (touching slots, the filter's codes, the kernel's
+    // results), kept between steps so the force evaluation allocates nothing once warm.
     struct alignas(64) TouchScratch {  // one cache line of its own per thread (resize writes it)
-        std::vector<std::int32_t> k, i, j;
+        std::vector<std::int32_t> k;
         std::vector<std::uint8_t> code;  // touchingPairs() of the block's list entries
         detail::PairBatch batch;
     };

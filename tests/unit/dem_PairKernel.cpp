@@ -52,7 +52,8 @@ struct Contacts {
     std::vector<double> posr, motion, invI;  // per particle
     std::vector<double> shear, pairConst;    // per slot
     std::vector<std::uint16_t> law;          // per slot
-    std::vector<std::int32_t> k, i, j;       // per contact
+    std::vector<std::int32_t> i, j;          // per slot: its particles
+    std::vector<std::int32_t> k;             // per contact: its slot
     detail::PairSource source() const {
         return {k.data(),    i.data(),     j.data(),         posr.data(), motion.data(),
                 invI.data(), shear.data(), pairConst.data(), law.data()};
@@ -69,15 +70,18 @@ Contacts makeContacts(std::int64_t n, bool hertz, std::mt19937_64& rng) {
     s.shear.assign(static_cast<std::size_t>(3 * n), 0.0);
     s.pairConst.assign(static_cast<std::size_t>(2 * n), 0.0);
     s.law.assign(static_cast<std::size_t>(n), 0);
-    for (std::int64_t c = 0; c < n; ++c) {  // slot and particles of contact c: a permutation
-        s.k.push_back(static_cast<std::int32_t>((c * 37) % n));
-        s.i.push_back(static_cast<std::int32_t>((2 * c * 53) % np));
-        s.j.push_back(static_cast<std::int32_t>((2 * c * 53 + 1) % np));
+    s.i.assign(static_cast<std::size_t>(n), 0);
+    s.j.assign(static_cast<std::size_t>(n), 0);
+    for (std::int64_t c = 0; c < n; ++c) {  // slot of contact c, and its particles: permutations
+        const auto k = static_cast<std::size_t>((c * 37) % n);
+        s.k.push_back(static_cast<std::int32_t>(k));
+        s.i[k] = static_cast<std::int32_t>((2 * c * 53) % np);
+        s.j[k] = static_cast<std::int32_t>((2 * c * 53 + 1) % np);
     }
     for (std::int64_t c = 0; c < n; ++c) {
         const std::size_t k = static_cast<std::size_t>(s.k[c]),
-                          i = static_cast<std::size_t>(s.i[c]),
-                          j = static_cast<std::size_t>(s.j[c]);
+                          i = static_cast<std::size_t>(s.i[k]),
+                          j = static_cast<std::size_t>(s.j[k]);
         const double ri = 0.5 + 0.2 * u(rng), rj = 0.5 + 0.2 * u(rng);
         const double overlap = (hertz ? 1e-4 : 1e-2) * (1.5 + u(rng));
         double nx = u(rng), ny = u(rng), nz = u(rng);
@@ -157,8 +161,8 @@ TEST_P(PairKernelTest, SimdLanesGiveTheBitsOfOneContactAtATime) {
             auto at = [&](F f) { return simd.get(f, c); };
             const CompiledLaw& law =
                 laws[uniform >= 0 ? uniform : contacts.law[static_cast<std::size_t>(src.k[c])]];
-            const std::size_t i = static_cast<std::size_t>(src.i[c]),
-                              j = static_cast<std::size_t>(src.j[c]);
+            const std::size_t i = static_cast<std::size_t>(src.i[src.k[c]]),
+                              j = static_cast<std::size_t>(src.j[src.k[c]]);
             const double dx = contacts.posr[4 * i] - contacts.posr[4 * j];
             const double dy = contacts.posr[4 * i + 1] - contacts.posr[4 * j + 1];
             const double dz = contacts.posr[4 * i + 2] - contacts.posr[4 * j + 2];
