@@ -191,12 +191,15 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt) {
                 hits[nh++] = {cp.point, nrm, dist, topo.triMaterial[tri], kind, id};
             }
             if (nh > 1) {
-                // Deterministic order: faces/planes, edges, vertices; then nearest first.
-                std::sort(hits, hits + nh, [](const WallHit& a, const WallHit& b) {
+                // Deterministic order: faces/planes, edges, vertices; then nearest first. An
+                // insertion sort: nh is 2 or 3 (std::sort's set-up cost more than the sort).
+                auto before = [](const WallHit& a, const WallHit& b) {
                     if (a.kind != b.kind) return a.kind < b.kind;
                     if (a.dist != b.dist) return a.dist < b.dist;
                     return a.id < b.id;
-                });
+                };
+                for (int h = 1; h < nh; ++h)
+                    for (int a = h; a > 0 && before(hits[a], hits[a - 1]); --a) std::swap(hits[a], hits[a - 1]);
                 // One contact per contact point: a sphere on a shared edge or vertex sees the same
                 // point from each triangle.
                 const double tol2 = 1e-10 * r2;
