@@ -3,7 +3,6 @@
 // multiversioning). Without fused multiply-add (-ffp-contract=off on this library) every
 // version does the same IEEE operations per contact, so all of them give the same bits.
 #include "dem/detail/ContactKernel.hpp"
-#include "dem/detail/SimulationImpl.hpp"
 
 namespace rockslide::dem::detail {
 namespace {
