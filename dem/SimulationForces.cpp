@@ -54,15 +54,13 @@ double springEnergy(const CompiledLaw& law, double delta, double rEff, const Vec
 }  // namespace
 
 template <bool Hertz, bool Mixed>
-void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt) {
+void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt, bool anyRolling) {
     const auto n = static_cast<std::int64_t>(sim.size());
     const std::int64_t nb = (n + kBlock - 1) / kBlock;
     const Vec3 g = sim.m_settings.gravity;
     const WallMesh& mesh = sim.m_mesh;
     const int nPlanes = static_cast<int>(planes.size());
     if (touchScratch.size() < static_cast<std::size_t>(nt)) touchScratch.resize(static_cast<std::size_t>(nt));
-    bool anyRolling = false;  // the kernel reads 1/I only if a law resists rolling
-    for (std::size_t k = 0; k < compiled.size(); ++k) anyRolling |= lawSet[k] && compiled[k].muR > 0.0;
     if (blockSeconds.size() != static_cast<std::size_t>(nb)) blockSeconds.assign(static_cast<std::size_t>(nb), 0.0);
     // Pass 1: pairs, each once. First a branch-free sweep over the block's list entries keeps
     // the touching ones (most entries are not touching, and an unpredictable branch per entry
@@ -318,15 +316,19 @@ void Simulation::Impl::computeForces(Simulation& sim, int nt, double stepDt) {
     }
     motionFresh = false;
     // One kernel per model combination, chosen here, outside the loops.
-    bool anyHertz = false, anyLinear = false;
+    // anyRolling: the pair kernel reads 1/I only if a law resists rolling.
+    bool anyHertz = false, anyLinear = false, anyRolling = false;
     for (std::size_t k = 0; k < compiled.size(); ++k)
-        if (lawSet[k]) (compiled[k].hertz ? anyHertz : anyLinear) = true;
+        if (lawSet[k]) {
+            (compiled[k].hertz ? anyHertz : anyLinear) = true;
+            anyRolling |= compiled[k].muR > 0.0;
+        }
     if (anyHertz && anyLinear)
-        forcePass<false, true>(sim, nt, dt);
+        forcePass<false, true>(sim, nt, dt, anyRolling);
     else if (anyHertz)
-        forcePass<true, false>(sim, nt, dt);
+        forcePass<true, false>(sim, nt, dt, anyRolling);
     else
-        forcePass<false, false>(sim, nt, dt);
+        forcePass<false, false>(sim, nt, dt, anyRolling);
     for (std::int64_t b = 0; b < nb; ++b) {
         dissFriction += blockFriction[b];
         dissDamping += blockDamping[b];

@@ -190,7 +190,7 @@ struct Simulation::Impl {
     // stepDt: the time since the last evaluation (shear increments, dissipation); 0 at start.
     void computeForces(Simulation& sim, int nt, double stepDt);
     template <bool Hertz, bool Mixed>
-    void forcePass(Simulation& sim, int nt, double dt);
+    void forcePass(Simulation& sim, int nt, double dt, bool anyRolling);
     double elasticEnergy(const Simulation& sim) const;
 };
 
