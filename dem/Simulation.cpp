@@ -554,6 +554,12 @@ double Simulation::bytesPerParticle() const {
         bytes += sizeof(std::int32_t) * scratch.k.capacity() + scratch.code.capacity() +
                  sizeof(double) * scratch.batch.data.capacity();
     bytes += sizeof(std::int32_t) * (s.cellStart.capacity() + s.cellParticles.capacity());
+    const Impl::ListScratch& ls = s.listScratch;  // what a list build keeps between builds
+    bytes += sizeof(std::int32_t) * (ls.oldStart.capacity() + ls.oldJ.capacity() + ls.cellOf.capacity() +
+                                     ls.fill.capacity()) +
+             sizeof(Vec3) * ls.oldShear.capacity() + ls.oldTouch.capacity() +
+             sizeof(std::int64_t) * ls.offset.capacity() + sizeof(int) * ls.owner.capacity();
+    for (const auto& buf : ls.buffers) bytes += sizeof(std::int32_t) * buf.capacity();
     bytes += sizeof(Impl::PosR) * s.posr.capacity() + sizeof(Impl::Motion) * s.motion.capacity();
     return bytes / n;
 }

@@ -187,7 +187,9 @@ struct ParticleGrid {
     std::int64_t nx = 1, ny = 1, nz = 1;
     std::vector<std::int32_t> start, items;
 
-    void build(std::span<const Vec3> x, double cellSize) {
+    // cellOf, fill: scratch (kept by the caller between builds).
+    void build(std::span<const Vec3> x, double cellSize, std::vector<std::int32_t>& cellOf,
+               std::vector<std::int32_t>& fill) {
         const auto n = static_cast<std::int64_t>(x.size());
         lo = Vec3::Constant(std::numeric_limits<double>::infinity());
         Vec3 hi = -lo;
@@ -208,15 +210,19 @@ struct ParticleGrid {
         ny = static_cast<std::int64_t>(std::floor((hi.y() - lo.y()) / cell)) + 1;
         nz = static_cast<std::int64_t>(std::floor((hi.z() - lo.z()) / cell)) + 1;
         start.assign(static_cast<std::size_t>(nx * ny * nz + 1), 0);
-        std::vector<std::int32_t> cellOf(static_cast<std::size_t>(n));
+        cellOf.resize(static_cast<std::size_t>(n));
         for (std::int64_t i = 0; i < n; ++i) {
             cellOf[i] = static_cast<std::int32_t>(index(x[i]));
             ++start[cellOf[i] + 1];
         }
         for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
         items.resize(static_cast<std::size_t>(n));
-        std::vector<std::int32_t> fill(start.begin(), start.end() - 1);
+        fill.assign(start.begin(), start.end() - 1);
         for (std::int64_t i = 0; i < n; ++i) items[fill[cellOf[i]]++] = static_cast<std::int32_t>(i);
+    }
+    void build(std::span<const Vec3> x, double cellSize) {
+        std::vector<std::int32_t> cellOf, fill;
+        build(x, cellSize, cellOf, fill);
     }
     std::int64_t coord(double v, double l, std::int64_t m) const {
         return std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor((v - l) / cell)), 0, m - 1);
@@ -240,18 +246,23 @@ struct ParticleGrid {
 };
 
 // Builds a CSR list (start, items) from per-particle candidate lists computed in parallel
-// (each particle's list is independent of the thread count, so is the result).
+// (each particle's list is independent of the thread count, so is the result), in the
+// scratch arrays of `scratch`.
 template <class Fill>
 void buildCsr(std::int64_t n, int nt, std::vector<std::int32_t>& start,
-              std::vector<std::int32_t>& items, Fill&& fill) {
+              std::vector<std::int32_t>& items, Simulation::Impl::ListScratch& scratch, Fill&& fill) {
     start.assign(static_cast<std::size_t>(n + 1), 0);
-    std::vector<std::vector<std::int32_t>> buffers(static_cast<std::size_t>(nt));
-    std::vector<std::int64_t> offset(static_cast<std::size_t>(n));
-    std::vector<int> owner(static_cast<std::size_t>(n));
+    auto& buffers = scratch.buffers;
+    auto& offset = scratch.offset;
+    auto& owner = scratch.owner;
+    buffers.resize(static_cast<std::size_t>(nt));
+    offset.resize(static_cast<std::size_t>(n));
+    owner.resize(static_cast<std::size_t>(n));
 #pragma omp parallel num_threads(nt)
     {
         const int tid = omp_get_thread_num();
         auto& buf = buffers[tid];
+        buf.clear();
         std::vector<std::int32_t> local;
 #pragma omp for schedule(dynamic, 256)
         for (std::int64_t i = 0; i < n; ++i) {
@@ -264,6 +275,7 @@ void buildCsr(std::int64_t n, int nt, std::vector<std::int32_t>& start,
         }
     }
     for (std::int64_t i = 0; i < n; ++i) start[i + 1] += start[i];
+    reserveFor(items, static_cast<std::size_t>(start[n]));
     items.resize(static_cast<std::size_t>(start[n]));
 #pragma omp parallel for num_threads(nt) schedule(static)
     for (std::int64_t i = 0; i < n; ++i) {
@@ -280,16 +292,24 @@ void Simulation::Impl::ensureLists(Simulation& sim, int nt) {
     const auto n = static_cast<std::int64_t>(sim.size());
     double rMax = 0.0;
     for (double r : sim.m_r) rMax = std::max(rMax, r);
+    ListScratch& scratch = listScratch;
     detail::ParticleGrid grid;
-    grid.build(sim.m_x, 2.0 * rMax + skin);
+    grid.start.swap(cellStart);  // their memory, kept between builds
+    grid.items.swap(cellParticles);
+    grid.build(sim.m_x, 2.0 * rMax + skin, scratch.cellOf, scratch.fill);
 
     // Keep the old list to carry tangential histories over.
-    std::vector<std::int32_t> oldStart = std::move(pairStart), oldJ = std::move(pairJ);
-    std::vector<Vec3> oldShear = std::move(pairShear);
-    std::vector<std::uint8_t> oldTouch = std::move(pairTouch);
+    scratch.oldStart.swap(pairStart);
+    scratch.oldJ.swap(pairJ);
+    scratch.oldShear.swap(pairShear);
+    scratch.oldTouch.swap(pairTouch);
+    const std::vector<std::int32_t>& oldStart = scratch.oldStart;
+    const std::vector<std::int32_t>& oldJ = scratch.oldJ;
+    const std::vector<Vec3>& oldShear = scratch.oldShear;
+    const std::vector<std::uint8_t>& oldTouch = scratch.oldTouch;
     const auto& x = sim.m_x;
     const auto& r = sim.m_r;
-    detail::buildCsr(n, nt, pairStart, pairJ, [&](std::int64_t i, std::vector<std::int32_t>& out) {
+    detail::buildCsr(n, nt, pairStart, pairJ, scratch, [&](std::int64_t i, std::vector<std::int32_t>& out) {
         const Vec3 xi = x[i];
         const double ri = r[i] + skin;
         grid.forNeighbours(xi, [&](std::int32_t j) {
@@ -300,6 +320,9 @@ void Simulation::Impl::ensureLists(Simulation& sim, int nt) {
         std::sort(out.begin(), out.end());
     });
     const std::size_t np = pairJ.size();
+    detail::reserveFor(pairShear, np);
+    detail::reserveFor(pairLaw, np);
+    detail::reserveFor(pairTouch, np);
     pairShear.assign(np, Vec3::Zero());
     pairLaw.resize(np);
     pairTouch.assign(np, 0);
@@ -322,9 +345,11 @@ void Simulation::Impl::ensureLists(Simulation& sim, int nt) {
 
     // Wall candidates.
     const WallMesh& mesh = sim.m_mesh;
-    detail::buildCsr(n, nt, wallStart, wallTri, [&](std::int64_t i, std::vector<std::int32_t>& out) {
+    detail::buildCsr(n, nt, wallStart, wallTri, scratch, [&](std::int64_t i, std::vector<std::int32_t>& out) {
         detail::queryTriangles(mesh, topo, x[i], r[i] + skin, out);
     });
+    grid.start.swap(cellStart);
+    grid.items.swap(cellParticles);
     if (slotCount.size() != static_cast<std::size_t>(n)) {
         slotCount.resize(static_cast<std::size_t>(n), 0);
         slotNormal.resize(static_cast<std::size_t>(n) * kWallSlots, Vec3::Zero());
@@ -350,6 +375,10 @@ void Simulation::Impl::deriveListData(const Simulation& sim, int nt) {
         planPartition(sim, nt);
         return;
     }
+    detail::reserveFor(pairConst, pairJ.size());
+    detail::reserveFor(pairI, pairJ.size());
+    detail::reserveFor(revPos, pairJ.size());
+    detail::reserveFor(pairOut, pairJ.size());
     pairConst.resize(pairJ.size());
     pairI.resize(pairJ.size());
     uniformPairLaw = pairLaw.empty() ? 0 : pairLaw[0];
@@ -369,10 +398,14 @@ void Simulation::Impl::deriveListData(const Simulation& sim, int nt) {
     for (std::int32_t j : pairJ) ++revStart[j + 1];
     for (std::int64_t j = 0; j < n; ++j) revStart[j + 1] += revStart[j];
     revPos.resize(pairJ.size());
-    std::vector<std::int32_t> fill(revStart.begin(), revStart.end() - 1);
+    std::vector<std::int32_t>& fill = listScratch.fill;
+    fill.assign(revStart.begin(), revStart.end() - 1);
     for (std::size_t k = 0; k < pairJ.size(); ++k) revPos[k] = fill[pairJ[k]]++;
     // Every share is rewritten while its pair touches and zeroed when it separates.
-    pairOut.assign(pairJ.size(), PairOut{Vec3::Zero(), Vec3::Zero()});
+    pairOut.resize(pairJ.size());
+    const auto np = static_cast<std::int64_t>(pairOut.size());
+#pragma omp parallel for num_threads(nt) schedule(static)
+    for (std::int64_t q = 0; q < np; ++q) pairOut[static_cast<std::size_t>(q)] = {Vec3::Zero(), Vec3::Zero()};
     buildPlaneMask(sim);
     planPartition(sim, nt);
 }

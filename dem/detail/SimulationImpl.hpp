@@ -162,6 +162,20 @@ struct Simulation::Impl {
 
     // Neighbour-pair search grid (particles), rebuilt with the lists.
     std::vector<std::int32_t> cellStart, cellParticles;
+    // What a list build works in, kept between builds: the lists it replaces (their tangential
+    // histories carry over), per-thread candidate buffers and the counting sorts' arrays.
+    // Memory that is new to the process costs a page fault per 4 KiB the first time it is
+    // written, and a list build that allocated afresh spent most of its time there.
+    struct ListScratch {
+        std::vector<std::int32_t> oldStart, oldJ;
+        std::vector<Vec3> oldShear;
+        std::vector<std::uint8_t> oldTouch;
+        std::vector<std::vector<std::int32_t>> buffers;
+        std::vector<std::int64_t> offset;
+        std::vector<int> owner;
+        std::vector<std::int32_t> cellOf, fill;
+    };
+    ListScratch listScratch;
 
     // Rebuilds the neighbour and wall candidate lists if invalid (SimulationNeighbours.cpp).
     void ensureLists(Simulation& sim, int nt);
@@ -195,6 +209,12 @@ struct Simulation::Impl {
 };
 
 namespace detail {
+// Room for n elements, with a quarter more when it must grow, so that lists whose length
+// drifts up from one build to the next are not reallocated at every build.
+template <class V>
+void reserveFor(V& v, std::size_t n) {
+    if (n > v.capacity()) v.reserve(n + n / 4);
+}
 void buildTopology(const WallMesh& mesh, MeshTopology& topo);
 void buildTriangleGrid(const WallMesh& mesh, MeshTopology& topo, double cell);
 CompiledLaw compileLaw(const ContactLaw& law);
