@@ -355,8 +355,9 @@ std::int64_t Simulation::run(std::int64_t steps, const StepCallback& callback, s
         double maxDisp2 = 0.0;
         double lx = kInf, ly = kInf, lz = kInf, hx = -kInf, hy = -kInf, hz = -kInf;  // bounds of the displacements
         const bool pend = pendingKick;
+        s.shareEvenly(s.particleShare, n);
 #pragma omp parallel num_threads(nt) reduction(max : maxDisp2, hx, hy, hz) reduction(min : lx, ly, lz)
-        s.forOwnParticles(n, [&](std::int64_t i) {
+        s.forParticles(s.particleShare, n, [&](std::int64_t i) {
             const std::uint8_t fl = m_flags[i];
             if (!(fl & FlagFixed)) {
                 const double hm = half * m_invM[i];
@@ -403,8 +404,9 @@ std::int64_t Simulation::run(std::int64_t steps, const StepCallback& callback, s
         const bool callbackDue = callback && every > 0 && m_step % every == 0;
         if (guardDue || callbackDue || done + 1 == steps) {
             // Second kick now: full-step velocities.
+            s.shareEvenly(s.particleShare, n);
 #pragma omp parallel num_threads(nt)
-            s.forOwnParticles(n, [&](std::int64_t i) {
+            s.forParticles(s.particleShare, n, [&](std::int64_t i) {
                 const std::uint8_t fl = m_flags[i];
                 if (fl & FlagFixed) return;
                 m_v[i] += half * m_invM[i] * m_f[i];

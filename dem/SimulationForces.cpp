@@ -65,6 +65,8 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt, bool anyRol
     // Pass 1: pairs, each once. First a branch-free sweep over the block's list entries keeps
     // the touching ones (most entries are not touching, and an unpredictable branch per entry
     // costs more than the distance check), then the contacts are computed from that short list.
+    pass1Share.reset(threadBlock);
+    shareEvenly(pass2Share, n);
 #pragma omp parallel num_threads(nt)
     {
     const int tid = omp_get_thread_num();
@@ -72,8 +74,7 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt, bool anyRol
     std::vector<std::uint8_t>& code = touchScratch[static_cast<std::size_t>(tid)].code;
     Vec3 fLoc[kBlock], tLoc[kBlock];  // the block's sums: gravity, own pairs, walls
     WallHit hits[kMaxHits];
-    for (int part = tid; part < splitThreads; part += omp_get_num_threads()) {
-    for (std::int64_t b = threadBlock[part]; b < std::min(nb, threadBlock[part + 1]); ++b) {
+    pass1Share.run(tid, omp_get_num_threads(), [&](std::int64_t b) {
         const double clock0 = omp_get_wtime();
         Tally pairTally;
         const std::int64_t iEnd = std::min(n, (b + 1) * kBlock);
@@ -283,12 +284,11 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt, bool anyRol
         blockFriction[b] = pairTally.friction + tally.friction;
         blockDamping[b] = pairTally.damping + tally.damping;
         blockSeconds[b] += omp_get_wtime() - clock0;
-    }
-    }
+    });
 #pragma omp barrier
     // Pass 2: each particle takes its share of the pairs where it is the second particle
     // (ascending first particle), after its own pairs and walls: a fixed order.
-    forOwnParticles(n, [&](std::int64_t i) {
+    forParticles(pass2Share, n, [&](std::int64_t i) {
         const std::int32_t q0 = revStart[i], q1 = revStart[i + 1];
         if (q0 == q1) return;
         Vec3 f = sim.m_f[i], t = sim.m_t[i];
@@ -311,8 +311,9 @@ void Simulation::Impl::computeForces(Simulation& sim, int nt, double stepDt) {
     if (!motionFresh) {  // else the integration loop has just written them
         posr.resize(static_cast<std::size_t>(n));
         motion.resize(static_cast<std::size_t>(n));
+        shareEvenly(particleShare, n);
 #pragma omp parallel num_threads(nt)
-        forOwnParticles(n, [&](std::int64_t i) { refreshRecords(sim, i); });
+        forParticles(particleShare, n, [&](std::int64_t i) { refreshRecords(sim, i); });
     }
     motionFresh = false;
     // One kernel per model combination, chosen here, outside the loops.

@@ -9,7 +9,7 @@ here="$(cd "$(dirname "$0")/.." && pwd)"
 build="${1:-/tmp/rockslide-tsan}"
 archer="$(ls /usr/lib/llvm-*/lib/libarcher.so 2>/dev/null | sort -V | tail -1)"
 [ -n "$archer" ] || { echo "tsan.sh: libarcher.so not found (apt-get install -y clang libomp-dev)" >&2; exit 2; }
-tests=(unit_dem_Simulation physics_dem_energy physics_dem_mesh_contacts physics_dem_bond_ucs unit_dem_source_packer)
+tests=(unit_dem_Simulation unit_dem_BlockShare physics_dem_energy physics_dem_mesh_contacts physics_dem_bond_ucs unit_dem_source_packer)
 CC=clang CXX=clang++ cmake -S "$here" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_C_FLAGS=-fsanitize=thread -DCMAKE_CXX_FLAGS=-fsanitize=thread \
   -DCMAKE_EXE_LINKER_FLAGS=-fsanitize=thread -DCMAKE_SHARED_LINKER_FLAGS=-fsanitize=thread >/dev/null

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "dem/Simulation.hpp"
+#include "dem/detail/BlockShare.hpp"
 #include "dem/detail/ContactKernel.hpp"
 
 namespace rockslide::dem {
@@ -110,8 +111,10 @@ struct Simulation::Impl {
     // Work partition of the particle blocks among threads for pass 1 (threadBlock[t] ..
     // threadBlock[t+1] for thread t of splitThreads), balanced by its measured (else predicted)
     // cost and redrawn at each list build. The per-particle loops (integration, refresh, pass
-    // 2), whose cost is the same for every particle, split the blocks evenly (forOwnParticles).
-    // Each loop ends at a barrier, so each is balanced on its own; results depend on neither.
+    // 2), whose cost is the same for every particle, split the blocks evenly (forParticles).
+    // Each loop ends at a barrier, so each is balanced on its own, and a thread that finishes
+    // its share first takes blocks from the other's (cores of a shared machine do not run at
+    // the same speed); results depend on none of it.
     std::vector<std::int64_t> threadBlock;
     int splitThreads = 0;
     // Measured seconds of pass 1 per block since the last plan: the next plan balances these
@@ -184,15 +187,22 @@ struct Simulation::Impl {
     void deriveListData(const Simulation& sim, int nt);
     // Redraws threadBlock for nt threads from the current lists.
     void planPartition(const Simulation& sim, int nt);
-    // Inside a parallel region: calls f(i) for each particle of the calling thread's share of
-    // the even split (blocks t * nb / splitThreads .. (t + 1) * nb / splitThreads).
+    // The sharing of the loops among threads: pass 1 from threadBlock, the per-particle
+    // loops from the even split (blocks t * nb / splitThreads .. (t + 1) * nb / splitThreads);
+    // a thread that finishes early takes over blocks of another (detail/BlockShare.hpp).
+    detail::BlockShare pass1Share, pass2Share, particleShare;
+    // Before a parallel region: share's parts are the even split of n particles' blocks.
+    void shareEvenly(detail::BlockShare& share, std::int64_t n) const {
+        share.resetEven((n + kParticleBlock - 1) / kParticleBlock, std::max(splitThreads, 1));
+    }
+    // Inside a parallel region: calls f(i) for each particle of the blocks this thread takes
+    // of share.
     template <class F>
-    void forOwnParticles(std::int64_t n, F&& f) const {
-        const std::int64_t nb = (n + kParticleBlock - 1) / kParticleBlock;
-        for (int t = omp_get_thread_num(); t < splitThreads; t += omp_get_num_threads()) {
-            const std::int64_t i1 = std::min(n, (t + 1) * nb / splitThreads * kParticleBlock);
-            for (std::int64_t i = t * nb / splitThreads * kParticleBlock; i < i1; ++i) f(i);
-        }
+    void forParticles(detail::BlockShare& share, std::int64_t n, F&& f) {
+        share.run(omp_get_thread_num(), omp_get_num_threads(), [&](std::int64_t b) {
+            const std::int64_t i1 = std::min(n, (b + 1) * kParticleBlock);
+            for (std::int64_t i = b * kParticleBlock; i < i1; ++i) f(i);
+        });
     }
     // Writes particle i's records of what the force pass reads (posr, motion).
     void refreshRecords(const Simulation& sim, std::int64_t i) {
