@@ -274,7 +274,8 @@ void pairKernel(const PairSource& src, std::int64_t n, const CompiledLaw* laws,
 // Which pairs of list entries [k0, k1) overlap now: |x_i - x_j| < r_i + r_j, from records of
 // (x, y, z, r) per particle (posr, 4 doubles each). Writes code[k - k0] = touching now (bit 0)
 // | touched at the last call but not now (bit 1: the history ends), and the new touching flag
-// to touch[k]. In SIMD lanes like pairKernel.
+// to touch[k]. Four entries at a time from transposed records where the CPU has AVX2 (chosen
+// at run time), else one at a time; the same flags either way.
 void touchingPairs(const double* posr, const std::int32_t* pairI, const std::int32_t* pairJ,
                    std::uint8_t* touch, std::int64_t k0, std::int64_t k1, std::uint8_t* code);
 

@@ -187,6 +187,65 @@ TEST_P(PairKernelTest, SimdLanesGiveTheBitsOfOneContactAtATime) {
     }
 }
 
+// The list filter (four entries at a time from transposed records where the CPU has AVX2)
+// against the test written out for one entry: the same flags for every entry of every range
+// (all remainders of four), for pairs just inside, exactly at and just outside touching
+// distance, and the history codes (touching now; touched before but not now).
+TEST(TouchingPairs, SameFlagsAsOneEntryAtATime) {
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    constexpr int nFree = 300, ne = 2003, np = nFree + 2 * (ne / 3 + 1);
+    struct alignas(32) Rec {
+        double x, y, z, r;
+    };
+    std::vector<Rec> posr(np);
+    for (auto& p : posr) p = {50.0 * u(rng), 50.0 * u(rng), 50.0 * u(rng), 6.0 + 1.5 * (u(rng) + 1.0)};
+    std::vector<std::int32_t> pi(ne), pj(ne);
+    std::vector<std::uint8_t> was(ne);
+    for (int k = 0; k < ne; ++k) {
+        pi[k] = static_cast<std::int32_t>(rng() % nFree);
+        pj[k] = static_cast<std::int32_t>(rng() % nFree);
+        was[k] = static_cast<std::uint8_t>(rng() % 2);
+    }
+    // A third of the pairs, of particles of their own, at touching distance: just inside,
+    // exactly at (by the same arithmetic) or just outside.
+    for (int k = 0; k < ne; k += 3) {
+        pi[k] = nFree + 2 * (k / 3);
+        pj[k] = pi[k] + 1;
+        Rec& b = posr[pj[k]];
+        const Rec& a = posr[pi[k]];
+        const double rs = a.r + b.r, s = rs * (1.0 + 1e-15 * static_cast<double>(static_cast<int>(rng() % 5) - 2));
+        b.x = a.x + s;
+        b.y = a.y;
+        b.z = a.z;
+    }
+    auto reference = [&](int k) {
+        const Rec &a = posr[pi[k]], &b = posr[pj[k]];
+        const double dx = a.x - b.x, dy = a.y - b.y, dz = a.z - b.z, rs = a.r + b.r;
+        return static_cast<std::uint8_t>(dx * dx + dy * dy + dz * dz < rs * rs);
+    };
+    int touching = 0;
+    for (int k = 0; k < ne; ++k) touching += reference(k);
+    EXPECT_GT(touching, ne / 20);
+    EXPECT_LT(touching, ne - ne / 20);
+    for (int k0 : {0, 1, 2, 3, 5}) {
+        for (int k1 : {k0, k0 + 1, k0 + 3, k0 + 4, k0 + 7, ne}) {
+            std::vector<std::uint8_t> touch = was, code(static_cast<std::size_t>(ne), 0xff);
+            detail::touchingPairs(&posr.data()->x, pi.data(), pj.data(), touch.data(), k0, k1, code.data());
+            for (int k = 0; k < ne; ++k) {
+                if (k < k0 || k >= k1) {
+                    ASSERT_EQ(touch[k], was[k]) << "entry " << k << " outside [" << k0 << ", " << k1 << ")";
+                    continue;
+                }
+                const std::uint8_t now = reference(k);
+                ASSERT_EQ(touch[k], now) << "entry " << k;
+                ASSERT_EQ(code[k - k0], now | ((was[k] && !now) ? 2 : 0)) << "entry " << k;
+            }
+            for (int c = k1 - k0; c < ne; ++c) ASSERT_EQ(code[c], 0xff) << "code written past the range";
+        }
+    }
+}
+
 INSTANTIATE_TEST_SUITE_P(LinearAndHertz, PairKernelTest, testing::Values(false, true),
                          [](const testing::TestParamInfo<bool>& p) {
                              return p.param ? "Hertz" : "Linear";
