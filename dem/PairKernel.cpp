@@ -2,6 +2,8 @@
 // for AVX-512, AVX2 and plain x86-64, the best one picked at load time (function
 // multiversioning). Without fused multiply-add (-ffp-contract=off on this library) every
 // version does the same IEEE operations per contact, so all of them give the same bits.
+// Its inputs are first staged into one array per field, from whole particle records
+// transposed four at a time (AVX2), and the list filter reads the records the same way.
 #include "dem/detail/ContactKernel.hpp"
 
 #if defined(__x86_64__) && defined(__GNUC__)
@@ -18,15 +20,17 @@ template <bool Hertz, bool Rolling>
                                             const CompiledLaw* laws, std::int32_t uniformLaw,
                                             double dt, PairBatch& batch) {
     double* out = batch.data.data();
+    const double* st = batch.staged.data();
     const std::int64_t cap = batch.cap;
     if (uniformLaw >= 0) {
         const CompiledLaw law = laws[uniformLaw];
 #pragma omp simd
-        for (std::int64_t c = 0; c < n; ++c) pairContact<Hertz, Rolling>(src, out, cap, c, law, dt);
+        for (std::int64_t c = 0; c < n; ++c)
+            pairContactIn<Hertz, Rolling>(stagedPair(st, cap, c), out, cap, c, law, dt);
     } else {
 #pragma omp simd
         for (std::int64_t c = 0; c < n; ++c)
-            pairContact<Hertz, Rolling>(src, out, cap, c, laws[src.law[src.k[c]]], dt);
+            pairContactIn<Hertz, Rolling>(stagedPair(st, cap, c), out, cap, c, laws[src.law[src.k[c]]], dt);
     }
 }
 
@@ -38,6 +42,7 @@ __attribute__((target_clones("avx512f", "avx2", "default")))
 void pairKernel(const PairSource& src, std::int64_t n, const CompiledLaw* laws, std::int32_t uniformLaw, bool hertz,
                 bool rolling, double dt, PairBatch& batch) {
     batch.reserve(n);
+    stagePairs(src, n, rolling, batch.staged.data(), batch.cap);
     if (hertz && rolling)
         runBatch<true, true>(src, n, laws, uniformLaw, dt, batch);
     else if (hertz)
@@ -65,26 +70,27 @@ namespace {
 }
 
 #if defined(__x86_64__) && defined(__GNUC__)
-// Four entries at once: each particle's record (x, y, z, r) is one aligned 32-byte load, and
-// four of them transposed give the four lanes' x, y, z and r (four loads and eight shuffles
-// where a gather of the 16 doubles takes 16 loads and as many inserts). The arithmetic is
-// the reference form's, operation for operation.
-__attribute__((target("avx2"))) inline void lanes4(const double* posr, const std::int32_t* idx, __m256d& x,
-                                                   __m256d& y, __m256d& z, __m256d& r) {
-    const __m256d p0 = _mm256_load_pd(posr + 4 * static_cast<std::int64_t>(idx[0]));
-    const __m256d p1 = _mm256_load_pd(posr + 4 * static_cast<std::int64_t>(idx[1]));
-    const __m256d p2 = _mm256_load_pd(posr + 4 * static_cast<std::int64_t>(idx[2]));
-    const __m256d p3 = _mm256_load_pd(posr + 4 * static_cast<std::int64_t>(idx[3]));
-    const __m256d a = _mm256_unpacklo_pd(p0, p1);  // x0 x1 z0 z1
-    const __m256d b = _mm256_unpackhi_pd(p0, p1);  // y0 y1 r0 r1
-    const __m256d c = _mm256_unpacklo_pd(p2, p3);  // x2 x3 z2 z3
-    const __m256d d = _mm256_unpackhi_pd(p2, p3);  // y2 y3 r2 r3
-    x = _mm256_permute2f128_pd(a, c, 0x20);
-    z = _mm256_permute2f128_pd(a, c, 0x31);
-    y = _mm256_permute2f128_pd(b, d, 0x20);
-    r = _mm256_permute2f128_pd(b, d, 0x31);
+// Four records of 4 doubles (at base + stride * idx[l] + off), transposed:
+// out[a] holds field a of the four.
+__attribute__((target("avx2"))) inline void transpose4(const double* base, std::int64_t stride, std::int64_t off,
+                                                       const std::int32_t* idx, __m256d out[4]) {
+    const __m256d p0 = _mm256_loadu_pd(base + stride * idx[0] + off);
+    const __m256d p1 = _mm256_loadu_pd(base + stride * idx[1] + off);
+    const __m256d p2 = _mm256_loadu_pd(base + stride * idx[2] + off);
+    const __m256d p3 = _mm256_loadu_pd(base + stride * idx[3] + off);
+    const __m256d a = _mm256_unpacklo_pd(p0, p1), b = _mm256_unpackhi_pd(p0, p1);
+    const __m256d c = _mm256_unpacklo_pd(p2, p3), d = _mm256_unpackhi_pd(p2, p3);
+    out[0] = _mm256_permute2f128_pd(a, c, 0x20);
+    out[1] = _mm256_permute2f128_pd(b, d, 0x20);
+    out[2] = _mm256_permute2f128_pd(a, c, 0x31);
+    out[3] = _mm256_permute2f128_pd(b, d, 0x31);
 }
 
+
+// Four entries at once: each particle's record (x, y, z, r) is one 32-byte load, and four of
+// them transposed give the four lanes' x, y, z and r (four loads and eight shuffles where a
+// gather of the 16 doubles takes 16 loads and as many inserts). The arithmetic is the
+// reference form's, operation for operation.
 // Bit l of a 4-bit mask -> byte l (0 or 1) of a little-endian word.
 constexpr std::uint32_t kSpread[16] = {0x00000000, 0x00000001, 0x00000100, 0x00000101, 0x00010000, 0x00010001,
                                        0x00010100, 0x00010101, 0x01000000, 0x01000001, 0x01000100, 0x01000101,
@@ -95,11 +101,12 @@ __attribute__((target("avx2"))) void touchingPairsAvx2(const double* posr, const
                                                        std::int64_t k0, std::int64_t k1, std::uint8_t* code) {
     std::int64_t k = k0;
     for (; k + 4 <= k1; k += 4) {
-        __m256d xi, yi, zi, ri, xj, yj, zj, rj;
-        lanes4(posr, pairI + k, xi, yi, zi, ri);
-        lanes4(posr, pairJ + k, xj, yj, zj, rj);
-        const __m256d dx = _mm256_sub_pd(xi, xj), dy = _mm256_sub_pd(yi, yj), dz = _mm256_sub_pd(zi, zj);
-        const __m256d rs = _mm256_add_pd(ri, rj);
+        __m256d pi[4], pj[4];  // x, y, z, r of the four first and second particles
+        transpose4(posr, 4, 0, pairI + k, pi);
+        transpose4(posr, 4, 0, pairJ + k, pj);
+        const __m256d dx = _mm256_sub_pd(pi[0], pj[0]), dy = _mm256_sub_pd(pi[1], pj[1]),
+                      dz = _mm256_sub_pd(pi[2], pj[2]);
+        const __m256d rs = _mm256_add_pd(pi[3], pj[3]);
         const __m256d d2 = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)),
                                          _mm256_mul_pd(dz, dz));
         const int now = _mm256_movemask_pd(_mm256_cmp_pd(d2, _mm256_mul_pd(rs, rs), _CMP_LT_OQ));
@@ -127,6 +134,89 @@ void touchingPairs(const double* posr, const std::int32_t* pairI, const std::int
     }
 #endif
     for (std::int64_t k = k0; k < k1; ++k) touchingOne(posr, pairI, pairJ, touch, k, k0, code);
+}
+
+namespace {
+
+template <bool Rolling>
+void stageOne(const PairSource& src, std::int64_t c, double* st, std::int64_t cap) {
+    const PairIn g = gatherPair<Rolling>(src, c);
+    for (int f = 0; f < PairIn::kFields; ++f) st[f * cap + c] = g.v[f];
+}
+
+#if defined(__x86_64__) && defined(__GNUC__)
+__attribute__((target("avx2"))) inline void put(double* st, std::int64_t cap, int f, std::int64_t c, __m256d v) {
+    _mm256_storeu_pd(st + f * cap + c, v);
+}
+
+template <bool Rolling>
+__attribute__((target("avx2"))) void stagePairsAvx2(const PairSource& src, std::int64_t n, double* st,
+                                                    std::int64_t cap) {
+    std::int64_t c = 0;
+    for (; c + 4 <= n; c += 4) {
+        std::int32_t k[4], i[4], j[4];
+        for (int l = 0; l < 4; ++l) {
+            k[l] = src.k[c + l];
+            i[l] = src.i[k[l]];
+            j[l] = src.j[k[l]];
+        }
+        __m256d pi[4], pj[4];
+        transpose4(src.posr, 4, 0, i, pi);
+        transpose4(src.posr, 4, 0, j, pj);
+        put(st, cap, PairIn::Dx, c, _mm256_sub_pd(pi[0], pj[0]));
+        put(st, cap, PairIn::Dy, c, _mm256_sub_pd(pi[1], pj[1]));
+        put(st, cap, PairIn::Dz, c, _mm256_sub_pd(pi[2], pj[2]));
+        put(st, cap, PairIn::Ri, c, pi[3]);
+        put(st, cap, PairIn::Rj, c, pj[3]);
+        __m256d vi[4], vj[4], wi[4], wj[4];  // (vx, vy, vz, wx), then (wy, wz, -, -)
+        transpose4(src.motion, 8, 0, i, vi);
+        transpose4(src.motion, 8, 0, j, vj);
+        transpose4(src.motion, 8, 4, i, wi);
+        transpose4(src.motion, 8, 4, j, wj);
+        put(st, cap, PairIn::Dvx, c, _mm256_sub_pd(vi[0], vj[0]));
+        put(st, cap, PairIn::Dvy, c, _mm256_sub_pd(vi[1], vj[1]));
+        put(st, cap, PairIn::Dvz, c, _mm256_sub_pd(vi[2], vj[2]));
+        put(st, cap, PairIn::Wix, c, vi[3]);
+        put(st, cap, PairIn::Wiy, c, wi[0]);
+        put(st, cap, PairIn::Wiz, c, wi[1]);
+        put(st, cap, PairIn::Wjx, c, vj[3]);
+        put(st, cap, PairIn::Wjy, c, wj[0]);
+        put(st, cap, PairIn::Wjz, c, wj[1]);
+        // (m*, R*) per slot, 16 bytes: slots 0 and 2 in one register, 1 and 3 in the other.
+        const double* pc = src.pairConst;
+        const __m256d t0 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(pc + 2 * k[0])),
+                                                _mm_loadu_pd(pc + 2 * k[2]), 1);
+        const __m256d t1 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(pc + 2 * k[1])),
+                                                _mm_loadu_pd(pc + 2 * k[3]), 1);
+        put(st, cap, PairIn::Meff, c, _mm256_unpacklo_pd(t0, t1));
+        put(st, cap, PairIn::Reff, c, _mm256_unpackhi_pd(t0, t1));
+        for (int l = 0; l < 4; ++l) {
+            for (int a = 0; a < 3; ++a) st[(PairIn::Sx + a) * cap + c + l] = src.shear[3 * k[l] + a];
+            st[PairIn::InvI * cap + c + l] = Rolling ? src.invI[i[l]] + src.invI[j[l]] : 0.0;
+        }
+    }
+    for (; c < n; ++c) stageOne<Rolling>(src, c, st, cap);
+}
+#endif
+
+}  // namespace
+
+void stagePairs(const PairSource& src, std::int64_t n, bool rolling, double* st, std::int64_t cap) {
+#if defined(__x86_64__) && defined(__GNUC__)
+    static const bool avx2 = __builtin_cpu_supports("avx2");
+    if (avx2) {
+        if (rolling)
+            stagePairsAvx2<true>(src, n, st, cap);
+        else
+            stagePairsAvx2<false>(src, n, st, cap);
+        return;
+    }
+#endif
+    for (std::int64_t c = 0; c < n; ++c)
+        if (rolling)
+            stageOne<true>(src, c, st, cap);
+        else
+            stageOne<false>(src, c, st, cap);
 }
 
 }  // namespace rockslide::dem::detail

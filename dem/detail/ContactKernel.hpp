@@ -176,28 +176,70 @@ struct PairBatch {
     };
     // clang-format on
     std::vector<double> data;
+    std::vector<double> staged;  // the contacts' inputs, PairIn::kFields arrays of cap (pairKernel)
     std::int64_t cap = 0;
-    void reserve(std::int64_t n) {
-        if (n <= cap) return;
-        cap = (n + 63) / 64 * 64;
-        data.assign(static_cast<std::size_t>(cap * kFields), 0.0);
-    }
+    void reserve(std::int64_t n);
     double get(Field f, std::int64_t c) const {
         return data[static_cast<std::size_t>(f * cap + c)];
     }
 };
 
-// Contact c: geometry (normal, overlap, contact point velocity), the law, the torques with
-// their lever arms r - delta/2, and rolling resistance (Rolling: some law has it).
-template <bool Hertz, bool Rolling>
-[[gnu::always_inline]] inline void pairContact(const PairSource& src, double* out, std::int64_t cap,
-                                               std::int64_t c, const CompiledLaw& law, double dt) {
-    // 32-bit indices, base[index] form: what the compiler turns into gathers.
+// The inputs of one contact: centre difference x_i - x_j, radii, velocity difference
+// v_i - v_j, both spins, m*, R*, the shear history and 1/I_i + 1/I_j (with rolling only).
+struct PairIn {
+    enum Field : int { Dx, Dy, Dz, Ri, Rj, Dvx, Dvy, Dvz, Wix, Wiy, Wiz, Wjx, Wjy, Wjz, Meff, Reff, Sx, Sy, Sz, InvI, kFields };
+    double v[kFields];
+};
+
+inline void PairBatch::reserve(std::int64_t n) {
+    if (n <= cap) return;
+    cap = (n + 63) / 64 * 64;
+    data.assign(static_cast<std::size_t>(cap * kFields), 0.0);
+    staged.assign(static_cast<std::size_t>(cap * PairIn::kFields), 0.0);
+}
+
+// Contact c's inputs read in place (base[index] form: what the compiler turns into gathers).
+template <bool Rolling>
+[[gnu::always_inline]] inline PairIn gatherPair(const PairSource& src, std::int64_t c) {
     const std::int32_t k = src.k[c], i = src.i[k], j = src.j[k];
     const double* p = src.posr;
-    const double dx = p[4 * i] - p[4 * j], dy = p[4 * i + 1] - p[4 * j + 1],
-                 dz = p[4 * i + 2] - p[4 * j + 2];
-    const double ri = p[4 * i + 3], rj = p[4 * j + 3];
+    const double* q = src.motion;
+    PairIn g;
+    g.v[PairIn::Dx] = p[4 * i] - p[4 * j];
+    g.v[PairIn::Dy] = p[4 * i + 1] - p[4 * j + 1];
+    g.v[PairIn::Dz] = p[4 * i + 2] - p[4 * j + 2];
+    g.v[PairIn::Ri] = p[4 * i + 3];
+    g.v[PairIn::Rj] = p[4 * j + 3];
+    g.v[PairIn::Dvx] = q[8 * i] - q[8 * j];
+    g.v[PairIn::Dvy] = q[8 * i + 1] - q[8 * j + 1];
+    g.v[PairIn::Dvz] = q[8 * i + 2] - q[8 * j + 2];
+#pragma GCC unroll 3
+    for (int a = 0; a < 3; ++a) {
+        g.v[PairIn::Wix + a] = q[8 * i + 3 + a];
+        g.v[PairIn::Wjx + a] = q[8 * j + 3 + a];
+        g.v[PairIn::Sx + a] = src.shear[3 * k + a];
+    }
+    g.v[PairIn::Meff] = src.pairConst[2 * k];
+    g.v[PairIn::Reff] = src.pairConst[2 * k + 1];
+    g.v[PairIn::InvI] = Rolling ? src.invI[i] + src.invI[j] : 0.0;
+    return g;
+}
+
+// Contact c's inputs from the staged arrays (one per field, cap apart).
+[[gnu::always_inline]] inline PairIn stagedPair(const double* st, std::int64_t cap, std::int64_t c) {
+    PairIn g;
+#pragma GCC unroll 32
+    for (int f = 0; f < PairIn::kFields; ++f) g.v[f] = st[f * cap + c];
+    return g;
+}
+
+// Contact c from its inputs: geometry (normal, overlap, contact point velocity), the law, the
+// torques with their lever arms r - delta/2, and rolling resistance (Rolling: some law has it).
+template <bool Hertz, bool Rolling>
+[[gnu::always_inline]] inline void pairContactIn(const PairIn& g, double* out, std::int64_t cap,
+                                                 std::int64_t c, const CompiledLaw& law, double dt) {
+    const double dx = g.v[PairIn::Dx], dy = g.v[PairIn::Dy], dz = g.v[PairIn::Dz];
+    const double ri = g.v[PairIn::Ri], rj = g.v[PairIn::Rj];
     // The same expression as the list filter's, so a pair it kept has a positive overlap.
     const double d2 = dx * dx + dy * dy + dz * dz;
     const double dist = std::sqrt(d2);
@@ -211,18 +253,17 @@ template <bool Hertz, bool Rolling>
     in.delta = (ri + rj) - dist;
     const double h = 0.5 * in.delta;
     const double li = ri - h, lj = rj - h;
-    const double* q = src.motion;
-    const double wix = q[8 * i + 3], wiy = q[8 * i + 4], wiz = q[8 * i + 5];
-    const double wjx = q[8 * j + 3], wjy = q[8 * j + 4], wjz = q[8 * j + 5];
+    const double wix = g.v[PairIn::Wix], wiy = g.v[PairIn::Wiy], wiz = g.v[PairIn::Wiz];
+    const double wjx = g.v[PairIn::Wjx], wjy = g.v[PairIn::Wjy], wjz = g.v[PairIn::Wjz];
     const double ax = li * wix + lj * wjx, ay = li * wiy + lj * wjy, az = li * wiz + lj * wjz;
-    in.vx = (q[8 * i] - q[8 * j]) - (ay * in.nz - az * in.ny);
-    in.vy = (q[8 * i + 1] - q[8 * j + 1]) - (az * in.nx - ax * in.nz);
-    in.vz = (q[8 * i + 2] - q[8 * j + 2]) - (ax * in.ny - ay * in.nx);
-    in.meff = src.pairConst[2 * k];
-    in.rEff = src.pairConst[2 * k + 1];
-    in.sx = src.shear[3 * k];
-    in.sy = src.shear[3 * k + 1];
-    in.sz = src.shear[3 * k + 2];
+    in.vx = g.v[PairIn::Dvx] - (ay * in.nz - az * in.ny);
+    in.vy = g.v[PairIn::Dvy] - (az * in.nx - ax * in.nz);
+    in.vz = g.v[PairIn::Dvz] - (ax * in.ny - ay * in.nx);
+    in.meff = g.v[PairIn::Meff];
+    in.rEff = g.v[PairIn::Reff];
+    in.sx = g.v[PairIn::Sx];
+    in.sy = g.v[PairIn::Sy];
+    in.sz = g.v[PairIn::Sz];
     ContactOut o;
     contactLaw<Hertz>(law, in, dt, o);
     auto put = [out, cap, c](PairBatch::Field f, double v) { out[f * cap + c] = v; };
@@ -242,7 +283,7 @@ template <bool Hertz, bool Rolling>
         double mx, my, mz, diss;
         const double fn = o.fx * in.nx + o.fy * in.ny + o.fz * in.nz;
         rollingLaw(law.muR, in.rEff, fn, in.nx, in.ny, in.nz, wix - wjx, wiy - wjy, wiz - wjz,
-                   src.invI[i] + src.invI[j], dt, mx, my, mz, diss);
+                   g.v[PairIn::InvI], dt, mx, my, mz, diss);
         const bool roll = law.muR > 0.0;  // torque +M on i, -M on j
         const double uix = tix - mx, uiy = tiy - my, uiz = tiz - mz;
         const double ujx = tjx + mx, ujy = tjy + my, ujz = tjz + mz;
@@ -263,6 +304,18 @@ template <bool Hertz, bool Rolling>
         put(PairBatch::FricC, 0.0);
     }
 }
+
+// Contact c with its inputs read in place (the form of one contact at a time: walls' mixed
+// laws, tests).
+template <bool Hertz, bool Rolling>
+[[gnu::always_inline]] inline void pairContact(const PairSource& src, double* out, std::int64_t cap,
+                                               std::int64_t c, const CompiledLaw& law, double dt) {
+    pairContactIn<Hertz, Rolling>(gatherPair<Rolling>(src, c), out, cap, c, law, dt);
+}
+
+// Stages the inputs of contacts [0, n) into st (PairIn::kFields arrays, cap apart): the same
+// values as gatherPair, four contacts at a time from whole records where the CPU has AVX2.
+void stagePairs(const PairSource& src, std::int64_t n, bool rolling, double* st, std::int64_t cap);
 
 // Runs pairContact over contacts [0, n) into batch, in SIMD lanes where the CPU has them
 // (AVX-512, AVX2; chosen at run time). uniformLaw >= 0: every contact uses that law;
