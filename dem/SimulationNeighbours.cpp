@@ -230,6 +230,20 @@ struct ParticleGrid {
     std::int64_t index(const Vec3& p) const {
         return (coord(p.z(), lo.z(), nz) * ny + coord(p.y(), lo.y(), ny)) * nx + coord(p.x(), lo.x(), nx);
     }
+    // Calls f(k0, k1) for each run items[k0, k1) of particles in the 27 cells around p (one
+    // run per row of three cells).
+    template <class F>
+    void forNeighbourRuns(const Vec3& p, F&& f) const {
+        const std::int64_t cx = coord(p.x(), lo.x(), nx), cy = coord(p.y(), lo.y(), ny),
+                           cz = coord(p.z(), lo.z(), nz);
+        for (std::int64_t z = std::max<std::int64_t>(cz - 1, 0); z <= std::min(cz + 1, nz - 1); ++z)
+            for (std::int64_t y = std::max<std::int64_t>(cy - 1, 0); y <= std::min(cy + 1, ny - 1); ++y) {
+                const std::int64_t row = (z * ny + y) * nx;
+                const std::int64_t c0 = row + std::max<std::int64_t>(cx - 1, 0);
+                const std::int64_t c1 = row + std::min(cx + 1, nx - 1);
+                f(start[c0], start[c1 + 1]);
+            }
+    }
     // Calls f(j) for every particle in the 27 cells around p.
     template <class F>
     void forNeighbours(const Vec3& p, F&& f) const {
@@ -312,11 +326,26 @@ void Simulation::Impl::ensureLists(Simulation& sim, int nt) {
     detail::buildCsr(n, nt, pairStart, pairJ, scratch, [&](std::int64_t i, std::vector<std::int32_t>& out) {
         const Vec3 xi = x[i];
         const double ri = r[i] + skin;
-        grid.forNeighbours(xi, [&](std::int32_t j) {
-            if (j <= i) return;
-            const double cut = ri + r[j];
-            if ((x[j] - xi).squaredNorm() < cut * cut) out.push_back(j);
+        // Room for every candidate, then a branch-free sweep keeps the partners (j > i, within
+        // r_i + r_j + skin): neither test is predictable, and a mispredicted branch per
+        // candidate cost more than the test.
+        std::size_t room = 0;
+        grid.forNeighbourRuns(xi, [&](std::int32_t k0, std::int32_t k1) { room += static_cast<std::size_t>(k1 - k0); });
+        out.resize(room);
+        std::size_t m = 0;
+        const std::int32_t* items = grid.items.data();
+        const Vec3* xs = x.data();
+        const double* rs = r.data();
+        grid.forNeighbourRuns(xi, [&](std::int32_t k0, std::int32_t k1) {
+            for (std::int32_t k = k0; k < k1; ++k) {
+                const std::int32_t j = items[k];
+                const double cut = ri + rs[j];
+                const bool keep = (j > i) & ((xs[j] - xi).squaredNorm() < cut * cut);
+                out[m] = j;
+                m += keep;
+            }
         });
+        out.resize(m);
         std::sort(out.begin(), out.end());
     });
     const std::size_t np = pairJ.size();
