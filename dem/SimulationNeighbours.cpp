@@ -247,15 +247,9 @@ struct ParticleGrid {
     // Calls f(j) for every particle in the 27 cells around p.
     template <class F>
     void forNeighbours(const Vec3& p, F&& f) const {
-        const std::int64_t cx = coord(p.x(), lo.x(), nx), cy = coord(p.y(), lo.y(), ny),
-                           cz = coord(p.z(), lo.z(), nz);
-        for (std::int64_t z = std::max<std::int64_t>(cz - 1, 0); z <= std::min(cz + 1, nz - 1); ++z)
-            for (std::int64_t y = std::max<std::int64_t>(cy - 1, 0); y <= std::min(cy + 1, ny - 1); ++y) {
-                const std::int64_t row = (z * ny + y) * nx;
-                const std::int64_t c0 = row + std::max<std::int64_t>(cx - 1, 0);
-                const std::int64_t c1 = row + std::min(cx + 1, nx - 1);
-                for (std::int32_t k = start[c0]; k < start[c1 + 1]; ++k) f(items[k]);
-            }
+        forNeighbourRuns(p, [&](std::int32_t k0, std::int32_t k1) {
+            for (std::int32_t k = k0; k < k1; ++k) f(items[k]);
+        });
     }
 };
 
