@@ -86,16 +86,15 @@ __attribute__((target("avx2"))) inline void transpose4(const double* base, std::
     out[3] = _mm256_permute2f128_pd(b, d, 0x31);
 }
 
-
-// Four entries at once: each particle's record (x, y, z, r) is one 32-byte load, and four of
-// them transposed give the four lanes' x, y, z and r (four loads and eight shuffles where a
-// gather of the 16 doubles takes 16 loads and as many inserts). The arithmetic is the
-// reference form's, operation for operation.
 // Bit l of a 4-bit mask -> byte l (0 or 1) of a little-endian word.
 constexpr std::uint32_t kSpread[16] = {0x00000000, 0x00000001, 0x00000100, 0x00000101, 0x00010000, 0x00010001,
                                        0x00010100, 0x00010101, 0x01000000, 0x01000001, 0x01000100, 0x01000101,
                                        0x01010000, 0x01010001, 0x01010100, 0x01010101};
 
+// Four entries at once: each particle's record (x, y, z, r) is one 32-byte load, and four of
+// them transposed give the four lanes' x, y, z and r (four loads and eight shuffles where a
+// gather of the 16 doubles takes 16 loads and as many inserts). The arithmetic is the
+// reference form's, operation for operation.
 __attribute__((target("avx2"))) void touchingPairsAvx2(const double* posr, const std::int32_t* pairI,
                                                        const std::int32_t* pairJ, std::uint8_t* touch,
                                                        std::int64_t k0, std::int64_t k1, std::uint8_t* code) {

@@ -187,7 +187,9 @@ struct PairBatch {
 // The inputs of one contact: centre difference x_i - x_j, radii, velocity difference
 // v_i - v_j, both spins, m*, R*, the shear history and 1/I_i + 1/I_j (with rolling only).
 struct PairIn {
-    enum Field : int { Dx, Dy, Dz, Ri, Rj, Dvx, Dvy, Dvz, Wix, Wiy, Wiz, Wjx, Wjy, Wjz, Meff, Reff, Sx, Sy, Sz, InvI, kFields };
+    enum Field : int {
+        Dx, Dy, Dz, Ri, Rj, Dvx, Dvy, Dvz, Wix, Wiy, Wiz, Wjx, Wjy, Wjz, Meff, Reff, Sx, Sy, Sz, InvI, kFields
+    };
     double v[kFields];
 };
 
@@ -305,8 +307,8 @@ template <bool Hertz, bool Rolling>
     }
 }
 
-// Contact c with its inputs read in place (the form of one contact at a time: walls' mixed
-// laws, tests).
+// Contact c with its inputs read in place (one contact at a time: the pair pass when linear
+// and Hertz laws are mixed, and the tests' reference).
 template <bool Hertz, bool Rolling>
 [[gnu::always_inline]] inline void pairContact(const PairSource& src, double* out, std::int64_t cap,
                                                std::int64_t c, const CompiledLaw& law, double dt) {
