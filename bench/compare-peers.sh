@@ -8,7 +8,23 @@ here="$(cd "$(dirname "$0")/.." && pwd)"
 build="${1:-$here/build}"
 peer="${PEER_BENCH:-$here/../shared/bench}"
 export STEPS="${STEPS:-20000}"
+# The cores of a shared (virtual) machine need not run at the same speed, and on the project's
+# machine one of the two ran 30-45 % slower than the other for minutes at a time; a 2-thread
+# figure then says little about either code. So each round starts by timing 2,000 steps on
+# each core alone (1 thread, pinned): compare the 2-thread ratios only of rounds whose cores
+# agree.
+probe_cores() {
+  command -v taskset >/dev/null || return 0
+  for c in $(taskset -pc $$ | awk -F': ' '{print $2}' | tr ',' ' '); do
+    case "$c" in *-*) c=$(seq ${c%-*} ${c#*-}) ;; esac
+    for cc in $c; do
+      r=$(taskset -c "$cc" "$build/bench/rockslide-bench" avalanche --threads 1 --steps 2000 | awk -F= '/^avalanche-bench/{print $3}')
+      echo "core=$cc ours_1thread_2000steps=$r"
+    done
+  done
+}
 for rep in $(seq "${REPEAT:-1}"); do
+  probe_cores
   for t in ${THREADS:-1 2}; do
     ours=$("$build/bench/rockslide-bench" avalanche --threads "$t" --steps "$STEPS" | tee /dev/stderr | awk -F= '/^avalanche-bench/{print $3}')
     for code in lammps liggghts; do
