@@ -218,4 +218,65 @@ void stagePairs(const PairSource& src, std::int64_t n, bool rolling, double* st,
             stageOne<false>(src, c, st, cap);
 }
 
+namespace {
+
+template <bool Hertz>
+[[gnu::always_inline]] inline void wallRange(const double* in, double* out, std::int64_t cap, std::int64_t n,
+                                             const CompiledLaw& law, double dt) {
+#pragma omp simd
+    for (std::int64_t c = 0; c < n; ++c) {
+        const ContactIn x{in[c],           in[cap + c],     in[2 * cap + c], in[3 * cap + c],
+                          in[4 * cap + c], in[5 * cap + c], in[6 * cap + c], in[7 * cap + c],
+                          in[8 * cap + c], in[9 * cap + c], in[10 * cap + c], in[11 * cap + c]};
+        ContactOut o;
+        contactLaw<Hertz>(law, x, dt, o);
+        out[c] = o.fx;
+        out[cap + c] = o.fy;
+        out[2 * cap + c] = o.fz;
+        out[3 * cap + c] = o.tx;
+        out[4 * cap + c] = o.ty;
+        out[5 * cap + c] = o.tz;
+        out[6 * cap + c] = o.sx;
+        out[7 * cap + c] = o.sy;
+        out[8 * cap + c] = o.sz;
+        out[9 * cap + c] = o.fricA;
+        out[10 * cap + c] = o.fricB;
+        out[11 * cap + c] = o.damp;
+    }
+}
+
+}  // namespace
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+__attribute__((target_clones("avx512f", "avx2", "default")))
+#endif
+void wallKernel(const double* in, double* out, std::int64_t cap, std::int64_t n, const CompiledLaw& law,
+                double dt) {
+    const CompiledLaw l = law;
+    if (l.hertz)
+        wallRange<true>(in, out, cap, n, l, dt);
+    else
+        wallRange<false>(in, out, cap, n, l, dt);
+}
+
+void WallBatch::runLaws(const CompiledLaw* laws, double dt) {
+    if (m_n == 0) return;
+    bool one = true;
+    for (std::int64_t c = 1; c < m_n; ++c) one &= m_law[c] == m_law[0];
+    if (one) {
+        wallKernel(m_in.data(), m_out.data(), m_cap, m_n, laws[m_law[0]], dt);
+        return;
+    }
+    for (std::int64_t c = 0; c < m_n; ++c) {  // laws differ: one contact at a time
+        const CompiledLaw& law = laws[m_law[c]];
+        ContactOut o;
+        if (law.hertz)
+            contactLaw<true>(law, in(c), dt, o);
+        else
+            contactLaw<false>(law, in(c), dt, o);
+        const auto v = std::bit_cast<std::array<double, kOut>>(o);
+        for (int f = 0; f < kOut; ++f) m_out[f * m_cap + c] = v[f];
+    }
+}
+
 }  // namespace rockslide::dem::detail

@@ -554,7 +554,8 @@ double Simulation::bytesPerParticle() const {
     bytes += sizeof(double) * s.slotEnergy.capacity() + sizeof(std::uint32_t) * s.planeMask.capacity();
     for (const auto& scratch : s.touchScratch)  // the pair pass's per-thread scratch
         bytes += sizeof(std::int32_t) * scratch.k.capacity() + scratch.code.capacity() +
-                 sizeof(double) * scratch.batch.data.capacity();
+                 sizeof(double) * (scratch.batch.data.capacity() + scratch.batch.staged.capacity()) +
+                 scratch.walls.bytes();
     bytes += sizeof(std::int32_t) * (s.cellStart.capacity() + s.cellParticles.capacity());
     const Impl::ListScratch& ls = s.listScratch;  // what a list build keeps between builds
     bytes += sizeof(std::int32_t) * (ls.oldStart.capacity() + ls.oldJ.capacity() + ls.cellOf.capacity() +

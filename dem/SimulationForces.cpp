@@ -7,7 +7,8 @@
 //
 // The contact law (normal, shear, damping, rolling resistance) is in detail/ContactKernel.hpp;
 // pairs (n from j to i, overlap delta = r_i + r_j - |x_i - x_j|) run it over a batch of the
-// block's touching pairs in SIMD lanes, walls one contact at a time.
+// block's touching pairs in SIMD lanes, and so do walls over the block's wall contacts (the
+// features each sphere touches and their histories found first, per particle).
 // Torque on each sphere: lever arm to the contact point (r - delta/2 for pairs, |x - p| walls).
 #include <omp.h>
 
@@ -132,6 +133,8 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt, bool anyRol
         }
         // Walls, per particle of the block (they do not depend on the pairs).
         Tally tally;
+        detail::WallBatch& wb = touchScratch[static_cast<std::size_t>(tid)].walls;
+        wb.clear();
         for (std::int64_t i = b * kBlock; i < iEnd; ++i) {
             const PosR& pr = posr[i];
             const double ri = pr.r;
@@ -228,7 +231,7 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt, bool anyRol
                 oldN[a] = slotNormal[i * kWallSlots + a];
                 oldS[a] = slotShear[i * kWallSlots + a];
             }
-            int nNew = 0;
+            wb.beginParticle(static_cast<std::int32_t>(i - b * kBlock));
             for (int h = 0; h < nh; ++h) {
                 const WallHit& hit = hits[h];
                 int best = -1;
@@ -246,19 +249,33 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt, bool anyRol
                 const double lever = std::max(hit.dist, 0.0);
                 const double delta = ri - hit.dist;
                 const Vec3 vrel = vi - lever * wi.cross(hit.normal);
-                const CompiledLaw& law = compiled[sim.m_material[i] * nMaterials + hit.material];
                 const Vec3& nw = hit.normal;
-                const detail::ContactIn in{nw.x(),   nw.y(),   nw.z(),    delta,     ri,       mi,
-                                           vrel.x(), vrel.y(), vrel.z(), shear.x(), shear.y(), shear.z()};
-                detail::ContactOut out;
-                if (law.hertz)
-                    detail::contactLaw<true>(law, in, dt, out);
-                else
-                    detail::contactLaw<false>(law, in, dt, out);
+                wb.add({nw.x(), nw.y(), nw.z(), delta, ri, mi, vrel.x(), vrel.y(), vrel.z(), shear.x(), shear.y(),
+                        shear.z()},
+                       lever, sim.m_material[i] * nMaterials + hit.material);
+            }
+        }
+        // The law over all the block's wall contacts, then their results summed per particle
+        // in the contacts' order.
+        wb.runLaws(compiled.data(), dt);
+        for (std::int32_t p = 0; p < wb.particles(); ++p) {
+            const std::int64_t i = b * kBlock + wb.particle(p);
+            Vec3 f = fLoc[i - b * kBlock];
+            Vec3 t = tLoc[i - b * kBlock];
+            const double ri = posr[i].r;
+            const Motion& qm = motion[i];
+            const Vec3 wi(qm.wx, qm.wy, qm.wz);
+            int nNew = 0;
+            for (std::int32_t c = wb.first(p); c < wb.first(p + 1); ++c) {
+                const detail::ContactIn in = wb.in(c);
+                const detail::ContactOut out = wb.out(c);
+                const CompiledLaw& law = compiled[wb.law(c)];
+                const double lever = wb.lever(c);
+                const Vec3 nw(in.nx, in.ny, in.nz);
                 tally.friction -= out.fricA;
                 tally.friction -= out.fricB;
                 tally.damping += out.damp;
-                shear = Vec3(out.sx, out.sy, out.sz);
+                const Vec3 shear(out.sx, out.sy, out.sz);
                 const Vec3 force(out.fx, out.fy, out.fz);
                 f += force;
                 t -= lever * Vec3(out.tx, out.ty, out.tz);
@@ -271,9 +288,9 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt, bool anyRol
                     tally.friction += diss;
                 }
                 if (nNew < kWallSlots) {
-                    slotNormal[i * kWallSlots + nNew] = hit.normal;
+                    slotNormal[i * kWallSlots + nNew] = nw;
                     slotShear[i * kWallSlots + nNew] = shear;
-                    slotEnergy[i * kWallSlots + nNew] = springEnergy(law, delta, ri, shear);
+                    slotEnergy[i * kWallSlots + nNew] = springEnergy(law, in.delta, ri, shear);
                     ++nNew;
                 }
             }

@@ -1,6 +1,6 @@
 #pragma once
-// The contact law on plain doubles, branch-free, shared by the pair kernel (one SIMD lane per
-// contact, dem/PairKernel.cpp) and the wall contacts (one call per contact).
+// The contact law on plain doubles, branch-free, shared by the pair kernel and the wall
+// contacts (one SIMD lane per contact, dem/PairKernel.cpp).
 //
 // Per contact (n the unit normal towards sphere i, overlap delta, relative velocity of the
 // contact point v = v_i - v_j - (l_i w_i + l_j w_j) x n):
@@ -13,6 +13,9 @@
 // many contacts at once in vector registers. Each value is the same IEEE operation sequence
 // as the branching form (dot products left to right, as Eigen's Vector3d::dot), so the
 // result does not depend on whether the loop ran in SIMD or scalar code, nor on the width.
+#include <algorithm>
+#include <array>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -318,6 +321,76 @@ template <bool Hertz, bool Rolling>
 // Stages the inputs of contacts [0, n) into st (PairIn::kFields arrays, cap apart): the same
 // values as gatherPair, four contacts at a time from whole records where the CPU has AVX2.
 void stagePairs(const PairSource& src, std::int64_t n, bool rolling, double* st, std::int64_t cap);
+
+// The wall contacts of a block of particles: the contact law's inputs and results in one
+// array per field (cap apart), each contact's lever arm and law, grouped by particle in the
+// order they were added.
+class WallBatch {
+public:
+    static constexpr int kIn = sizeof(ContactIn) / sizeof(double);
+    static constexpr int kOut = sizeof(ContactOut) / sizeof(double);
+    void clear() {
+        m_n = 0;
+        m_part.clear();
+        m_first.assign(1, 0);
+    }
+    // The contacts added next are particle li's (li: its index in the block).
+    void beginParticle(std::int32_t li) {
+        m_part.push_back(li);
+        m_first.push_back(static_cast<std::int32_t>(m_n));
+    }
+    void add(const ContactIn& in, double lever, std::int32_t law) {
+        if (m_n == m_cap) grow();
+        const auto v = std::bit_cast<std::array<double, kIn>>(in);
+        for (int f = 0; f < kIn; ++f) m_in[f * m_cap + m_n] = v[f];
+        m_lever[m_n] = lever;
+        m_law[m_n] = law;
+        m_first.back() = static_cast<std::int32_t>(++m_n);
+    }
+    // The law of each contact (laws[law]), in SIMD lanes when they all share one.
+    void runLaws(const CompiledLaw* laws, double dt);
+    std::int32_t particles() const { return static_cast<std::int32_t>(m_part.size()); }
+    std::int32_t particle(std::int32_t p) const { return m_part[p]; }
+    // Particle p's contacts are [first(p), first(p + 1)).
+    std::int32_t first(std::int32_t p) const { return m_first[p]; }
+    ContactIn in(std::int64_t c) const {
+        std::array<double, kIn> v;
+        for (int f = 0; f < kIn; ++f) v[f] = m_in[f * m_cap + c];
+        return std::bit_cast<ContactIn>(v);
+    }
+    ContactOut out(std::int64_t c) const {
+        std::array<double, kOut> v;
+        for (int f = 0; f < kOut; ++f) v[f] = m_out[f * m_cap + c];
+        return std::bit_cast<ContactOut>(v);
+    }
+    double lever(std::int64_t c) const { return m_lever[c]; }
+    std::int32_t law(std::int64_t c) const { return m_law[c]; }
+    std::size_t bytes() const {
+        return sizeof(double) * (m_in.capacity() + m_out.capacity() + m_lever.capacity()) +
+               sizeof(std::int32_t) * (m_law.capacity() + m_part.capacity() + m_first.capacity());
+    }
+
+private:
+    void grow() {
+        const std::int64_t cap = std::max<std::int64_t>(64, 2 * m_cap);
+        std::vector<double> in(static_cast<std::size_t>(cap * kIn));
+        for (int f = 0; f < kIn; ++f)
+            for (std::int64_t c = 0; c < m_n; ++c) in[f * cap + c] = m_in[f * m_cap + c];
+        m_in.swap(in);
+        m_out.assign(static_cast<std::size_t>(cap * kOut), 0.0);
+        m_lever.resize(static_cast<std::size_t>(cap));
+        m_law.resize(static_cast<std::size_t>(cap));
+        m_cap = cap;
+    }
+    std::vector<double> m_in, m_out, m_lever;
+    std::vector<std::int32_t> m_law, m_part, m_first;
+    std::int64_t m_cap = 0, m_n = 0;
+};
+
+// The contact law over n contacts under one law: inputs in[f * cap + c] (ContactIn's fields in
+// order), results out[f * cap + c] (ContactOut's), in SIMD lanes like pairKernel.
+void wallKernel(const double* in, double* out, std::int64_t cap, std::int64_t n, const CompiledLaw& law,
+                double dt);
 
 // Runs pairContact over contacts [0, n) into batch, in SIMD lanes where the CPU has them
 // (AVX-512, AVX2; chosen at run time). uniformLaw >= 0: every contact uses that law;

@@ -132,6 +132,7 @@ struct Simulation::Impl {
         std::vector<std::int32_t> k;
         std::vector<std::uint8_t> code;  // touchingPairs() of the block's list entries
         detail::PairBatch batch;
+        detail::WallBatch walls;
     };
     std::vector<TouchScratch> touchScratch;
     // What the pair kernel reads of a neighbour, in two records: position and radius (32 bytes,

@@ -5,6 +5,7 @@
 // limits hold.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -242,6 +243,67 @@ TEST(TouchingPairs, SameFlagsAsOneEntryAtATime) {
                 ASSERT_EQ(code[k - k0], now | ((was[k] && !now) ? 2 : 0)) << "entry " << k;
             }
             for (int c = k1 - k0; c < ne; ++c) ASSERT_EQ(code[c], 0xff) << "code written past the range";
+        }
+    }
+}
+
+// The wall contacts of a block: the law in SIMD lanes over all of them (one law), or one at a
+// time (laws differ), gives the bits of contactLaw called on each; contacts stay grouped by
+// particle in the order they were added.
+TEST(WallBatch, SameBitsAsOneContactAtATime) {
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    for (bool hertz : {false, true}) {
+        const std::vector<CompiledLaw> laws = makeLaws(hertz);
+        for (bool mixed : {false, true}) {
+            detail::WallBatch wb;
+            wb.clear();
+            std::vector<detail::ContactIn> ins;
+            std::vector<std::int32_t> lawOf, owner;
+            for (std::int32_t p = 0; p < 40; ++p) {
+                wb.beginParticle(3 * p);
+                const int nc = static_cast<int>(rng() % 4);  // 0 to 3 contacts
+                for (int h = 0; h < nc; ++h) {
+                    Vec3 n(u(rng), u(rng), u(rng));
+                    n.normalize();
+                    const bool history = rng() % 2;
+                    const double sticky = rng() % 2 ? 1e-3 : 10.0;  // small or large shear history
+                    detail::ContactIn in{n.x(), n.y(), n.z(), 1e-3 * (1.0 + u(rng)), 7.0 + u(rng), 3e6 * (1.5 + u(rng)),
+                                         2.0 * u(rng), 2.0 * u(rng), 2.0 * u(rng),
+                                         history ? sticky * 1e6 * u(rng) : 0.0, history ? sticky * 1e6 * u(rng) : 0.0,
+                                         0.0};
+                    const std::int32_t law = mixed ? static_cast<std::int32_t>(rng() % laws.size()) : 1;
+                    wb.add(in, 0.5 * in.rEff, law);
+                    ins.push_back(in);
+                    lawOf.push_back(law);
+                    owner.push_back(3 * p);
+                }
+            }
+            ASSERT_GT(ins.size(), 40u);
+            wb.runLaws(laws.data(), 1e-4);
+            ASSERT_EQ(wb.particles(), 40);
+            std::size_t c = 0;
+            for (std::int32_t p = 0; p < wb.particles(); ++p) {
+                EXPECT_EQ(wb.particle(p), 3 * p);
+                for (std::int32_t q = wb.first(p); q < wb.first(p + 1); ++q, ++c) {
+                    ASSERT_EQ(owner[c], 3 * p);
+                    EXPECT_EQ(wb.law(q), lawOf[c]);
+                    detail::ContactOut ref;
+                    const CompiledLaw& law = laws[lawOf[c]];
+                    if (law.hertz)
+                        detail::contactLaw<true>(law, ins[c], 1e-4, ref);
+                    else
+                        detail::contactLaw<false>(law, ins[c], 1e-4, ref);
+                    const detail::ContactOut got = wb.out(q);
+                    const auto a = std::bit_cast<std::array<double, detail::WallBatch::kOut>>(got);
+                    const auto e = std::bit_cast<std::array<double, detail::WallBatch::kOut>>(ref);
+                    for (int f = 0; f < detail::WallBatch::kOut; ++f)
+                        ASSERT_EQ(std::bit_cast<std::uint64_t>(a[f]), std::bit_cast<std::uint64_t>(e[f]))
+                            << (hertz ? "Hertz" : "linear") << (mixed ? " mixed" : " one law") << " contact " << c
+                            << " field " << f;
+                }
+            }
+            EXPECT_EQ(c, ins.size());
         }
     }
 }
