@@ -1,19 +1,73 @@
 // rockslide-bench avalanche --threads T [--steps N] [--data DIR] [--skin S]
 // Prints the peers' comparison line: avalanche-bench threads=T particle_steps_per_s=X
+// rockslide-bench cores A B: the cache-line round trip between two cores (see below).
+#include <pthread.h>
+#include <sched.h>
+
+#include <atomic>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
 #include <string>
+#include <thread>
 #include <unistd.h>
 
 #include "dem/OpenMpWaitPolicy.hpp"
 #include "dem/bench/AvalancheScenario.hpp"
 
+namespace {
+
+// rockslide-bench cores A B: the round trip of one cache line between two threads pinned to
+// cores A and B (a flag passed back and forth 200,000 times). What a barrier and every datum
+// one thread writes and the other reads cost depends on it: on a virtual machine it changes
+// when the host moves the two cores (this project's machine gave 410 ns at times), and a
+// 2-thread figure with it.
+int coreRoundTrip(int a, int b) {
+    alignas(64) static std::atomic<int> flag{0};
+    constexpr int n = 200000;
+    auto pin = [](int c) {
+        cpu_set_t set;
+        CPU_ZERO(&set);
+        CPU_SET(c, &set);
+        return pthread_setaffinity_np(pthread_self(), sizeof set, &set) == 0;
+    };
+    bool pinned = true;
+    std::thread other([&] {
+        pinned &= pin(b);
+        for (int k = 0; k < n; ++k) {
+            while (flag.load(std::memory_order_acquire) != 1) {
+            }
+            flag.store(0, std::memory_order_release);
+        }
+    });
+    pinned &= pin(a);
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int k = 0; k < n; ++k) {
+        flag.store(1, std::memory_order_release);
+        while (flag.load(std::memory_order_acquire) != 0) {
+        }
+    }
+    const auto t1 = std::chrono::steady_clock::now();
+    other.join();
+    if (!pinned) {
+        std::fprintf(stderr, "rockslide-bench cores: cannot pin threads to cores %d and %d\n", a, b);
+        return 1;
+    }
+    std::printf("cores=%d,%d cache_line_round_trip_ns=%.0f\n", a, b,
+                std::chrono::duration<double, std::nano>(t1 - t0).count() / n);
+    return 0;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
     using namespace rockslide::dem;
+    if (argc == 4 && std::string(argv[1]) == "cores") return coreRoundTrip(std::atoi(argv[2]), std::atoi(argv[3]));
     ensureBoundedOpenMpWait(argv);
     if (argc < 2 || std::string(argv[1]) != "avalanche") {
-        std::fprintf(stderr, "usage: rockslide-bench avalanche --threads T [--steps N] [--data DIR] [--skin S] [--resume CKPT] [--save CKPT]\n");
+        std::fprintf(stderr, "usage: rockslide-bench avalanche --threads T [--steps N] [--data DIR] [--skin S] [--resume CKPT] [--save CKPT]\n"
+                             "       rockslide-bench cores A B   (cache-line round trip between cores A and B)\n");
         return 2;
     }
     int threads = 1;
