@@ -47,13 +47,7 @@ find_package(VTK 9.1 REQUIRED COMPONENTS
   RenderingCore RenderingOpenGL2 RenderingFreeType RenderingAnnotation RenderingContext2D
   RenderingContextOpenGL2 ChartsCore ViewsContext2D InteractionStyle ImagingCore)
 
-# Code version recorded in every output's provenance.
-execute_process(COMMAND git rev-parse --short=12 HEAD
-  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE ROCKSLIDE_GIT_COMMIT
-  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT ROCKSLIDE_GIT_COMMIT)
-  set(ROCKSLIDE_GIT_COMMIT "unknown")
-endif()
+# The code version recorded in every output's provenance: pipeline/CMakeLists.txt.
 
 set(ROCKSLIDE_WARNINGS -Wall -Wextra -Wpedantic -Wno-unused-parameter -Wno-restrict)
 
