@@ -9,7 +9,7 @@ build="${1:-$here/build}"
 peer="${PEER_BENCH:-$here/../shared/bench}"
 export STEPS="${STEPS:-20000}"
 # The cores of a shared (virtual) machine need not run at the same speed, nor sit as close to
-# each other from one minute to the next: on the project's machine one of the two ran 30-45 %
+# each other from one minute to the next: on the project's machine one of the two ran 20-45 %
 # slower than the other for minutes at a time, and the same 2-thread run of ours gave 2.4e7 or
 # 3.0e7 particle-steps/s with both cores at full speed. So each round starts by timing 2,000
 # steps on each core alone (1 thread, pinned) and the cache-line round trip between the
@@ -24,8 +24,7 @@ probe_cores() {
     r=$(taskset -c "$cc" "$build/bench/rockslide-bench" avalanche --threads 1 --steps 2000 | awk -F= '/^avalanche-bench/{print $3}')
     echo "core=$cc ours_1thread_2000steps=$r"
   done
-  [ "${#cores[@]}" -ge 2 ] && "$build/bench/rockslide-bench" cores "${cores[0]}" "${cores[1]}"
-  return 0
+  if [ "${#cores[@]}" -ge 2 ]; then "$build/bench/rockslide-bench" cores "${cores[0]}" "${cores[1]}" || true; fi
 }
 for rep in $(seq "${REPEAT:-1}"); do
   probe_cores
