@@ -24,6 +24,10 @@ namespace {
 // when the host moves the two cores (this project's machine gave 410 ns at times), and a
 // 2-thread figure with it.
 int coreRoundTrip(int a, int b) {
+    if (a == b) {  // two spinning threads on one core would take turns by time slices
+        std::fprintf(stderr, "rockslide-bench cores: name two different cores\n");
+        return 2;
+    }
     alignas(64) static std::atomic<int> flag{0};
     constexpr int n = 200000;
     auto pin = [](int c) {
@@ -32,16 +36,16 @@ int coreRoundTrip(int a, int b) {
         CPU_SET(c, &set);
         return pthread_setaffinity_np(pthread_self(), sizeof set, &set) == 0;
     };
-    bool pinned = true;
+    bool pinnedB = false;  // written by the other thread, read after join()
     std::thread other([&] {
-        pinned &= pin(b);
+        pinnedB = pin(b);
         for (int k = 0; k < n; ++k) {
             while (flag.load(std::memory_order_acquire) != 1) {
             }
             flag.store(0, std::memory_order_release);
         }
     });
-    pinned &= pin(a);
+    const bool pinnedA = pin(a);
     const auto t0 = std::chrono::steady_clock::now();
     for (int k = 0; k < n; ++k) {
         flag.store(1, std::memory_order_release);
@@ -50,7 +54,7 @@ int coreRoundTrip(int a, int b) {
     }
     const auto t1 = std::chrono::steady_clock::now();
     other.join();
-    if (!pinned) {
+    if (!pinnedA || !pinnedB) {
         std::fprintf(stderr, "rockslide-bench cores: cannot pin threads to cores %d and %d\n", a, b);
         return 1;
     }
