@@ -9,8 +9,8 @@ build="${1:-$here/build}"
 peer="${PEER_BENCH:-$here/../shared/bench}"
 export STEPS="${STEPS:-20000}"
 # The cores of a shared (virtual) machine need not run at the same speed, nor sit as close to
-# each other from one minute to the next: on the project's machine one of the two ran 20-45 %
-# slower than the other for minutes at a time, and the same 2-thread run of ours gave 2.4e7 or
+# each other from one minute to the next: on the project's machine one of the two ran at a 20-33 %
+# lower rate than the other for minutes at a time, and the same 2-thread run of ours gave 2.4e7 or
 # 3.0e7 particle-steps/s with both cores at full speed. So each round starts by timing 2,000
 # steps on each core alone (1 thread, pinned) and the cache-line round trip between the
 # first two cores: compare the 2-thread ratios of rounds whose cores agree.
