@@ -73,7 +73,7 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt, bool anyRol
     const int tid = omp_get_thread_num();
     std::vector<std::int32_t>& touchK = touchScratch[static_cast<std::size_t>(tid)].k;
     std::vector<std::uint8_t>& code = touchScratch[static_cast<std::size_t>(tid)].code;
-    Vec3 fLoc[kBlock], tLoc[kBlock];  // the block's sums: gravity, own pairs, walls
+    Vec3 fLoc[kBlock], tLoc[kBlock];  // the block's sums: gravity and own pairs (walls are added after)
     WallHit hits[kMaxHits];
     pass1Share.run(tid, omp_get_num_threads(), [&](std::int64_t b) {
         const double clock0 = omp_get_wtime();
