@@ -325,16 +325,25 @@ void Simulation::prepare() {
 // centred-difference (leapfrog) scheme.
 
 std::int64_t Simulation::run(std::int64_t steps, const StepCallback& callback, std::int64_t every) {
+    if (m_settings.reorderInterval < 0)
+        throw ConfigError("", "simulation.reorder_interval", fmt::format("{} steps is negative", m_settings.reorderInterval),
+                          "give 0 (never) or a number of steps");
+    const auto reorderStep = [&](std::int64_t step) {
+        return m_settings.reorderInterval > 0 && step % m_settings.reorderInterval == 0;
+    };
     prepare();
     Impl& s = *m_impl;
     // Small systems run on one thread: a parallel region costs more than it saves there (and
     // on a loaded machine a barrier can wait a whole time slice). Results do not depend on it.
     const int nt = size() < 2048 ? 1 : threads();
+    s.gather(*this, nt);
     // The thread partition: every list build redraws it for nt; lists kept from an earlier
     // run() or a checkpoint may carry one for another thread count.
     if (s.splitThreads != nt) s.planPartition(*this, nt);
     if (!s.forcesValid) {
         // Forces at the start state: no time has passed, so no shear increment, no dissipation.
+        s.reorderDue = reorderStep(m_step);
+        s.fuseKick = false;
         s.ensureLists(*this, nt);
         s.computeForces(*this, nt, 0.0);
         s.forcesValid = true;
@@ -344,43 +353,37 @@ std::int64_t Simulation::run(std::int64_t steps, const StepCallback& callback, s
     const double dt = s.dt;
     const double half = 0.5 * dt;
     const auto n = static_cast<std::int64_t>(size());
+    Impl::Placed& P = s.placed;
     std::int64_t done = 0;
     // The second kick of a step is deferred into the next step's first loop (one pass over the
     // particles instead of two) unless full-step velocities are needed (guards, callback, end
     // of run). The arithmetic is the same either way: v += h a; v += h a; x += dt v.
     bool pendingKick = false;
+    bool kicked = false;  // this step's kick and drift done by the last force pass
     for (; done < steps; ++done) {
         // (Deferred second kick,) first kick and drift, with the largest displacement since the
         // last list build.
         double maxDisp2 = 0.0;
         double lx = kInf, ly = kInf, lz = kInf, hx = -kInf, hy = -kInf, hz = -kInf;  // bounds of the displacements
-        const bool pend = pendingKick;
-        s.shareEvenly(s.particleShare, n);
+        if (kicked) {  // done by the last force pass
+            maxDisp2 = s.driftMax2;
+            lx = s.driftLo[0], ly = s.driftLo[1], lz = s.driftLo[2];
+            hx = s.driftHi[0], hy = s.driftHi[1], hz = s.driftHi[2];
+        } else {
+            const bool pend = pendingKick;
+            s.shareEvenly(s.particleShare, n);
 #pragma omp parallel num_threads(nt) reduction(max : maxDisp2, hx, hy, hz) reduction(min : lx, ly, lz)
-        s.forParticles(s.particleShare, n, [&](std::int64_t i) {
-            const std::uint8_t fl = m_flags[i];
-            if (!(fl & FlagFixed)) {
-                const double hm = half * m_invM[i];
-                if (pend) m_v[i] += hm * m_f[i];
-                m_v[i] += hm * m_f[i];
-                m_x[i] += dt * m_v[i];
-                if (!(fl & FlagRotationLocked)) {
-                    const double hi = half * m_invI[i];
-                    if (pend) m_w[i] += hi * m_t[i];
-                    m_w[i] += hi * m_t[i];
-                }
-            }
-            s.refreshRecords(*this, i);  // here, while the particle is in cache
-            // Fixed particles count too (one moved by hand has moved).
-            const Vec3 d = m_x[i] - s.xRef[i];
-            maxDisp2 = std::max(maxDisp2, d.squaredNorm());
-            lx = std::min(lx, d.x());
-            ly = std::min(ly, d.y());
-            lz = std::min(lz, d.z());
-            hx = std::max(hx, d.x());
-            hy = std::max(hy, d.y());
-            hz = std::max(hz, d.z());
-        });
+            s.forParticles(s.particleShare, n, [&](std::int64_t p) {
+                const Vec3 d = s.kickDrift(p, pend, dt, P.f[p], P.t[p]);
+                maxDisp2 = std::max(maxDisp2, d.squaredNorm());
+                lx = std::min(lx, d.x());
+                ly = std::min(ly, d.y());
+                lz = std::min(lz, d.z());
+                hx = std::max(hx, d.x());
+                hy = std::max(hy, d.y());
+                hz = std::max(hz, d.z());
+            });
+        }
         pendingKick = false;
         s.motionFresh = true;
         // When the lists must be rebuilt (min/max are exact, so the decision does not depend on
@@ -396,35 +399,49 @@ std::int64_t Simulation::run(std::int64_t steps, const StepCallback& callback, s
             const double pairBound2 = std::min(maxDisp2, halfDiag2);
             if (maxDisp2 > s.skin * s.skin || pairBound2 > 0.25 * s.skin * s.skin) s.listsValid = false;
         }
+        if (reorderStep(m_step + 1)) {  // a new spatial order, with new lists
+            s.reorderDue = true;
+            s.listsValid = false;
+        }
+        const std::int64_t stepNow = m_step + 1;
+        const bool guardDue = m_settings.guardInterval > 0 && stepNow % m_settings.guardInterval == 0;
+        const bool callbackDue = callback && every > 0 && stepNow % every == 0;
+        const bool fullStep = guardDue || callbackDue || done + 1 == steps;  // full-step velocities needed
+        // Unless so, or modules or local damping come after the contact forces, the force pass
+        // ends with the next step's kick and drift, each particle once its force is complete.
+        s.fuseKick = !fullStep && m_modules.empty() && !(m_settings.localDamping > 0.0);
         s.ensureLists(*this, nt);
         s.computeForces(*this, nt, dt);
+        kicked = s.fuseKick;
         ++m_step;
         m_time += dt;
-        const bool guardDue = m_settings.guardInterval > 0 && m_step % m_settings.guardInterval == 0;
-        const bool callbackDue = callback && every > 0 && m_step % every == 0;
-        if (guardDue || callbackDue || done + 1 == steps) {
+        if (fullStep) {
             // Second kick now: full-step velocities.
             s.shareEvenly(s.particleShare, n);
 #pragma omp parallel num_threads(nt)
-            s.forParticles(s.particleShare, n, [&](std::int64_t i) {
-                const std::uint8_t fl = m_flags[i];
+            s.forParticles(s.particleShare, n, [&](std::int64_t p) {
+                const std::uint8_t fl = P.flags[p];
                 if (fl & FlagFixed) return;
-                m_v[i] += half * m_invM[i] * m_f[i];
-                if (!(fl & FlagRotationLocked)) m_w[i] += half * m_invI[i] * m_t[i];
+                P.v[p] += half * P.invM[p] * P.f[p];
+                if (!(fl & FlagRotationLocked)) P.w[p] += half * P.invI[p] * P.t[p];
             });
         } else {
-            pendingKick = true;
+            pendingKick = !kicked;
         }
-        if (guardDue) checkGuards();
+        if (guardDue || callbackDue) s.scatter(*this, nt);  // the public arrays, for these two
+        if (guardDue && checkGuards()) s.gather(*this, nt);  // it froze lost particles
         if (callbackDue) {
-            if (!callback(*this)) {
+            const bool goOn = callback(*this);
+            s.gather(*this, nt);  // what the callback changed
+            if (!goOn) {
                 ++done;
                 break;
             }
             if (!s.prepared) return done + 1 + run(steps - done - 1, callback, every);
         }
     }
-    checkGuards();
+    s.scatter(*this, nt);
+    if (checkGuards()) s.gather(*this, nt);
     return done;
 }
 
@@ -437,8 +454,9 @@ std::int64_t Simulation::runUntil(double endTime, const StepCallback& callback, 
     return run(steps, callback, every);
 }
 
-void Simulation::checkGuards() {
+bool Simulation::checkGuards() {
     const auto n = static_cast<std::int64_t>(size());
+    bool froze = false;
     const double vmax2 = m_settings.maxSpeed * m_settings.maxSpeed;
     for (std::int64_t i = 0; i < n; ++i) {
         if (m_flags[i] & FlagLost) continue;
@@ -461,7 +479,62 @@ void Simulation::checkGuards() {
             m_flags[i] |= FlagLost | FlagFixed;
             m_v[i].setZero();
             m_w[i].setZero();
+            froze = true;
         }
+    }
+    return froze;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The engine's order (SimulationImpl.hpp): public arrays <-> placed.
+
+void Simulation::Impl::gather(const Simulation& sim, int nt) {
+    const auto n = static_cast<std::int64_t>(sim.size());
+    for (auto i = static_cast<std::int64_t>(order.size()); i < n; ++i) order.push_back(static_cast<std::int32_t>(i));
+    placeOf.resize(static_cast<std::size_t>(n));
+    for (std::int64_t p = 0; p < n; ++p) placeOf[order[p]] = static_cast<std::int32_t>(p);
+    Placed& P = placed;
+    for (auto* a : {&P.x, &P.v, &P.w, &P.f, &P.t}) a->resize(static_cast<std::size_t>(n));
+    for (auto* a : {&P.r, &P.m, &P.invM, &P.invI}) a->resize(static_cast<std::size_t>(n));
+    P.material.resize(static_cast<std::size_t>(n));
+    P.flags.resize(static_cast<std::size_t>(n));
+#pragma omp parallel for num_threads(nt) schedule(static)
+    for (std::int64_t p = 0; p < n; ++p) {
+        const std::int32_t i = order[p];
+        P.x[p] = sim.m_x[i];
+        P.v[p] = sim.m_v[i];
+        P.w[p] = sim.m_w[i];
+        P.f[p] = sim.m_f[i];
+        P.t[p] = sim.m_t[i];
+        P.r[p] = sim.m_r[i];
+        P.m[p] = sim.m_m[i];
+        P.invM[p] = sim.m_invM[i];
+        P.invI[p] = sim.m_invI[i];
+        P.material[p] = sim.m_material[i];
+        P.flags[p] = sim.m_flags[i];
+    }
+}
+
+void Simulation::Impl::scatter(Simulation& sim, int nt) const {
+    const auto n = static_cast<std::int64_t>(order.size());
+    const Placed& P = placed;
+#pragma omp parallel for num_threads(nt) schedule(static)
+    for (std::int64_t p = 0; p < n; ++p) {
+        const std::int32_t i = order[p];
+        sim.m_x[i] = P.x[p];
+        sim.m_v[i] = P.v[p];
+        sim.m_w[i] = P.w[p];
+        sim.m_f[i] = P.f[p];
+        sim.m_t[i] = P.t[p];
+    }
+}
+
+void Simulation::Impl::gatherModuleForces(const Simulation& sim, int nt) {
+    const auto n = static_cast<std::int64_t>(order.size());
+#pragma omp parallel for num_threads(nt) schedule(static)
+    for (std::int64_t p = 0; p < n; ++p) {
+        placed.f[p] = sim.m_f[order[p]];
+        placed.t[p] = sim.m_t[order[p]];
     }
 }
 
@@ -506,9 +579,9 @@ std::vector<std::int32_t> Simulation::contactCounts() const {
         }
         return count;
     }
-    for (std::size_t i = 0; i + 1 < s.pairStart.size(); ++i)
-        for (std::int32_t k = s.pairStart[i]; k < s.pairStart[i + 1]; ++k) {
-            const std::int32_t j = s.pairJ[k];
+    for (std::size_t p = 0; p + 1 < s.pairStart.size(); ++p)
+        for (std::int32_t k = s.pairStart[p]; k < s.pairStart[p + 1]; ++k) {
+            const std::int32_t i = s.order[p], j = s.order[s.pairJ[k]];  // places -> particles
             const double rs = m_r[i] + m_r[j];
             if ((m_x[i] - m_x[j]).squaredNorm() < rs * rs) {
                 ++count[i];
@@ -564,6 +637,13 @@ double Simulation::bytesPerParticle() const {
              sizeof(std::int64_t) * ls.offset.capacity() + sizeof(int) * ls.owner.capacity();
     for (const auto& buf : ls.buffers) bytes += sizeof(std::int32_t) * buf.capacity();
     bytes += sizeof(Impl::PosR) * s.posr.capacity() + sizeof(Impl::Motion) * s.motion.capacity();
+    const Impl::Placed& P = s.placed;  // the engine's order and its copy of the particle arrays
+    bytes += sizeof(Vec3) * (P.x.capacity() + P.v.capacity() + P.w.capacity() + P.f.capacity() + P.t.capacity()) +
+             sizeof(double) * (P.r.capacity() + P.m.capacity() + P.invM.capacity() + P.invI.capacity()) +
+             sizeof(std::int32_t) * (P.material.capacity() + s.order.capacity() + s.placeOf.capacity() +
+                                     ls.oldPlace.capacity() + ls.newOrder.capacity() + ls.tmpInt.capacity()) +
+             P.flags.capacity() + ls.tmpByte.capacity() + sizeof(Vec3) * ls.tmpVec3.capacity() +
+             sizeof(double) * ls.tmpDouble.capacity();
     return bytes / n;
 }
 

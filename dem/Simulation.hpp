@@ -67,6 +67,11 @@ struct SimulationSettings {
     // largest radius).
     double skin = 0.0;
     int threads = 0;  // OpenMP threads; 0 = the OpenMP default
+    // Steps between two spatial sorts of the engine's internal order of the particles (cache
+    // locality, and what two threads share; the caller's indices never change). Each costs a
+    // list build. It changes the order of the sums, so results agree to rounding with another
+    // interval; for a given one they are the same for any thread count and skin. 0 = never.
+    std::int64_t reorderInterval = 1000;
     // Guard rails, checked every guardInterval steps (and at the end of each run call):
     double maxSpeed = std::numeric_limits<double>::infinity();  // m/s, e.g. sqrt(2 g H) + margin
     Vec3 domainMin = Vec3::Constant(-std::numeric_limits<double>::infinity());  // m
@@ -226,7 +231,7 @@ public:
 
 private:
     void prepare();
-    void checkGuards();
+    bool checkGuards();  // true if it froze a lost particle
     enum : std::uint8_t { FlagFixed = 1, FlagRotationLocked = 2, FlagLost = 4 };
     SimulationSettings m_settings;
     std::vector<Vec3> m_x, m_v, m_w, m_f, m_t;

@@ -18,7 +18,7 @@
 namespace rockslide::dem {
 namespace {
 
-constexpr char kMagic[8] = {'R', 'S', 'D', 'E', 'M', 'C', 'K', '2'};
+constexpr char kMagic[8] = {'R', 'S', 'D', 'E', 'M', 'C', 'K', '3'};
 
 struct Writer {
     std::ostringstream out;
@@ -95,6 +95,7 @@ void Simulation::saveCheckpoint(const std::filesystem::path& path) const {
     w.pod(static_cast<std::uint8_t>(s.forcesValid));
     w.pod(s.skin);
     w.pod(s.dt);
+    w.vec(s.order);  // the places of the lists and histories below
     w.vec(s.xRef); w.vec(s.pairStart); w.vec(s.pairJ); w.vec(s.pairLaw); w.vec(s.pairShear);
     w.vec(s.pairTouch);
     w.vec(s.wallStart); w.vec(s.wallTri);
@@ -172,6 +173,17 @@ void Simulation::loadCheckpoint(const std::filesystem::path& path) {
     r.pod(s.skin);
     double dtSaved = 0.0;
     r.pod(dtSaved);
+    r.vec(s.order);
+    {
+        std::vector<std::uint8_t> seen(n, 0);
+        bool ok = s.order.size() == n;
+        for (std::size_t p = 0; ok && p < n; ++p) {
+            const std::int32_t i = s.order[p];
+            ok = i >= 0 && static_cast<std::uint64_t>(i) < n && !seen[i];
+            if (ok) seen[i] = 1;
+        }
+        if (!ok) throw IoError(path.string(), "checkpoint is corrupt (particle order)", "");
+    }
     r.vec(s.xRef); r.vec(s.pairStart); r.vec(s.pairJ); r.vec(s.pairLaw); r.vec(s.pairShear);
     r.vec(s.pairTouch);
     r.vec(s.wallStart); r.vec(s.wallTri);
@@ -197,6 +209,7 @@ void Simulation::loadCheckpoint(const std::filesystem::path& path) {
                                                  "(critical timestep {:.6g} s)", dtSaved, dtCritical),
                       "resume with the settings and modules of the run that wrote it");
     s.dt = dtSaved;
+    s.gather(*this, threads());  // the engine's arrays, in the saved order
     s.deriveListData(*this, threads());
     s.listsValid = lv != 0;
     s.forcesValid = fv != 0;

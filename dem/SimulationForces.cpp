@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "dem/detail/SimulationImpl.hpp"
 #include "dem/detail/TriangleGeometry.hpp"
@@ -60,6 +61,7 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt, bool anyRol
     const std::int64_t nb = (n + kBlock - 1) / kBlock;
     const Vec3 g = sim.m_settings.gravity;
     const WallMesh& mesh = sim.m_mesh;
+    Placed& P = placed;
     const int nPlanes = static_cast<int>(planes.size());
     if (touchScratch.size() < static_cast<std::size_t>(nt)) touchScratch.resize(static_cast<std::size_t>(nt));
     if (blockSeconds.size() != static_cast<std::size_t>(nb)) blockSeconds.assign(static_cast<std::size_t>(nb), 0.0);
@@ -68,7 +70,10 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt, bool anyRol
     // costs more than the distance check), then the contacts are computed from that short list.
     pass1Share.reset(threadBlock);
     shareEvenly(pass2Share, n);
-#pragma omp parallel num_threads(nt)
+    constexpr double kInf = std::numeric_limits<double>::infinity();
+    double maxDisp2 = 0.0;
+    double lx = kInf, ly = kInf, lz = kInf, hx = -kInf, hy = -kInf, hz = -kInf;
+#pragma omp parallel num_threads(nt) reduction(max : maxDisp2, hx, hy, hz) reduction(min : lx, ly, lz)
     {
     const int tid = omp_get_thread_num();
     std::vector<std::int32_t>& touchK = touchScratch[static_cast<std::size_t>(tid)].k;
@@ -81,7 +86,7 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt, bool anyRol
         const std::int64_t iEnd = std::min(n, (b + 1) * kBlock);
         const std::int32_t kBegin = pairStart[b * kBlock], kEnd = pairStart[iEnd];
         for (std::int64_t i = b * kBlock; i < iEnd; ++i) {
-            fLoc[i - b * kBlock] = sim.m_m[i] * g;
+            fLoc[i - b * kBlock] = P.m[i] * g;
             tLoc[i - b * kBlock].setZero();
         }
         touchK.resize(static_cast<std::size_t>(kEnd - kBegin));
@@ -101,7 +106,7 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt, bool anyRol
         // place), then their results summed and stored in the contacts' order (ascending i,
         // then j): i's side is summed here, j's side kept for pass 2.
         const detail::PairSource src{touchK.data(),           pairI.data(),         pairJ.data(),
-                                     &posr.data()->x,         &motion.data()->vx,   sim.m_invI.data(),
+                                     &posr.data()->x,         &motion.data()->vx,   P.invI.data(),
                                      pairShear.data()->data(), &pairConst.data()->meff, pairLaw.data()};
         detail::PairBatch& batch = touchScratch[static_cast<std::size_t>(tid)].batch;
         if constexpr (Mixed) {
@@ -216,13 +221,13 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt, bool anyRol
             }
             const int nOld = slotCount[i];
             if (nh == 0 && nOld == 0) {  // no wall contact now or before (most particles)
-                sim.m_f[i] = f;
-                sim.m_t[i] = t;
+                P.f[i] = f;
+                P.t[i] = t;
                 continue;
             }
             const Motion& qm = motion[i];
             const Vec3 vi(qm.vx, qm.vy, qm.vz), wi(qm.wx, qm.wy, qm.wz);
-            const double mi = sim.m_m[i];
+            const double mi = P.m[i];
             // Tangential history: each contact takes over the old slot with the closest normal
             // (cos > 0.5), so a contact that slides from one triangle onto the next keeps it.
             Vec3 oldN[kWallSlots], oldS[kWallSlots];
@@ -252,7 +257,7 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt, bool anyRol
                 const Vec3& nw = hit.normal;
                 wb.add({nw.x(), nw.y(), nw.z(), delta, ri, mi, vrel.x(), vrel.y(), vrel.z(), shear.x(), shear.y(),
                         shear.z()},
-                       lever, sim.m_material[i] * nMaterials + hit.material);
+                       lever, P.material[i] * nMaterials + hit.material);
             }
         }
         // The law over all the block's wall contacts, then their results summed per particle
@@ -283,7 +288,7 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt, bool anyRol
                     Vec3 m;
                     double diss;
                     detail::rollingLaw(law.muR, ri, force.dot(nw), nw.x(), nw.y(), nw.z(), wi.x(), wi.y(), wi.z(),
-                                       sim.m_invI[i], dt, m.x(), m.y(), m.z(), diss);
+                                       P.invI[i], dt, m.x(), m.y(), m.z(), diss);
                     t += m;
                     tally.friction += diss;
                 }
@@ -295,8 +300,8 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt, bool anyRol
                 }
             }
             slotCount[i] = static_cast<std::uint8_t>(nNew);
-            sim.m_f[i] = f;
-            sim.m_t[i] = t;
+            P.f[i] = f;
+            P.t[i] = t;
         }
         blockFriction[b] = pairTally.friction + tally.friction;
         blockDamping[b] = pairTally.damping + tally.damping;
@@ -305,17 +310,36 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt, bool anyRol
 #pragma omp barrier
     // Pass 2: each particle takes its share of the pairs where it is the second particle
     // (ascending first particle), after its own pairs and walls: a fixed order.
+    // With fuseKick, then the next step's kick and drift of the particle (run()).
+    const bool fuse = fuseKick;
     forParticles(pass2Share, n, [&](std::int64_t i) {
         const std::int32_t q0 = revStart[i], q1 = revStart[i + 1];
-        if (q0 == q1) return;
-        Vec3 f = sim.m_f[i], t = sim.m_t[i];
-        for (std::int32_t q = q0; q < q1; ++q) {
-            f -= pairOut[q].f;
-            t -= pairOut[q].tj;
+        Vec3 f = P.f[i], t = P.t[i];
+        if (q0 != q1) {
+            for (std::int32_t q = q0; q < q1; ++q) {
+                f -= pairOut[q].f;
+                t -= pairOut[q].tj;
+            }
+            P.f[i] = f;
+            P.t[i] = t;
         }
-        sim.m_f[i] = f;
-        sim.m_t[i] = t;
+        if (fuse) {
+            const Vec3 d = kickDrift(i, true, dt, f, t);
+            maxDisp2 = std::max(maxDisp2, d.squaredNorm());
+            lx = std::min(lx, d.x());
+            ly = std::min(ly, d.y());
+            lz = std::min(lz, d.z());
+            hx = std::max(hx, d.x());
+            hy = std::max(hy, d.y());
+            hz = std::max(hz, d.z());
+        }
     });
+    }
+    if (fuseKick) {
+        driftMax2 = maxDisp2;
+        driftLo = {lx, ly, lz};
+        driftHi = {hx, hy, hz};
+        motionFresh = true;
     }
 }
 
@@ -330,7 +354,7 @@ void Simulation::Impl::computeForces(Simulation& sim, int nt, double stepDt) {
         motion.resize(static_cast<std::size_t>(n));
         shareEvenly(particleShare, n);
 #pragma omp parallel num_threads(nt)
-        forParticles(particleShare, n, [&](std::int64_t i) { refreshRecords(sim, i); });
+        forParticles(particleShare, n, [&](std::int64_t p) { refreshRecords(p); });
     }
     motionFresh = false;
     // One kernel per model combination, chosen here, outside the loops.
@@ -352,28 +376,33 @@ void Simulation::Impl::computeForces(Simulation& sim, int nt, double stepDt) {
         dissDamping += blockDamping[b];
     }
 
-    for (auto& mod : sim.m_modules) mod->addForces(sim);
+    if (!sim.m_modules.empty()) {  // they work on the public arrays
+        scatter(sim, nt);
+        for (auto& mod : sim.m_modules) mod->addForces(sim);
+        gatherModuleForces(sim, nt);
+    }
 
     // PFC local damping: F_k -= alpha |F_k| sign(v_k) (Cundall 1987), on forces and torques.
     const double alpha = sim.m_settings.localDamping;
     if (alpha > 0.0) {
+        Placed& P = placed;
 #pragma omp parallel for num_threads(nt) schedule(static)
         for (std::int64_t b = 0; b < nb; ++b) {
             double diss = 0.0;
             const std::int64_t iEnd = std::min(n, (b + 1) * kBlock);
             for (std::int64_t i = b * kBlock; i < iEnd; ++i) {
-                if (sim.m_flags[i] & FlagFixed) continue;
+                if (P.flags[i] & FlagFixed) continue;
                 for (int k = 0; k < 3; ++k) {
-                    const double df = alpha * std::abs(sim.m_f[i][k]);
-                    const double vk = sim.m_v[i][k];
+                    const double df = alpha * std::abs(P.f[i][k]);
+                    const double vk = P.v[i][k];
                     if (vk != 0.0) {
-                        sim.m_f[i][k] -= std::copysign(df, vk);
+                        P.f[i][k] -= std::copysign(df, vk);
                         diss += df * std::abs(vk) * dt;
                     }
-                    const double dtq = alpha * std::abs(sim.m_t[i][k]);
-                    const double wk = sim.m_w[i][k];
+                    const double dtq = alpha * std::abs(P.t[i][k]);
+                    const double wk = P.w[i][k];
                     if (wk != 0.0) {
-                        sim.m_t[i][k] -= std::copysign(dtq, wk);
+                        P.t[i][k] -= std::copysign(dtq, wk);
                         diss += dtq * std::abs(wk) * dt;
                     }
                 }
@@ -401,9 +430,9 @@ double Simulation::Impl::elasticEnergy(const Simulation& sim) const {
         }
         return e;
     }
-    for (std::int64_t i = 0; i < n; ++i) {
-        for (std::int32_t k = pairStart[i]; k < pairStart[i + 1]; ++k) {
-            const std::int32_t j = pairJ[k];
+    for (std::int64_t p = 0; p < n; ++p) {
+        for (std::int32_t k = pairStart[p]; k < pairStart[p + 1]; ++k) {
+            const std::int32_t i = order[p], j = order[pairJ[k]];  // places -> particles
             const double rs = sim.m_r[i] + sim.m_r[j];
             const double dist = (sim.m_x[i] - sim.m_x[j]).norm();
             if (dist >= rs) continue;

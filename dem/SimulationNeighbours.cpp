@@ -4,6 +4,8 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <array>
+#include <limits>
 #include <cmath>
 #include <map>
 #include <numeric>
@@ -295,16 +297,100 @@ void buildCsr(std::int64_t n, int nt, std::vector<std::int32_t>& start,
 
 }  // namespace detail
 
+namespace {
+// v[q] = v[oldPlace[q] * stride + s] for s < stride, through `tmp` (kept between builds).
+template <class T>
+void permute(std::vector<T>& v, std::vector<T>& tmp, const std::vector<std::int32_t>& oldPlace,
+             std::int64_t stride, int nt) {
+    const auto n = static_cast<std::int64_t>(oldPlace.size());
+    tmp.resize(v.size());
+#pragma omp parallel for num_threads(nt) schedule(static)
+    for (std::int64_t q = 0; q < n; ++q)
+        for (std::int64_t s = 0; s < stride; ++s) tmp[q * stride + s] = v[oldPlace[q] * stride + s];
+    v.swap(tmp);
+}
+}  // namespace
+
+void Simulation::Impl::reorder(int nt) {
+    const auto n = static_cast<std::int64_t>(order.size());
+    ListScratch& scratch = listScratch;
+    std::vector<std::int32_t>& oldPlace = scratch.oldPlace;  // the identity (ensureLists)
+    if (n == 0) return;
+    // Cells of the largest diameter, ordered with the box's longest axis slowest (slabs
+    // across it), then the second, then the third; within a cell, ascending particle index.
+    // The order depends on the positions alone: the same for any thread count.
+    double cell = 0.0;
+    for (double r : placed.r) cell = std::max(cell, 2.0 * r);
+    Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    for (const Vec3& x : placed.x) {
+        lo = lo.cwiseMin(x);
+        hi = hi.cwiseMax(x);
+    }
+    std::array<int, 3> axis{0, 1, 2};
+    const Vec3 ext = hi - lo;
+    std::stable_sort(axis.begin(), axis.end(), [&](int a, int b) { return ext[a] > ext[b]; });
+    const double cap = 4.0 * static_cast<double>(n) + 4096.0;  // as ParticleGrid: cells ~ particles
+    for (;;) {
+        double cells = 1.0;
+        for (int a = 0; a < 3; ++a) cells *= std::floor(ext[a] / cell) + 1.0;
+        if (cells <= cap) break;
+        cell *= 1.26;
+    }
+    std::array<std::int64_t, 3> m{};
+    for (int a = 0; a < 3; ++a) m[a] = static_cast<std::int64_t>(std::floor(ext[axis[a]] / cell)) + 1;
+    auto coord = [&](const Vec3& x, int a) {
+        return std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor((x[axis[a]] - lo[axis[a]]) / cell)), 0,
+                                        m[a] - 1);
+    };
+    std::vector<std::int32_t>& key = scratch.cellOf;
+    std::vector<std::int32_t>& start = scratch.fill;
+    key.resize(static_cast<std::size_t>(n));
+    start.assign(static_cast<std::size_t>(m[0] * m[1] * m[2] + 1), 0);
+    for (std::int64_t i = 0; i < n; ++i) {
+        const Vec3& x = placed.x[placeOf[i]];
+        key[i] = static_cast<std::int32_t>((coord(x, 0) * m[1] + coord(x, 1)) * m[2] + coord(x, 2));
+        ++start[key[i] + 1];
+    }
+    for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
+    std::vector<std::int32_t>& next = scratch.newOrder;
+    next.resize(static_cast<std::size_t>(n));
+    for (std::int64_t i = 0; i < n; ++i) next[start[key[i]]++] = static_cast<std::int32_t>(i);
+    if (next == order) return;
+    for (std::int64_t q = 0; q < n; ++q) oldPlace[q] = placeOf[next[q]];
+    order.swap(next);
+    for (std::int64_t q = 0; q < n; ++q) placeOf[order[q]] = static_cast<std::int32_t>(q);
+    Placed& P = placed;
+    for (auto* a : {&P.x, &P.v, &P.w, &P.f, &P.t}) permute(*a, scratch.tmpVec3, oldPlace, 1, nt);
+    for (auto* a : {&P.r, &P.m, &P.invM, &P.invI}) permute(*a, scratch.tmpDouble, oldPlace, 1, nt);
+    permute(P.material, scratch.tmpInt, oldPlace, 1, nt);
+    permute(P.flags, scratch.tmpByte, oldPlace, 1, nt);
+    permute(slotCount, scratch.tmpByte, oldPlace, 1, nt);
+    permute(slotNormal, scratch.tmpVec3, oldPlace, kWallSlots, nt);
+    permute(slotShear, scratch.tmpVec3, oldPlace, kWallSlots, nt);
+    permute(slotEnergy, scratch.tmpDouble, oldPlace, kWallSlots, nt);
+    motionFresh = false;  // the force pass's records are in the old order
+}
+
 void Simulation::Impl::ensureLists(Simulation& sim, int nt) {
     if (listsValid) return;
     const auto n = static_cast<std::int64_t>(sim.size());
     double rMax = 0.0;
-    for (double r : sim.m_r) rMax = std::max(rMax, r);
+    for (double r : placed.r) rMax = std::max(rMax, r);
+    if (slotCount.size() != static_cast<std::size_t>(n)) {  // particles added: no wall contact yet
+        slotCount.resize(static_cast<std::size_t>(n), 0);
+        slotNormal.resize(static_cast<std::size_t>(n) * kWallSlots, Vec3::Zero());
+        slotShear.resize(static_cast<std::size_t>(n) * kWallSlots, Vec3::Zero());
+        slotEnergy.resize(static_cast<std::size_t>(n) * kWallSlots, 0.0);
+    }
+    listScratch.oldPlace.resize(static_cast<std::size_t>(n));
+    std::iota(listScratch.oldPlace.begin(), listScratch.oldPlace.end(), 0);
+    if (reorderDue) reorder(nt);
+    reorderDue = false;
     ListScratch& scratch = listScratch;
     detail::ParticleGrid grid;
     grid.start.swap(cellStart);  // their memory, kept between builds
     grid.items.swap(cellParticles);
-    grid.build(sim.m_x, 2.0 * rMax + skin, scratch.cellOf, scratch.fill);
+    grid.build(placed.x, 2.0 * rMax + skin, scratch.cellOf, scratch.fill);
 
     // Keep the old list to carry tangential histories over.
     scratch.oldStart.swap(pairStart);
@@ -315,8 +401,8 @@ void Simulation::Impl::ensureLists(Simulation& sim, int nt) {
     const std::vector<std::int32_t>& oldJ = scratch.oldJ;
     const std::vector<Vec3>& oldShear = scratch.oldShear;
     const std::vector<std::uint8_t>& oldTouch = scratch.oldTouch;
-    const auto& x = sim.m_x;
-    const auto& r = sim.m_r;
+    const auto& x = placed.x;
+    const auto& r = placed.r;
     detail::buildCsr(n, nt, pairStart, pairJ, scratch, [&](std::int64_t i, std::vector<std::int32_t>& out) {
         const Vec3 xi = x[i];
         const double ri = r[i] + skin;
@@ -349,18 +435,26 @@ void Simulation::Impl::ensureLists(Simulation& sim, int nt) {
     pairShear.assign(np, Vec3::Zero());
     pairLaw.resize(np);
     pairTouch.assign(np, 0);
+    // Histories carry over from the old list, where the pair is (a, b), a < b, of the two
+    // particles' old places (a row ascending in b). The shear force is the one on the pair's
+    // first particle: negated if the new order has swapped them (exact).
     const auto oldN = static_cast<std::int64_t>(oldStart.empty() ? 0 : oldStart.size() - 1);
-#pragma omp parallel for num_threads(nt) schedule(dynamic, 256)
+    const std::vector<std::int32_t>& oldPlace = scratch.oldPlace;
+#pragma omp parallel for num_threads(nt) schedule(static)
     for (std::int64_t i = 0; i < n; ++i) {
-        const std::int32_t mi = sim.m_material[i];
-        std::int32_t ko = i < oldN ? oldStart[i] : 0;
-        const std::int32_t koEnd = i < oldN ? oldStart[i + 1] : 0;
+        const std::int32_t mi = placed.material[i];
+        const std::int32_t oi = oldPlace[i];
         for (std::int32_t k = pairStart[i]; k < pairStart[i + 1]; ++k) {
             const std::int32_t j = pairJ[k];
-            pairLaw[k] = static_cast<std::uint16_t>(mi * nMaterials + sim.m_material[j]);
-            while (ko < koEnd && oldJ[ko] < j) ++ko;
-            if (ko < koEnd && oldJ[ko] == j) {
-                pairShear[k] = oldShear[ko];
+            pairLaw[k] = static_cast<std::uint16_t>(mi * nMaterials + placed.material[j]);
+            const std::int32_t oj = oldPlace[j];
+            const std::int32_t a = std::min(oi, oj), b = std::max(oi, oj);
+            if (a >= oldN) continue;
+            const auto row0 = oldJ.begin() + oldStart[a], row1 = oldJ.begin() + oldStart[a + 1];
+            const auto it = std::lower_bound(row0, row1, b);
+            if (it != row1 && *it == b) {
+                const auto ko = it - oldJ.begin();
+                pairShear[k] = oi < oj ? oldShear[ko] : Vec3(-oldShear[ko]);
                 pairTouch[k] = oldTouch[ko];
             }
         }
@@ -373,15 +467,9 @@ void Simulation::Impl::ensureLists(Simulation& sim, int nt) {
     });
     grid.start.swap(cellStart);
     grid.items.swap(cellParticles);
-    if (slotCount.size() != static_cast<std::size_t>(n)) {
-        slotCount.resize(static_cast<std::size_t>(n), 0);
-        slotNormal.resize(static_cast<std::size_t>(n) * kWallSlots, Vec3::Zero());
-        slotShear.resize(static_cast<std::size_t>(n) * kWallSlots, Vec3::Zero());
-        slotEnergy.resize(static_cast<std::size_t>(n) * kWallSlots, 0.0);
-    }
     xRef.resize(static_cast<std::size_t>(n));
 #pragma omp parallel for num_threads(nt) schedule(static)
-    for (std::int64_t i = 0; i < n; ++i) xRef[i] = sim.m_x[i];
+    for (std::int64_t i = 0; i < n; ++i) xRef[i] = placed.x[i];
     deriveListData(sim, nt);
     listsValid = true;
     ++sim.m_rebuilds;
@@ -411,7 +499,7 @@ void Simulation::Impl::deriveListData(const Simulation& sim, int nt) {
     for (std::int64_t i = 0; i < n; ++i)
         for (std::int32_t k = pairStart[i]; k < pairStart[i + 1]; ++k) {
             const std::int32_t j = pairJ[k];
-            const double mi = sim.m_m[i], mj = sim.m_m[j], ri = sim.m_r[i], rj = sim.m_r[j];
+            const double mi = placed.m[i], mj = placed.m[j], ri = placed.r[i], rj = placed.r[j];
             pairConst[k] = {mi * mj / (mi + mj), ri * rj / (ri + rj)};
             pairI[k] = static_cast<std::int32_t>(i);
         }
@@ -441,7 +529,7 @@ void Simulation::Impl::buildPlaneMask(const Simulation& sim) {
     for (std::size_t i = 0; i < xRef.size(); ++i) {
         std::uint32_t m = 0;
         for (std::size_t p = 0; p < planes.size(); ++p)
-            if ((xRef[i] - planes[p].point).dot(planes[p].normal) < sim.m_r[i] + skin) m |= std::uint32_t{1} << p;
+            if ((xRef[i] - planes[p].point).dot(planes[p].normal) < placed.r[i] + skin) m |= std::uint32_t{1} << p;
         planeMask[i] = m;
     }
 }

@@ -79,6 +79,39 @@ struct Simulation::Impl {
     bool prepared = false;
     double dt = 0.0;
 
+    // The engine's order of the particles: a spatial sort, redrawn every reorderInterval steps
+    // (SimulationSettings; LAMMPS sorts its atoms every 1,000 steps by default), so that
+    // a block of particles is a compact piece of the flow and the threads' shares are slabs of
+    // it (what two cores share is the particles along one cut, and the walls' work spreads over
+    // every share). Every per-particle array of the engine below is indexed by place p in this
+    // order: order[p] is the caller's particle index, placeOf[i] its place. The public arrays
+    // keep the caller's indices (Simulation.hpp: indices are stable); `placed` holds the same
+    // state in the engine's order while run() steps, copied in at its start and after each
+    // callback (gather) and out before modules, guards, callbacks and its end (scatter).
+    // Which order the particles have changes the order of the sums, not what they sum.
+    std::vector<std::int32_t> order, placeOf;
+    struct Placed {
+        std::vector<Vec3> x, v, w, f, t;
+        std::vector<double> r, m, invM, invI;
+        std::vector<std::int32_t> material;
+        std::vector<std::uint8_t> flags;
+    };
+    Placed placed;
+    // Public arrays -> placed (every field; a particle added since has the next free place).
+    void gather(const Simulation& sim, int nt);
+    // placed -> public arrays: positions, velocities, forces and torques (what a step changes).
+    void scatter(Simulation& sim, int nt) const;
+    // After the modules (scatter before them): the forces and torques they added to, back in.
+    void gatherModuleForces(const Simulation& sim, int nt);
+    // Redraws the order from the current positions (SimulationNeighbours.cpp) and moves every
+    // per-particle array into it; fills listScratch.oldPlace (new place -> old place) for the
+    // list build's carry-over of contact histories.
+    // The lists are rebuilt after it. Only on steps that are multiples of the interval, with
+    // cells of the largest diameter: which sums run in which order then depends on neither the
+    // skin nor the thread count (a rebuild decided by the skin does not reorder).
+    void reorder(int nt);
+    bool reorderDue = false;  // at the next list build
+
     // Neighbour list: a HALF list (each pair once, as (i, j) with j > i, j ascending per i) and
     // its transpose (for each j, the pair slots k with pairJ[k] == j, i ascending, at positions
     // revStart[j] .. revStart[j+1]; revPos[k] is slot k's position there). A force evaluation
@@ -171,13 +204,17 @@ struct Simulation::Impl {
     // Memory that is new to the process costs a page fault per 4 KiB the first time it is
     // written, and a list build that allocated afresh spent most of its time there.
     struct ListScratch {
-        std::vector<std::int32_t> oldStart, oldJ;
+        std::vector<std::int32_t> oldStart, oldJ, oldPlace;
         std::vector<Vec3> oldShear;
         std::vector<std::uint8_t> oldTouch;
         std::vector<std::vector<std::int32_t>> buffers;
         std::vector<std::int64_t> offset;
         std::vector<int> owner;
         std::vector<std::int32_t> cellOf, fill;
+        std::vector<std::int32_t> newOrder, tmpInt;  // reorder()'s
+        std::vector<Vec3> tmpVec3;
+        std::vector<double> tmpDouble;
+        std::vector<std::uint8_t> tmpByte;
     };
     ListScratch listScratch;
 
@@ -205,11 +242,36 @@ struct Simulation::Impl {
             for (std::int64_t i = b * kParticleBlock; i < i1; ++i) f(i);
         });
     }
-    // Writes particle i's records of what the force pass reads (posr, motion).
-    void refreshRecords(const Simulation& sim, std::int64_t i) {
-        const Vec3 &x = sim.m_x[i], &v = sim.m_v[i], &w = sim.m_w[i];
-        posr[i] = {x.x(), x.y(), x.z(), sim.m_r[i]};
-        motion[i] = {v.x(), v.y(), v.z(), w.x(), w.y(), w.z(), 0.0, 0.0};
+    // Velocity Verlet for the particle at place p, with its force f and torque t: the half
+    // kick (twice when the last step's second half kick was deferred to here: v += h a;
+    // v += h a, the same arithmetic), the drift, and the records of the next force pass.
+    // Returns its displacement since the last list build.
+    [[gnu::always_inline]] Vec3 kickDrift(std::int64_t p, bool pend, double dt, const Vec3& f, const Vec3& t) {
+        const std::uint8_t fl = placed.flags[p];
+        if (!(fl & Simulation::FlagFixed)) {
+            const double hm = 0.5 * dt * placed.invM[p];
+            if (pend) placed.v[p] += hm * f;
+            placed.v[p] += hm * f;
+            placed.x[p] += dt * placed.v[p];
+            if (!(fl & Simulation::FlagRotationLocked)) {
+                const double hi = 0.5 * dt * placed.invI[p];
+                if (pend) placed.w[p] += hi * t;
+                placed.w[p] += hi * t;
+            }
+        }
+        refreshRecords(p);  // here, while the particle is in cache
+        return placed.x[p] - xRef[p];  // fixed particles count too (one moved by hand has moved)
+    }
+    // The bounds of the displacements since the last list build (run()'s rebuild test), from
+    // the force pass when it did the next step's kick and drift (fuseKick).
+    bool fuseKick = false;
+    double driftMax2 = 0.0;
+    std::array<double, 3> driftLo{}, driftHi{};
+    // Writes the records of what the force pass reads (posr, motion) of the particle at place p.
+    void refreshRecords(std::int64_t p) {
+        const Vec3 &x = placed.x[p], &v = placed.v[p], &w = placed.w[p];
+        posr[p] = {x.x(), x.y(), x.z(), placed.r[p]};
+        motion[p] = {v.x(), v.y(), v.z(), w.x(), w.y(), w.z(), 0.0, 0.0};
     }
     // Zeroes forces and torques, adds gravity, contacts, walls, modules, local damping.
     // stepDt: the time since the last evaluation (shear increments, dissipation); 0 at start.

@@ -26,6 +26,7 @@ std::unique_ptr<Simulation> makeAvalanche(int threads) {
     s.threads = threads;
     s.timestepSafety = 0.2;
     s.guardInterval = 10;
+    s.reorderInterval = 37;  // the engine's spatial sort runs within these tests' few hundred steps
     auto sim = std::make_unique<Simulation>(s);
     ContactLaw law = ContactLaw::linear(1e5, 5e4, 0.4, 0.3);
     ContactLaw wall = ContactLaw::linear(1e5, 5e4, 0.3, 0.3);
@@ -154,6 +155,36 @@ TEST(Simulation, ResultsDoNotDependOnTheSkin) {
         ASSERT_GT(xMin, -0.08) << counter;
         EXPECT_TRUE(bitEqual(streams[0]->positions(), streams[1]->positions())) << counter;
         EXPECT_TRUE(bitEqual(streams[0]->velocities(), streams[1]->velocities())) << counter;
+    }
+}
+
+// The engine's spatial sort of its internal order changes which sums come first, nothing else:
+// a run that sorts every 37 steps (or every step) follows one that never sorts to rounding
+// (the gap after 200 steps: 2e-14 m, 2e-11 rad/s). The public arrays keep the caller's indices
+// (a mix-up of two particles is a gap of a particle's size), and the contact histories follow
+// their pairs into the new order: a shear force not negated when the sort swaps a pair's two
+// particles gave a gap of 2e-3 m and 45 rad/s.
+TEST(Simulation, ReorderingChangesOnlyRounding) {
+    std::vector<std::unique_ptr<Simulation>> runs;
+    for (std::int64_t interval : {0, 37, 1}) {
+        auto s = makeAvalanche(2);
+        s->settings().reorderInterval = interval;
+        s->run(200);
+        runs.push_back(std::move(s));
+    }
+    ASSERT_GT(runs[0]->coordinationNumber(), 0.25);
+    ASSERT_GT(runs[0]->wallContactCount(), 100u);
+    for (std::size_t k = 1; k < runs.size(); ++k) {
+        double gap = 0.0, spin = 0.0;
+        for (std::size_t i = 0; i < runs[0]->size(); ++i) {
+            gap = std::max(gap, (runs[0]->positions()[i] - runs[k]->positions()[i]).norm());
+            spin = std::max(spin, (runs[0]->angularVelocities()[i] - runs[k]->angularVelocities()[i]).norm());
+        }
+        EXPECT_FALSE(bitEqual(runs[0]->positions(), runs[k]->positions())) << k;  // the order did change
+        EXPECT_LT(gap, 1e-10) << k;
+        EXPECT_LT(spin, 1e-7) << k;
+        EXPECT_NEAR(runs[0]->energy().dissipatedFriction, runs[k]->energy().dissipatedFriction,
+                    1e-9 * runs[0]->energy().dissipatedFriction) << k;
     }
 }
 
