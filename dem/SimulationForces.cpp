@@ -161,6 +161,10 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt, bool anyRol
             const double r2 = ri * ri;
             for (std::int32_t q = wallStart[i]; q < wallStart[i + 1]; ++q) {
                 const std::int32_t tri = wallTri[q];
+                // No nearer than its plane (inflated by 1e-9: never rejects what the exact test keeps).
+                if (!topo.triDegenerate[tri] &&
+                    std::abs(topo.normal[tri].dot(c - topo.triCentre[tri])) > ri * (1.0 + 1e-9))
+                    continue;
                 const auto& tv = mesh.triangles[tri];
                 const auto cp = detail::closestPointOnTriangle(c, mesh.vertices[tv[0]],
                                                                mesh.vertices[tv[1]], mesh.vertices[tv[2]]);

@@ -20,6 +20,7 @@ namespace detail {
 void buildTopology(const WallMesh& mesh, MeshTopology& topo) {
     const std::size_t nt = mesh.triangles.size();
     topo.normal.resize(nt);
+    topo.triDegenerate.resize(nt);
     topo.edgeId.resize(nt);
     topo.edgeOutward.resize(nt);
     std::map<std::pair<std::int32_t, std::int32_t>, std::int32_t> edges;
@@ -32,6 +33,7 @@ void buildTopology(const WallMesh& mesh, MeshTopology& topo) {
         Vec3 n = (b - a).cross(c - a);
         const double len = n.norm();
         topo.normal[t] = len > 0.0 ? Vec3(n / len) : Vec3(0.0, 0.0, 1.0);
+        topo.triDegenerate[t] = !(len > 0.0);  // a segment or a point: no plane of its own
         for (int k = 0; k < 3; ++k) {
             const std::int32_t v0 = tri[k], v1 = tri[(k + 1) % 3];
             const auto key = std::minmax(v0, v1);
@@ -163,7 +165,13 @@ void queryTriangles(const WallMesh& mesh, const MeshTopology& topo, const Vec3& 
                 for (std::int32_t k = b; k < e; ++k) {
                     const std::int32_t t = topo.cellTris[k];
                     const double lim = reach + topo.triRadius[t];
-                    if ((c - topo.triCentre[t]).squaredNorm() <= lim * lim) out.push_back(t);
+                    // Within reach of its bounding sphere and of its plane (a triangle is no
+                    // nearer than its plane): cheap tests before the exact one below.
+                    // (Inflated by 1e-9: it never rejects what the exact test keeps.)
+                    if ((c - topo.triCentre[t]).squaredNorm() <= lim * lim &&
+                        (topo.triDegenerate[t] ||
+                         std::abs(topo.normal[t].dot(c - topo.triCentre[t])) <= reach * (1.0 + 1e-9)))
+                        out.push_back(t);
                 }
             }
     if (cellsHit > 1) {

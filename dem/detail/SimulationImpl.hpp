@@ -20,6 +20,7 @@ enum class TriFeature : std::uint8_t { Face, Edge0, Edge1, Edge2, Vertex0, Verte
 // Wall topology derived from the mesh once.
 struct MeshTopology {
     std::vector<Vec3> normal;                              // per triangle, unit
+    std::vector<std::uint8_t> triDegenerate;               // zero area (normal is arbitrary)
     std::vector<std::array<std::int32_t, 3>> edgeId;       // per triangle: edge k = (v_k, v_k+1)
     std::vector<std::array<Vec3, 3>> edgeOutward;          // in-plane outward normal of edge k
     std::vector<std::int32_t> edgeTriStart, edgeTri;       // edge -> adjacent triangles (CSR)
