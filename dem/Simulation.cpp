@@ -348,8 +348,6 @@ std::int64_t Simulation::run(std::int64_t steps, const StepCallback& callback, s
         s.computeForces(*this, nt, 0.0);
         s.forcesValid = true;
     }
-    s.posr.resize(size());  // written by the integration loop below
-    s.motion.resize(size());
     const double dt = s.dt;
     const double half = 0.5 * dt;
     const auto n = static_cast<std::int64_t>(size());
@@ -385,7 +383,6 @@ std::int64_t Simulation::run(std::int64_t steps, const StepCallback& callback, s
             });
         }
         pendingKick = false;
-        s.motionFresh = true;
         // When the lists must be rebuilt (min/max are exact, so the decision does not depend on
         // the thread count). Wall candidates hold every triangle within r + skin of a particle:
         // valid while no particle has moved more than the skin. A pair list holds every pair
@@ -422,8 +419,13 @@ std::int64_t Simulation::run(std::int64_t steps, const StepCallback& callback, s
             s.forParticles(s.particleShare, n, [&](std::int64_t p) {
                 const std::uint8_t fl = P.flags[p];
                 if (fl & FlagFixed) return;
-                P.v[p] += half * P.invM[p] * P.f[p];
-                if (!(fl & FlagRotationLocked)) P.w[p] += half * P.invI[p] * P.t[p];
+                Impl::Motion& m = s.motion[p];
+                const Vec3 v = s.velocity(p) + half * P.invM[p] * P.f[p];
+                m.vx = v.x(), m.vy = v.y(), m.vz = v.z();
+                if (!(fl & FlagRotationLocked)) {
+                    const Vec3 w = s.angularVelocity(p) + half * P.invI[p] * P.t[p];
+                    m.wx = w.x(), m.wy = w.y(), m.wz = w.z();
+                }
             });
         } else {
             pendingKick = !kicked;
@@ -494,16 +496,18 @@ void Simulation::Impl::gather(const Simulation& sim, int nt) {
     placeOf.resize(static_cast<std::size_t>(n));
     for (std::int64_t p = 0; p < n; ++p) placeOf[order[p]] = static_cast<std::int32_t>(p);
     Placed& P = placed;
-    for (auto* a : {&P.x, &P.v, &P.w, &P.f, &P.t}) a->resize(static_cast<std::size_t>(n));
+    for (auto* a : {&P.f, &P.t}) a->resize(static_cast<std::size_t>(n));
+    posr.resize(static_cast<std::size_t>(n));
+    motion.resize(static_cast<std::size_t>(n));
     for (auto* a : {&P.r, &P.m, &P.invM, &P.invI}) a->resize(static_cast<std::size_t>(n));
     P.material.resize(static_cast<std::size_t>(n));
     P.flags.resize(static_cast<std::size_t>(n));
 #pragma omp parallel for num_threads(nt) schedule(static)
     for (std::int64_t p = 0; p < n; ++p) {
         const std::int32_t i = order[p];
-        P.x[p] = sim.m_x[i];
-        P.v[p] = sim.m_v[i];
-        P.w[p] = sim.m_w[i];
+        const Vec3 &x = sim.m_x[i], &v = sim.m_v[i], &w = sim.m_w[i];
+        posr[p] = {x.x(), x.y(), x.z(), sim.m_r[i]};
+        motion[p] = {v.x(), v.y(), v.z(), w.x(), w.y(), w.z(), 0.0, 0.0};
         P.f[p] = sim.m_f[i];
         P.t[p] = sim.m_t[i];
         P.r[p] = sim.m_r[i];
@@ -521,9 +525,9 @@ void Simulation::Impl::scatter(Simulation& sim, int nt) const {
 #pragma omp parallel for num_threads(nt) schedule(static)
     for (std::int64_t p = 0; p < n; ++p) {
         const std::int32_t i = order[p];
-        sim.m_x[i] = P.x[p];
-        sim.m_v[i] = P.v[p];
-        sim.m_w[i] = P.w[p];
+        sim.m_x[i] = position(p);
+        sim.m_v[i] = velocity(p);
+        sim.m_w[i] = angularVelocity(p);
         sim.m_f[i] = P.f[p];
         sim.m_t[i] = P.t[p];
     }
@@ -638,12 +642,13 @@ double Simulation::bytesPerParticle() const {
     for (const auto& buf : ls.buffers) bytes += sizeof(std::int32_t) * buf.capacity();
     bytes += sizeof(Impl::PosR) * s.posr.capacity() + sizeof(Impl::Motion) * s.motion.capacity();
     const Impl::Placed& P = s.placed;  // the engine's order and its copy of the particle arrays
-    bytes += sizeof(Vec3) * (P.x.capacity() + P.v.capacity() + P.w.capacity() + P.f.capacity() + P.t.capacity()) +
+    bytes += sizeof(Vec3) * (P.f.capacity() + P.t.capacity()) +
              sizeof(double) * (P.r.capacity() + P.m.capacity() + P.invM.capacity() + P.invI.capacity()) +
              sizeof(std::int32_t) * (P.material.capacity() + s.order.capacity() + s.placeOf.capacity() +
                                      ls.oldPlace.capacity() + ls.newOrder.capacity() + ls.tmpInt.capacity()) +
              P.flags.capacity() + ls.tmpByte.capacity() + sizeof(Vec3) * ls.tmpVec3.capacity() +
-             sizeof(double) * ls.tmpDouble.capacity();
+             sizeof(double) * ls.tmpDouble.capacity() + sizeof(Impl::PosR) * ls.tmpPosR.capacity() +
+             sizeof(Impl::Motion) * ls.tmpMotion.capacity();
     return bytes / n;
 }
 

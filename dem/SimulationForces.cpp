@@ -343,7 +343,6 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt, bool anyRol
         driftMax2 = maxDisp2;
         driftLo = {lx, ly, lz};
         driftHi = {hx, hy, hz};
-        motionFresh = true;
     }
 }
 
@@ -353,14 +352,6 @@ void Simulation::Impl::computeForces(Simulation& sim, int nt, double stepDt) {
     const std::int64_t nb = (n + kBlock - 1) / kBlock;
     blockFriction.assign(static_cast<std::size_t>(nb), 0.0);
     blockDamping.assign(static_cast<std::size_t>(nb), 0.0);
-    if (!motionFresh) {  // else the integration loop has just written them
-        posr.resize(static_cast<std::size_t>(n));
-        motion.resize(static_cast<std::size_t>(n));
-        shareEvenly(particleShare, n);
-#pragma omp parallel num_threads(nt)
-        forParticles(particleShare, n, [&](std::int64_t p) { refreshRecords(p); });
-    }
-    motionFresh = false;
     // One kernel per model combination, chosen here, outside the loops.
     // anyRolling: the pair kernel reads 1/I only if a law resists rolling.
     bool anyHertz = false, anyLinear = false, anyRolling = false;
@@ -398,13 +389,13 @@ void Simulation::Impl::computeForces(Simulation& sim, int nt, double stepDt) {
                 if (P.flags[i] & FlagFixed) continue;
                 for (int k = 0; k < 3; ++k) {
                     const double df = alpha * std::abs(P.f[i][k]);
-                    const double vk = P.v[i][k];
+                    const double vk = (&motion[i].vx)[k];
                     if (vk != 0.0) {
                         P.f[i][k] -= std::copysign(df, vk);
                         diss += df * std::abs(vk) * dt;
                     }
                     const double dtq = alpha * std::abs(P.t[i][k]);
-                    const double wk = P.w[i][k];
+                    const double wk = (&motion[i].wx)[k];
                     if (wk != 0.0) {
                         P.t[i][k] -= std::copysign(dtq, wk);
                         diss += dtq * std::abs(wk) * dt;

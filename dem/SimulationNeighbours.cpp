@@ -198,14 +198,15 @@ struct ParticleGrid {
     std::vector<std::int32_t> start, items;
 
     // cellOf, fill: scratch (kept by the caller between builds).
-    void build(std::span<const Vec3> x, double cellSize, std::vector<std::int32_t>& cellOf,
+    // x(i): the position of particle i < n.
+    template <class Pos>
+    void build(std::int64_t n, Pos&& x, double cellSize, std::vector<std::int32_t>& cellOf,
                std::vector<std::int32_t>& fill) {
-        const auto n = static_cast<std::int64_t>(x.size());
         lo = Vec3::Constant(std::numeric_limits<double>::infinity());
         Vec3 hi = -lo;
-        for (const auto& p : x) {
-            lo = lo.cwiseMin(p);
-            hi = hi.cwiseMax(p);
+        for (std::int64_t i = 0; i < n; ++i) {
+            lo = lo.cwiseMin(x(i));
+            hi = hi.cwiseMax(x(i));
         }
         cell = cellSize;
         const double cap = 4.0 * static_cast<double>(n) + 4096.0;
@@ -222,7 +223,7 @@ struct ParticleGrid {
         start.assign(static_cast<std::size_t>(nx * ny * nz + 1), 0);
         cellOf.resize(static_cast<std::size_t>(n));
         for (std::int64_t i = 0; i < n; ++i) {
-            cellOf[i] = static_cast<std::int32_t>(index(x[i]));
+            cellOf[i] = static_cast<std::int32_t>(index(x(i)));
             ++start[cellOf[i] + 1];
         }
         for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
@@ -232,7 +233,7 @@ struct ParticleGrid {
     }
     void build(std::span<const Vec3> x, double cellSize) {
         std::vector<std::int32_t> cellOf, fill;
-        build(x, cellSize, cellOf, fill);
+        build(static_cast<std::int64_t>(x.size()), [&](std::int64_t i) { return x[i]; }, cellSize, cellOf, fill);
     }
     std::int64_t coord(double v, double l, std::int64_t m) const {
         return std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor((v - l) / cell)), 0, m - 1);
@@ -330,9 +331,9 @@ void Simulation::Impl::reorder(int nt) {
     double cell = 0.0;
     for (double r : placed.r) cell = std::max(cell, 2.0 * r);
     Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
-    for (const Vec3& x : placed.x) {
-        lo = lo.cwiseMin(x);
-        hi = hi.cwiseMax(x);
+    for (std::int64_t p = 0; p < n; ++p) {
+        lo = lo.cwiseMin(position(p));
+        hi = hi.cwiseMax(position(p));
     }
     std::array<int, 3> axis{0, 1, 2};
     const Vec3 ext = hi - lo;
@@ -355,7 +356,7 @@ void Simulation::Impl::reorder(int nt) {
     key.resize(static_cast<std::size_t>(n));
     start.assign(static_cast<std::size_t>(m[0] * m[1] * m[2] + 1), 0);
     for (std::int64_t i = 0; i < n; ++i) {
-        const Vec3& x = placed.x[placeOf[i]];
+        const Vec3 x = position(placeOf[i]);
         key[i] = static_cast<std::int32_t>((coord(x, 0) * m[1] + coord(x, 1)) * m[2] + coord(x, 2));
         ++start[key[i] + 1];
     }
@@ -368,7 +369,9 @@ void Simulation::Impl::reorder(int nt) {
     order.swap(next);
     for (std::int64_t q = 0; q < n; ++q) placeOf[order[q]] = static_cast<std::int32_t>(q);
     Placed& P = placed;
-    for (auto* a : {&P.x, &P.v, &P.w, &P.f, &P.t}) permute(*a, scratch.tmpVec3, oldPlace, 1, nt);
+    permute(posr, scratch.tmpPosR, oldPlace, 1, nt);
+    permute(motion, scratch.tmpMotion, oldPlace, 1, nt);
+    for (auto* a : {&P.f, &P.t}) permute(*a, scratch.tmpVec3, oldPlace, 1, nt);
     for (auto* a : {&P.r, &P.m, &P.invM, &P.invI}) permute(*a, scratch.tmpDouble, oldPlace, 1, nt);
     permute(P.material, scratch.tmpInt, oldPlace, 1, nt);
     permute(P.flags, scratch.tmpByte, oldPlace, 1, nt);
@@ -376,7 +379,6 @@ void Simulation::Impl::reorder(int nt) {
     permute(slotNormal, scratch.tmpVec3, oldPlace, kWallSlots, nt);
     permute(slotShear, scratch.tmpVec3, oldPlace, kWallSlots, nt);
     permute(slotEnergy, scratch.tmpDouble, oldPlace, kWallSlots, nt);
-    motionFresh = false;  // the force pass's records are in the old order
 }
 
 void Simulation::Impl::ensureLists(Simulation& sim, int nt) {
@@ -398,7 +400,7 @@ void Simulation::Impl::ensureLists(Simulation& sim, int nt) {
     detail::ParticleGrid grid;
     grid.start.swap(cellStart);  // their memory, kept between builds
     grid.items.swap(cellParticles);
-    grid.build(placed.x, 2.0 * rMax + skin, scratch.cellOf, scratch.fill);
+    grid.build(n, [this](std::int64_t i) { return position(i); }, 2.0 * rMax + skin, scratch.cellOf, scratch.fill);
 
     // Keep the old list to carry tangential histories over.
     scratch.oldStart.swap(pairStart);
@@ -409,10 +411,9 @@ void Simulation::Impl::ensureLists(Simulation& sim, int nt) {
     const std::vector<std::int32_t>& oldJ = scratch.oldJ;
     const std::vector<Vec3>& oldShear = scratch.oldShear;
     const std::vector<std::uint8_t>& oldTouch = scratch.oldTouch;
-    const auto& x = placed.x;
     const auto& r = placed.r;
     detail::buildCsr(n, nt, pairStart, pairJ, scratch, [&](std::int64_t i, std::vector<std::int32_t>& out) {
-        const Vec3 xi = x[i];
+        const Vec3 xi = position(i);
         const double ri = r[i] + skin;
         // Room for every candidate, then a branch-free sweep keeps the partners (j > i, within
         // r_i + r_j + skin): neither test is predictable, and a mispredicted branch per
@@ -422,13 +423,12 @@ void Simulation::Impl::ensureLists(Simulation& sim, int nt) {
         out.resize(room);
         std::size_t m = 0;
         const std::int32_t* items = grid.items.data();
-        const Vec3* xs = x.data();
         const double* rs = r.data();
         grid.forNeighbourRuns(xi, [&](std::int32_t k0, std::int32_t k1) {
             for (std::int32_t k = k0; k < k1; ++k) {
                 const std::int32_t j = items[k];
                 const double cut = ri + rs[j];
-                const bool keep = (j > i) & ((xs[j] - xi).squaredNorm() < cut * cut);
+                const bool keep = (j > i) & ((position(j) - xi).squaredNorm() < cut * cut);
                 out[m] = j;
                 m += keep;
             }
@@ -471,13 +471,13 @@ void Simulation::Impl::ensureLists(Simulation& sim, int nt) {
     // Wall candidates.
     const WallMesh& mesh = sim.m_mesh;
     detail::buildCsr(n, nt, wallStart, wallTri, scratch, [&](std::int64_t i, std::vector<std::int32_t>& out) {
-        detail::queryTriangles(mesh, topo, x[i], r[i] + skin, out);
+        detail::queryTriangles(mesh, topo, position(i), r[i] + skin, out);
     });
     grid.start.swap(cellStart);
     grid.items.swap(cellParticles);
     xRef.resize(static_cast<std::size_t>(n));
 #pragma omp parallel for num_threads(nt) schedule(static)
-    for (std::int64_t i = 0; i < n; ++i) xRef[i] = placed.x[i];
+    for (std::int64_t i = 0; i < n; ++i) xRef[i] = position(i);
     deriveListData(sim, nt);
     listsValid = true;
     ++sim.m_rebuilds;

@@ -87,12 +87,13 @@ struct Simulation::Impl {
     // every share). Every per-particle array of the engine below is indexed by place p in this
     // order: order[p] is the caller's particle index, placeOf[i] its place. The public arrays
     // keep the caller's indices (Simulation.hpp: indices are stable); `placed` holds the same
-    // state in the engine's order while run() steps, copied in at its start and after each
-    // callback (gather) and out before modules, guards, callbacks and its end (scatter).
+    // state in the engine's order while run() steps (positions and velocities in posr and
+    // motion below), copied in at its start and after each callback (gather) and out before
+    // modules, guards, callbacks and its end (scatter).
     // Which order the particles have changes the order of the sums, not what they sum.
     std::vector<std::int32_t> order, placeOf;
     struct Placed {
-        std::vector<Vec3> x, v, w, f, t;
+        std::vector<Vec3> f, t;
         std::vector<double> r, m, invM, invI;
         std::vector<std::int32_t> material;
         std::vector<std::uint8_t> flags;
@@ -169,9 +170,10 @@ struct Simulation::Impl {
         detail::WallBatch walls;
     };
     std::vector<TouchScratch> touchScratch;
-    // What the pair kernel reads of a neighbour, in two records: position and radius (32 bytes,
-    // all a distance check needs, and most list entries are not touching) and motion (64 bytes,
-    // read only for a contact). Refreshed from the public arrays at each force evaluation.
+    // The engine's positions and velocities (in its order), in the two records the pair kernel
+    // reads of a neighbour: position and radius (32 bytes, all a distance check needs, and most
+    // list entries are not touching) and motion (velocity and angular velocity, 64 bytes, read
+    // only for a contact).
     struct alignas(32) PosR {
         double x, y, z, r;
     };
@@ -180,7 +182,6 @@ struct Simulation::Impl {
     };
     std::vector<PosR> posr;
     std::vector<Motion> motion;
-    bool motionFresh = false;  // posr/motion written by the integration loop since the last pass
 
     // Wall candidates (CSR per particle) and history slots.
     std::vector<std::int32_t> wallStart, wallTri;
@@ -214,6 +215,8 @@ struct Simulation::Impl {
         std::vector<std::int32_t> cellOf, fill;
         std::vector<std::int32_t> newOrder, tmpInt;  // reorder()'s
         std::vector<Vec3> tmpVec3;
+        std::vector<PosR> tmpPosR;
+        std::vector<Motion> tmpMotion;
         std::vector<double> tmpDouble;
         std::vector<std::uint8_t> tmpByte;
     };
@@ -249,31 +252,34 @@ struct Simulation::Impl {
     // Returns its displacement since the last list build.
     [[gnu::always_inline]] Vec3 kickDrift(std::int64_t p, bool pend, double dt, const Vec3& f, const Vec3& t) {
         const std::uint8_t fl = placed.flags[p];
+        Vec3 x = position(p);
         if (!(fl & Simulation::FlagFixed)) {
+            Motion& m = motion[p];
             const double hm = 0.5 * dt * placed.invM[p];
-            if (pend) placed.v[p] += hm * f;
-            placed.v[p] += hm * f;
-            placed.x[p] += dt * placed.v[p];
+            Vec3 v(m.vx, m.vy, m.vz);
+            if (pend) v += hm * f;
+            v += hm * f;
+            x += dt * v;
+            m.vx = v.x(), m.vy = v.y(), m.vz = v.z();
+            posr[p].x = x.x(), posr[p].y = x.y(), posr[p].z = x.z();
             if (!(fl & Simulation::FlagRotationLocked)) {
                 const double hi = 0.5 * dt * placed.invI[p];
-                if (pend) placed.w[p] += hi * t;
-                placed.w[p] += hi * t;
+                Vec3 w(m.wx, m.wy, m.wz);
+                if (pend) w += hi * t;
+                w += hi * t;
+                m.wx = w.x(), m.wy = w.y(), m.wz = w.z();
             }
         }
-        refreshRecords(p);  // here, while the particle is in cache
-        return placed.x[p] - xRef[p];  // fixed particles count too (one moved by hand has moved)
+        return x - xRef[p];  // fixed particles count too (one moved by hand has moved)
     }
     // The bounds of the displacements since the last list build (run()'s rebuild test), from
     // the force pass when it did the next step's kick and drift (fuseKick).
     bool fuseKick = false;
     double driftMax2 = 0.0;
     std::array<double, 3> driftLo{}, driftHi{};
-    // Writes the records of what the force pass reads (posr, motion) of the particle at place p.
-    void refreshRecords(std::int64_t p) {
-        const Vec3 &x = placed.x[p], &v = placed.v[p], &w = placed.w[p];
-        posr[p] = {x.x(), x.y(), x.z(), placed.r[p]};
-        motion[p] = {v.x(), v.y(), v.z(), w.x(), w.y(), w.z(), 0.0, 0.0};
-    }
+    Vec3 position(std::int64_t p) const { return {posr[p].x, posr[p].y, posr[p].z}; }
+    Vec3 velocity(std::int64_t p) const { return {motion[p].vx, motion[p].vy, motion[p].vz}; }
+    Vec3 angularVelocity(std::int64_t p) const { return {motion[p].wx, motion[p].wy, motion[p].wz}; }
     // Zeroes forces and torques, adds gravity, contacts, walls, modules, local damping.
     // stepDt: the time since the last evaluation (shear increments, dissipation); 0 at start.
     void computeForces(Simulation& sim, int nt, double stepDt);
