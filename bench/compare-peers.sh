@@ -29,7 +29,10 @@ probe_cores() {
 for rep in $(seq "${REPEAT:-1}"); do
   probe_cores
   for t in ${THREADS:-1 2}; do
-    ours=$("$build/bench/rockslide-bench" avalanche --threads "$t" --steps "$STEPS" | tee /dev/stderr | awk -F= '/^avalanche-bench/{print $3}')
+    # (Not `tee /dev/stderr`: with stderr sent to a file, opening /dev/stderr truncates it.)
+    out=$("$build/bench/rockslide-bench" avalanche --threads "$t" --steps "$STEPS")
+    echo "$out" >&2
+    ours=$(echo "$out" | awk -F= '/^avalanche-bench/{print $3}')
     for code in lammps liggghts; do
       line=$("$peer/run_$code.sh" "$t")
       rate=$(echo "$line" | awk '{print $3}')

@@ -307,7 +307,8 @@ void buildCsr(std::int64_t n, int nt, std::vector<std::int32_t>& start,
 }  // namespace detail
 
 namespace {
-// v[q] = v[oldPlace[q] * stride + s] for s < stride, through `tmp` (kept between builds).
+// v[q] = v[oldPlace[q] * stride + s] for s < stride, through `tmp` (kept between builds; copied
+// back rather than swapped, so that no array takes over a buffer of another's size).
 template <class T>
 void permute(std::vector<T>& v, std::vector<T>& tmp, const std::vector<std::int32_t>& oldPlace,
              std::int64_t stride, int nt) {
@@ -316,7 +317,8 @@ void permute(std::vector<T>& v, std::vector<T>& tmp, const std::vector<std::int3
 #pragma omp parallel for num_threads(nt) schedule(static)
     for (std::int64_t q = 0; q < n; ++q)
         for (std::int64_t s = 0; s < stride; ++s) tmp[q * stride + s] = v[oldPlace[q] * stride + s];
-    v.swap(tmp);
+#pragma omp parallel for num_threads(nt) schedule(static)
+    for (std::int64_t k = 0; k < n * stride; ++k) v[k] = tmp[k];
 }
 }  // namespace
 
