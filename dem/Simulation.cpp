@@ -372,14 +372,7 @@ std::int64_t Simulation::run(std::int64_t steps, const StepCallback& callback, s
             s.shareEvenly(s.particleShare, n);
 #pragma omp parallel num_threads(nt) reduction(max : maxDisp2, hx, hy, hz) reduction(min : lx, ly, lz)
             s.forParticles(s.particleShare, n, [&](std::int64_t p) {
-                const Vec3 d = s.kickDrift(p, pend, dt, P.f[p], P.t[p]);
-                maxDisp2 = std::max(maxDisp2, d.squaredNorm());
-                lx = std::min(lx, d.x());
-                ly = std::min(ly, d.y());
-                lz = std::min(lz, d.z());
-                hx = std::max(hx, d.x());
-                hy = std::max(hy, d.y());
-                hz = std::max(hz, d.z());
+                detail::widenDrift(s.kickDrift(p, pend, dt, P.f[p], P.t[p]), maxDisp2, lx, ly, lz, hx, hy, hz);
             });
         }
         pendingKick = false;

@@ -328,14 +328,7 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt, bool anyRol
             P.t[i] = t;
         }
         if (fuse) {
-            const Vec3 d = kickDrift(i, true, dt, f, t);
-            maxDisp2 = std::max(maxDisp2, d.squaredNorm());
-            lx = std::min(lx, d.x());
-            ly = std::min(ly, d.y());
-            lz = std::min(lz, d.z());
-            hx = std::max(hx, d.x());
-            hy = std::max(hy, d.y());
-            hz = std::max(hz, d.z());
+            detail::widenDrift(kickDrift(i, true, dt, f, t), maxDisp2, lx, ly, lz, hx, hy, hz);
         }
     });
     }

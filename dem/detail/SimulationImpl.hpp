@@ -289,6 +289,18 @@ struct Simulation::Impl {
 };
 
 namespace detail {
+// Widens the bounds of the displacements since the last list build (the largest squared one,
+// and the box of them all) by d: run()'s rebuild test.
+[[gnu::always_inline]] inline void widenDrift(const Vec3& d, double& max2, double& lx, double& ly, double& lz,
+                                              double& hx, double& hy, double& hz) {
+    max2 = std::max(max2, d.squaredNorm());
+    lx = std::min(lx, d.x());
+    ly = std::min(ly, d.y());
+    lz = std::min(lz, d.z());
+    hx = std::max(hx, d.x());
+    hy = std::max(hy, d.y());
+    hz = std::max(hz, d.z());
+}
 // Room for n elements, with a quarter more when it must grow, so that lists whose length
 // drifts up from one build to the next are not reallocated at every build.
 template <class V>
