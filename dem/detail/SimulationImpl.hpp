@@ -248,8 +248,8 @@ struct Simulation::Impl {
     }
     // Velocity Verlet for the particle at place p, with its force f and torque t: the half
     // kick (twice when the last step's second half kick was deferred to here: v += h a;
-    // v += h a, the same arithmetic), the drift, and the records of the next force pass.
-    // Returns its displacement since the last list build.
+    // v += h a, the same arithmetic) and the drift, in its records (posr, motion), which the
+    // next force pass reads. Returns its displacement since the last list build.
     [[gnu::always_inline]] Vec3 kickDrift(std::int64_t p, bool pend, double dt, const Vec3& f, const Vec3& t) {
         const std::uint8_t fl = placed.flags[p];
         Vec3 x = position(p);
