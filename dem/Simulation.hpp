@@ -3,7 +3,9 @@
 // energy bookkeeping, guard rails and checkpoints. Eigen + OpenMP only.
 //
 // Conventions a caller (and a ForceModule) can rely on:
-//  - Particle indices are stable: particles are never reordered or removed. A particle that
+//  - Particle indices are stable: particles are never reordered or removed (the engine keeps its
+//    own copy in a spatial order, SimulationSettings::reorderInterval; the arrays here are the
+//    caller's, valid outside run(), in callbacks and in modules' addForces()). A particle that
 //    leaves the domain box is either an error or (LostPolicy::Freeze) frozen in place and
 //    counted, never deleted.
 //  - Integrator: velocity Verlet (kick-drift-kick) for translation and rotation. At the time
