@@ -188,6 +188,34 @@ TEST(Simulation, ReorderingChangesOnlyRounding) {
     }
 }
 
+// The same with a module: bonds read the caller's arrays and add to its forces, which the
+// engine copies out of and back into its sorted order around the modules every step.
+TEST(Simulation, ReorderingChangesOnlyRoundingWithBonds) {
+    std::vector<std::unique_ptr<Simulation>> runs;
+    std::vector<std::size_t> broken;
+    for (std::int64_t interval : {0, 37}) {
+        auto s = makeAvalanche(2);
+        s->settings().reorderInterval = interval;
+        ParallelBondParams bp;
+        bp.normalStiffness = bp.shearStiffness = 1e8;  // N/m^3: about 1.5e4 N/m per bond here
+        bp.tensileStrength = bp.shearStrength = 2e4;    // Pa: some break on impact
+        auto mod = std::make_unique<ParallelBondModule>(bp);
+        for (const auto& [i, j] : s->neighbourPairs(0.002)) mod->addBond(*s, i, j);
+        auto& bonds = static_cast<ParallelBondModule&>(s->addModule(std::move(mod)));
+        ASSERT_GT(bonds.bonds().size(), 1000u);
+        s->run(200);
+        broken.push_back(bonds.bonds().brokenCount());
+        runs.push_back(std::move(s));
+    }
+    EXPECT_GT(broken[0], 0u);
+    EXPECT_EQ(broken[0], broken[1]);
+    double gap = 0.0;
+    for (std::size_t i = 0; i < runs[0]->size(); ++i)
+        gap = std::max(gap, (runs[0]->positions()[i] - runs[1]->positions()[i]).norm());
+    EXPECT_FALSE(bitEqual(runs[0]->positions(), runs[1]->positions()));
+    EXPECT_LT(gap, 1e-10);
+}
+
 TEST(Simulation, NewtonsThirdLawIsExact) {
     auto a = makeAvalanche(2);
     a->settings().gravity = Vec3::Zero();
