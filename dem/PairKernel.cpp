@@ -147,6 +147,13 @@ void stageOne(const PairSource& src, std::int64_t c, double* st, std::int64_t ca
 __attribute__((target("avx2"))) inline void put(double* st, std::int64_t cap, int f, std::int64_t c, __m256d v) {
     _mm256_storeu_pd(st + f * cap + c, v);
 }
+// Fields first, first + 1, first + 2 = a[k] - b[k] for k < 3 (an x, y, z difference).
+static_assert(PairIn::Dy == PairIn::Dx + 1 && PairIn::Dz == PairIn::Dx + 2 && PairIn::Dvy == PairIn::Dvx + 1 &&
+              PairIn::Dvz == PairIn::Dvx + 2);
+__attribute__((target("avx2"))) inline void putDifference(double* st, std::int64_t cap, int first, std::int64_t c,
+                                                          const __m256d* a, const __m256d* b) {
+    for (int k = 0; k < 3; ++k) put(st, cap, first + k, c, _mm256_sub_pd(a[k], b[k]));
+}
 
 template <bool Rolling>
 __attribute__((target("avx2"))) void stagePairsAvx2(const PairSource& src, std::int64_t n, double* st,
@@ -162,9 +169,7 @@ __attribute__((target("avx2"))) void stagePairsAvx2(const PairSource& src, std::
         __m256d pi[4], pj[4];
         transpose4(src.posr, 4, 0, i, pi);
         transpose4(src.posr, 4, 0, j, pj);
-        put(st, cap, PairIn::Dx, c, _mm256_sub_pd(pi[0], pj[0]));
-        put(st, cap, PairIn::Dy, c, _mm256_sub_pd(pi[1], pj[1]));
-        put(st, cap, PairIn::Dz, c, _mm256_sub_pd(pi[2], pj[2]));
+        putDifference(st, cap, PairIn::Dx, c, pi, pj);
         put(st, cap, PairIn::Ri, c, pi[3]);
         put(st, cap, PairIn::Rj, c, pj[3]);
         __m256d vi[4], vj[4], wi[4], wj[4];  // (vx, vy, vz, wx), then (wy, wz, -, -)
@@ -172,9 +177,7 @@ __attribute__((target("avx2"))) void stagePairsAvx2(const PairSource& src, std::
         transpose4(src.motion, 8, 0, j, vj);
         transpose4(src.motion, 8, 4, i, wi);
         transpose4(src.motion, 8, 4, j, wj);
-        put(st, cap, PairIn::Dvx, c, _mm256_sub_pd(vi[0], vj[0]));
-        put(st, cap, PairIn::Dvy, c, _mm256_sub_pd(vi[1], vj[1]));
-        put(st, cap, PairIn::Dvz, c, _mm256_sub_pd(vi[2], vj[2]));
+        putDifference(st, cap, PairIn::Dvx, c, vi, vj);
         put(st, cap, PairIn::Wix, c, vi[3]);
         put(st, cap, PairIn::Wiy, c, wi[0]);
         put(st, cap, PairIn::Wiz, c, wi[1]);
