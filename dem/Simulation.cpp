@@ -492,7 +492,7 @@ void Simulation::Impl::gather(const Simulation& sim, int nt) {
     for (auto* a : {&P.f, &P.t}) a->resize(static_cast<std::size_t>(n));
     posr.resize(static_cast<std::size_t>(n));
     motion.resize(static_cast<std::size_t>(n));
-    for (auto* a : {&P.r, &P.m, &P.invM, &P.invI}) a->resize(static_cast<std::size_t>(n));
+    for (auto* a : {&P.m, &P.invM, &P.invI}) a->resize(static_cast<std::size_t>(n));
     P.material.resize(static_cast<std::size_t>(n));
     P.flags.resize(static_cast<std::size_t>(n));
 #pragma omp parallel for num_threads(nt) schedule(static)
@@ -503,7 +503,6 @@ void Simulation::Impl::gather(const Simulation& sim, int nt) {
         motion[p] = {v.x(), v.y(), v.z(), w.x(), w.y(), w.z(), 0.0, 0.0};
         P.f[p] = sim.m_f[i];
         P.t[p] = sim.m_t[i];
-        P.r[p] = sim.m_r[i];
         P.m[p] = sim.m_m[i];
         P.invM[p] = sim.m_invM[i];
         P.invI[p] = sim.m_invI[i];
@@ -636,7 +635,7 @@ double Simulation::bytesPerParticle() const {
     bytes += sizeof(Impl::PosR) * s.posr.capacity() + sizeof(Impl::Motion) * s.motion.capacity();
     const Impl::Placed& P = s.placed;  // the engine's order and its copy of the particle arrays
     bytes += sizeof(Vec3) * (P.f.capacity() + P.t.capacity()) +
-             sizeof(double) * (P.r.capacity() + P.m.capacity() + P.invM.capacity() + P.invI.capacity()) +
+             sizeof(double) * (P.m.capacity() + P.invM.capacity() + P.invI.capacity()) +
              sizeof(std::int32_t) * (P.material.capacity() + s.order.capacity() + s.placeOf.capacity() +
                                      ls.oldPlace.capacity() + ls.newOrder.capacity() + ls.tmpInt.capacity()) +
              P.flags.capacity() + ls.tmpByte.capacity() + sizeof(Vec3) * ls.tmpVec3.capacity() +

@@ -331,7 +331,7 @@ void Simulation::Impl::reorder(int nt) {
     // across it), then the second, then the third; within a cell, ascending particle index.
     // The order depends on the positions alone: the same for any thread count.
     double cell = 0.0;
-    for (double r : placed.r) cell = std::max(cell, 2.0 * r);
+    for (const PosR& q : posr) cell = std::max(cell, 2.0 * q.r);
     Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
     for (std::int64_t p = 0; p < n; ++p) {
         lo = lo.cwiseMin(position(p));
@@ -374,7 +374,7 @@ void Simulation::Impl::reorder(int nt) {
     permute(posr, scratch.tmpPosR, oldPlace, 1, nt);
     permute(motion, scratch.tmpMotion, oldPlace, 1, nt);
     for (auto* a : {&P.f, &P.t}) permute(*a, scratch.tmpVec3, oldPlace, 1, nt);
-    for (auto* a : {&P.r, &P.m, &P.invM, &P.invI}) permute(*a, scratch.tmpDouble, oldPlace, 1, nt);
+    for (auto* a : {&P.m, &P.invM, &P.invI}) permute(*a, scratch.tmpDouble, oldPlace, 1, nt);
     permute(P.material, scratch.tmpInt, oldPlace, 1, nt);
     permute(P.flags, scratch.tmpByte, oldPlace, 1, nt);
     permute(slotCount, scratch.tmpByte, oldPlace, 1, nt);
@@ -387,7 +387,7 @@ void Simulation::Impl::ensureLists(Simulation& sim, int nt) {
     if (listsValid) return;
     const auto n = static_cast<std::int64_t>(sim.size());
     double rMax = 0.0;
-    for (double r : placed.r) rMax = std::max(rMax, r);
+    for (const PosR& q : posr) rMax = std::max(rMax, q.r);
     if (slotCount.size() != static_cast<std::size_t>(n)) {  // particles added: no wall contact yet
         slotCount.resize(static_cast<std::size_t>(n), 0);
         slotNormal.resize(static_cast<std::size_t>(n) * kWallSlots, Vec3::Zero());
@@ -413,10 +413,9 @@ void Simulation::Impl::ensureLists(Simulation& sim, int nt) {
     const std::vector<std::int32_t>& oldJ = scratch.oldJ;
     const std::vector<Vec3>& oldShear = scratch.oldShear;
     const std::vector<std::uint8_t>& oldTouch = scratch.oldTouch;
-    const auto& r = placed.r;
     detail::buildCsr(n, nt, pairStart, pairJ, scratch, [&](std::int64_t i, std::vector<std::int32_t>& out) {
         const Vec3 xi = position(i);
-        const double ri = r[i] + skin;
+        const double ri = posr[i].r + skin;
         // Room for every candidate, then a branch-free sweep keeps the partners (j > i, within
         // r_i + r_j + skin): neither test is predictable, and a mispredicted branch per
         // candidate cost more than the test.
@@ -425,11 +424,10 @@ void Simulation::Impl::ensureLists(Simulation& sim, int nt) {
         out.resize(room);
         std::size_t m = 0;
         const std::int32_t* items = grid.items.data();
-        const double* rs = r.data();
         grid.forNeighbourRuns(xi, [&](std::int32_t k0, std::int32_t k1) {
             for (std::int32_t k = k0; k < k1; ++k) {
                 const std::int32_t j = items[k];
-                const double cut = ri + rs[j];
+                const double cut = ri + posr[j].r;
                 const bool keep = (j > i) & ((position(j) - xi).squaredNorm() < cut * cut);
                 out[m] = j;
                 m += keep;
@@ -473,7 +471,7 @@ void Simulation::Impl::ensureLists(Simulation& sim, int nt) {
     // Wall candidates.
     const WallMesh& mesh = sim.m_mesh;
     detail::buildCsr(n, nt, wallStart, wallTri, scratch, [&](std::int64_t i, std::vector<std::int32_t>& out) {
-        detail::queryTriangles(mesh, topo, position(i), r[i] + skin, out);
+        detail::queryTriangles(mesh, topo, position(i), posr[i].r + skin, out);
     });
     grid.start.swap(cellStart);
     grid.items.swap(cellParticles);
@@ -509,7 +507,7 @@ void Simulation::Impl::deriveListData(const Simulation& sim, int nt) {
     for (std::int64_t i = 0; i < n; ++i)
         for (std::int32_t k = pairStart[i]; k < pairStart[i + 1]; ++k) {
             const std::int32_t j = pairJ[k];
-            const double mi = placed.m[i], mj = placed.m[j], ri = placed.r[i], rj = placed.r[j];
+            const double mi = placed.m[i], mj = placed.m[j], ri = posr[i].r, rj = posr[j].r;
             pairConst[k] = {mi * mj / (mi + mj), ri * rj / (ri + rj)};
             pairI[k] = static_cast<std::int32_t>(i);
         }
@@ -539,7 +537,7 @@ void Simulation::Impl::buildPlaneMask(const Simulation& sim) {
     for (std::size_t i = 0; i < xRef.size(); ++i) {
         std::uint32_t m = 0;
         for (std::size_t p = 0; p < planes.size(); ++p)
-            if ((xRef[i] - planes[p].point).dot(planes[p].normal) < placed.r[i] + skin) m |= std::uint32_t{1} << p;
+            if ((xRef[i] - planes[p].point).dot(planes[p].normal) < posr[i].r + skin) m |= std::uint32_t{1} << p;
         planeMask[i] = m;
     }
 }

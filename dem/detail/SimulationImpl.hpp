@@ -94,7 +94,7 @@ struct Simulation::Impl {
     std::vector<std::int32_t> order, placeOf;
     struct Placed {
         std::vector<Vec3> f, t;
-        std::vector<double> r, m, invM, invI;
+        std::vector<double> m, invM, invI;  // (radii: in posr)
         std::vector<std::int32_t> material;
         std::vector<std::uint8_t> flags;
     };
