@@ -614,8 +614,9 @@ double Simulation::bytesPerParticle() const {
     bytes += 2.0 * sizeof(std::int32_t) * m_material.capacity() + m_flags.capacity();
     bytes += sizeof(Vec3) * s.xRef.capacity();
     bytes += sizeof(std::int32_t) * (s.pairStart.capacity() + s.pairJ.capacity() + s.pairI.capacity());
-    bytes += sizeof(std::int32_t) * (s.revStart.capacity() + s.revPos.capacity());
-    bytes += sizeof(Impl::PairOut) * s.pairOut.capacity() + sizeof(Impl::PairConst) * s.pairConst.capacity();
+    bytes += sizeof(std::int32_t) * (s.pairLink.capacity() + s.blockLink.capacity() + s.linkStart.capacity() +
+                                     s.linkEnd.capacity() + s.linkTarget.capacity() + s.targetStart.capacity() + s.targetLink.capacity());
+    bytes += sizeof(Impl::Share) * s.shares.capacity() + sizeof(Impl::PairConst) * s.pairConst.capacity();
     bytes += sizeof(std::uint16_t) * s.pairLaw.capacity() + s.pairTouch.capacity();
     bytes += sizeof(Vec3) * s.pairShear.capacity();
     bytes += sizeof(std::int32_t) * (s.wallStart.capacity() + s.wallTri.capacity());

@@ -1,9 +1,10 @@
 // Force evaluation: (1) per block of particles, gravity, each touching pair of the half
-// neighbour list once (the first particle's share summed at once, the second's stored in the
-// pair's slot) and the wall contacts; (2) per particle, the stored shares of the pairs where it
-// is second, in ascending partner order; then the modules; then local damping. Every sum runs
-// in a fixed order and only its owner writes it, so results are bit-identical for any number
-// of threads, with no atomics and no reduction.
+// neighbour list once (the first particle's share summed at once, the second's appended to the
+// link from this block to the second's, which may be this block) and the wall contacts; (2)
+// per block (its finish), each particle takes the shares of the links into its block, in
+// ascending first particle; then the modules; then local damping. Every sum runs in a fixed
+// order and only its owner writes it, so results are bit-identical for any number of threads,
+// with no atomic sums and no reduction: the threads only flag which blocks' pass 1 is done.
 //
 // The contact law (normal, shear, damping, rolling resistance) is in detail/ContactKernel.hpp;
 // pairs (n from j to i, overlap delta = r_i + r_j - |x_i - x_j|) run it over a batch of the
@@ -15,6 +16,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <thread>
 
 #include "dem/detail/SimulationImpl.hpp"
 #include "dem/detail/TriangleGeometry.hpp"
@@ -23,6 +25,7 @@ namespace rockslide::dem {
 namespace {
 
 constexpr std::int64_t kBlock = kParticleBlock;
+static_assert((kBlock & (kBlock - 1)) == 0, "a block's index of a particle is its place's low bits");
 
 struct Tally {
     double friction = 0.0, damping = 0.0;
@@ -68,8 +71,38 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt, bool anyRol
     // Pass 1: pairs, each once. First a branch-free sweep over the block's list entries keeps
     // the touching ones (most entries are not touching, and an unpredictable branch per entry
     // costs more than the distance check), then the contacts are computed from that short list.
-    pass1Share.reset(threadBlock);
-    shareEvenly(pass2Share, n);
+    //
+    // Pass 2 (a block's finish): its particles take the shares of the pairs where they are the
+    // second particle, in ascending first particle (links in ascending source block, each in
+    // the order its pairs were computed), after their own pairs and walls: the order of the
+    // sums is the lists' alone. With fuseKick, then the next step's kick and drift (run()).
+    // A block's finish follows its pass 1 at once, its data still in the core's caches, if
+    // the sources of its links are done (flagged; a part runs in ascending order and links run
+    // to later blocks, so within a part they are); else it waits for the end of the thread's
+    // blocks. The kick cannot change what another block reads: only the block itself and the
+    // sources of its links read its particles in pass 1.
+    if (blockDoneSize != nb) {
+        blockDone = std::make_unique<std::atomic<std::uint32_t>[]>(static_cast<std::size_t>(nb));
+        for (std::int64_t b = 0; b < nb; ++b) blockDone[b].store(passNumber, std::memory_order_relaxed);
+        blockDoneSize = nb;
+    }
+    const std::uint32_t pass = ++passNumber;
+    // A part's tail, its blocks with links into a later part, runs first, so that the next
+    // part's first blocks find their sources done sooner. Parts of the share: the tails, then
+    // the rest of each part (thread t takes parts t, t + nt, ...; then helps with others').
+    const int parts = static_cast<int>(threadBlock.size()) - 1;
+    std::vector<std::pair<std::int64_t, std::int64_t>>& ranges = partRanges;
+    ranges.assign(static_cast<std::size_t>(2 * parts), {0, 0});
+    for (int p = 0; p < parts; ++p) {
+        const std::int64_t b0 = threadBlock[p], b1 = threadBlock[p + 1];
+        std::int64_t tail = b1;
+        for (std::int64_t b = b0; b < b1 && tail == b1; ++b)
+            for (std::int32_t l = blockLink[b]; l < blockLink[b + 1]; ++l)
+                if (linkTarget[l] >= b1) tail = b;
+        ranges[static_cast<std::size_t>(p)] = {tail, b1};
+        ranges[static_cast<std::size_t>(parts + p)] = {b0, tail};
+    }
+    pass1Share.reset(ranges);
     constexpr double kInf = std::numeric_limits<double>::infinity();
     double maxDisp2 = 0.0;
     double lx = kInf, ly = kInf, lz = kInf, hx = -kInf, hy = -kInf, hz = -kInf;
@@ -80,7 +113,43 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt, bool anyRol
     std::vector<std::uint8_t>& code = touchScratch[static_cast<std::size_t>(tid)].code;
     Vec3 fLoc[kBlock], tLoc[kBlock];  // the block's sums: gravity and own pairs (walls are added after)
     WallHit hits[kMaxHits];
-    pass1Share.run(tid, omp_get_num_threads(), [&](std::int64_t b) {
+    const bool fuse = fuseKick;
+    auto finish = [&](std::int64_t b) {
+        const std::int64_t i0 = b * kBlock, iEnd = std::min(n, i0 + kBlock);
+        const std::int32_t q0 = targetStart[b], q1 = targetStart[b + 1];
+        if (q0 != q1) {
+            for (std::int64_t i = i0; i < iEnd; ++i) {
+                fLoc[i - i0] = P.f[i];
+                tLoc[i - i0] = P.t[i];
+            }
+            for (std::int32_t q = q0; q < q1; ++q) {
+                const std::int32_t l = targetLink[q];
+                for (std::int32_t e = linkStart[l]; e < linkEnd[l]; ++e) {
+                    const Share& sh = shares[e];
+                    fLoc[sh.j] -= sh.f;
+                    tLoc[sh.j] -= sh.tj;
+                }
+            }
+            for (std::int64_t i = i0; i < iEnd; ++i) {
+                P.f[i] = fLoc[i - i0];
+                P.t[i] = tLoc[i - i0];
+            }
+        }
+        if (fuse)
+            for (std::int64_t i = i0; i < iEnd; ++i)
+                detail::widenDrift(kickDrift(i, true, dt, P.f[i], P.t[i]), maxDisp2, lx, ly, lz, hx, hy, hz);
+    };
+    // The blocks of b's incoming links are done (pass 1).
+    auto ready = [&](std::int64_t b) {
+        for (std::int32_t q = targetStart[b]; q < targetStart[b + 1]; ++q) {
+            const std::int32_t src = linkSource[targetLink[q]];
+            if (src != b && blockDone[src].load(std::memory_order_acquire) != pass) return false;
+        }
+        return true;
+    };
+    std::vector<std::int64_t>& deferred = touchScratch[static_cast<std::size_t>(tid)].deferred;
+    deferred.clear();
+    auto pass1 = [&](std::int64_t b) {
         const double clock0 = omp_get_wtime();
         Tally pairTally;
         const std::int64_t iEnd = std::min(n, (b + 1) * kBlock);
@@ -89,6 +158,7 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt, bool anyRol
             fLoc[i - b * kBlock] = P.m[i] * g;
             tLoc[i - b * kBlock].setZero();
         }
+        for (std::int32_t l = blockLink[b]; l < blockLink[b + 1]; ++l) linkEnd[l] = linkStart[l];
         touchK.resize(static_cast<std::size_t>(kEnd - kBegin));
         code.resize(static_cast<std::size_t>(kEnd - kBegin));
         detail::touchingPairs(&posr.data()->x, pairI.data(), pairJ.data(), pairTouch.data(), kBegin, kEnd, code.data());
@@ -97,14 +167,14 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt, bool anyRol
             const std::uint8_t c = code[static_cast<std::size_t>(k - kBegin)];
             if (c & 2) {  // separated (rare): the history ends
                 pairShear[k].setZero();
-                pairOut[revPos[k]] = {Vec3::Zero(), Vec3::Zero()};
             }
             touchK[nTouch] = k;
             nTouch += c & 1;
         }
         // The kernel over all the block's touching pairs at once (it reads their inputs in
         // place), then their results summed and stored in the contacts' order (ascending i,
-        // then j): i's side is summed here, j's side kept for pass 2.
+        // then j): i's side is summed here, and so is j's when j is in the block too (a row's
+        // first entries, j ascending); a j of a later block gets its share in pass 2.
         const detail::PairSource src{touchK.data(),           pairI.data(),         pairJ.data(),
                                      &posr.data()->x,         &motion.data()->vx,   P.invI.data(),
                                      pairShear.data()->data(), &pairConst.data()->meff, pairLaw.data()};
@@ -129,7 +199,8 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt, bool anyRol
             const std::int64_t li = pairI[k] - b * kBlock;
             fLoc[li] += force;
             tLoc[li] -= Vec3(get(F::Tix), get(F::Tiy), get(F::Tiz));
-            pairOut[revPos[k]] = {force, Vec3(get(F::Tjx), get(F::Tjy), get(F::Tjz))};
+            shares[linkEnd[pairLink[k]]++] = {force, Vec3(get(F::Tjx), get(F::Tjy), get(F::Tjz)),
+                                              static_cast<std::int32_t>(pairJ[k] & (kBlock - 1))};
             pairShear[k] = Vec3(get(F::Sx), get(F::Sy), get(F::Sz));
             pairTally.friction -= get(F::FricA);
             pairTally.friction -= get(F::FricB);
@@ -309,28 +380,28 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt, bool anyRol
         }
         blockFriction[b] = pairTally.friction + tally.friction;
         blockDamping[b] = pairTally.damping + tally.damping;
+        blockDone[b].store(pass, std::memory_order_release);
+        blockSeconds[b] += omp_get_wtime() - clock0;
+    };
+    // The blocks in the order of the plan, each finished at once if its sources are done,
+    // else deferred.
+    pass1Share.run(tid, omp_get_num_threads(), [&](std::int64_t b) {
+        pass1(b);
+        if (!ready(b)) {
+            deferred.push_back(b);
+            return;
+        }
+        const double clock0 = omp_get_wtime();
+        finish(b);
         blockSeconds[b] += omp_get_wtime() - clock0;
     });
-#pragma omp barrier
-    // Pass 2: each particle takes its share of the pairs where it is the second particle
-    // (ascending first particle), after its own pairs and walls: a fixed order.
-    // With fuseKick, then the next step's kick and drift of the particle (run()).
-    const bool fuse = fuseKick;
-    forParticles(pass2Share, n, [&](std::int64_t i) {
-        const std::int32_t q0 = revStart[i], q1 = revStart[i + 1];
-        Vec3 f = P.f[i], t = P.t[i];
-        if (q0 != q1) {
-            for (std::int32_t q = q0; q < q1; ++q) {
-                f -= pairOut[q].f;
-                t -= pairOut[q].tj;
-            }
-            P.f[i] = f;
-            P.t[i] = t;
-        }
-        if (fuse) {
-            detail::widenDrift(kickDrift(i, true, dt, f, t), maxDisp2, lx, ly, lz, hx, hy, hz);
-        }
-    });
+    for (const std::int64_t b : deferred) {
+        for (int spin = 0; !ready(b); ++spin)
+            if (spin > 64) std::this_thread::yield();
+        const double clock0 = omp_get_wtime();
+        finish(b);
+        blockSeconds[b] += omp_get_wtime() - clock0;
+    }
     }
     if (fuseKick) {
         driftMax2 = maxDisp2;

@@ -488,16 +488,12 @@ void Simulation::Impl::deriveListData(const Simulation& sim, int nt) {
     if (pairStart.size() != static_cast<std::size_t>(n + 1)) {  // no list yet
         pairConst.clear();
         pairI.clear();
-        pairOut.clear();
-        revStart.assign(static_cast<std::size_t>(n + 1), 0);
-        revPos.clear();
+        deriveLinks(n, nt);
         planPartition(sim, nt);
         return;
     }
     detail::reserveFor(pairConst, pairJ.size());
     detail::reserveFor(pairI, pairJ.size());
-    detail::reserveFor(revPos, pairJ.size());
-    detail::reserveFor(pairOut, pairJ.size());
     pairConst.resize(pairJ.size());
     pairI.resize(pairJ.size());
     uniformPairLaw = pairLaw.empty() ? 0 : pairLaw[0];
@@ -511,22 +507,74 @@ void Simulation::Impl::deriveListData(const Simulation& sim, int nt) {
             pairConst[k] = {mi * mj / (mi + mj), ri * rj / (ri + rj)};
             pairI[k] = static_cast<std::int32_t>(i);
         }
-    // Counting sort of the slots by partner; slots are visited in ascending k, i.e. ascending
-    // first particle, so each partner's slots come out in ascending i.
-    revStart.assign(static_cast<std::size_t>(n + 1), 0);
-    for (std::int32_t j : pairJ) ++revStart[j + 1];
-    for (std::int64_t j = 0; j < n; ++j) revStart[j + 1] += revStart[j];
-    revPos.resize(pairJ.size());
-    std::vector<std::int32_t>& fill = listScratch.fill;
-    fill.assign(revStart.begin(), revStart.end() - 1);
-    for (std::size_t k = 0; k < pairJ.size(); ++k) revPos[k] = fill[pairJ[k]]++;
-    // Every share is rewritten while its pair touches and zeroed when it separates.
-    pairOut.resize(pairJ.size());
-    const auto np = static_cast<std::int64_t>(pairOut.size());
-#pragma omp parallel for num_threads(nt) schedule(static)
-    for (std::int64_t q = 0; q < np; ++q) pairOut[static_cast<std::size_t>(q)] = {Vec3::Zero(), Vec3::Zero()};
+    deriveLinks(n, nt);
     buildPlaneMask(sim);
     planPartition(sim, nt);
+}
+
+void Simulation::Impl::deriveLinks(std::int64_t n, int nt) {
+    const std::int64_t nb = (n + kParticleBlock - 1) / kParticleBlock;
+    const bool lists = pairStart.size() == static_cast<std::size_t>(n + 1);
+    pairLink.resize(pairJ.size());
+    blockLink.assign(static_cast<std::size_t>(nb + 1), 0);
+    // Two sweeps over each block's slots (in parallel over blocks): the number of blocks its
+    // links go to, then, with the links numbered, each slot's link and each link's room.
+    // seen[B] == b marks block B as a target of block b; linkOf[B] is its link.
+    auto sweep = [&](bool fillIn) {
+#pragma omp parallel num_threads(nt)
+        {
+            std::vector<std::int64_t> seen(static_cast<std::size_t>(nb), -1);
+            std::vector<std::int32_t> targets, linkOf(fillIn ? static_cast<std::size_t>(nb) : 0);
+#pragma omp for schedule(static)
+            for (std::int64_t b = 0; b < nb; ++b) {
+                const std::int32_t k0 = pairStart[b * kParticleBlock];
+                const std::int32_t k1 = pairStart[std::min(n, (b + 1) * kParticleBlock)];
+                targets.clear();
+                for (std::int32_t k = k0; k < k1; ++k) {
+                    const std::int64_t bj = pairJ[k] / kParticleBlock;
+                    if (seen[bj] != b) {
+                        seen[bj] = b;
+                        targets.push_back(static_cast<std::int32_t>(bj));
+                    }
+                }
+                if (!fillIn) {
+                    blockLink[b + 1] = static_cast<std::int32_t>(targets.size());
+                    continue;
+                }
+                std::sort(targets.begin(), targets.end());
+                for (std::size_t a = 0; a < targets.size(); ++a) {
+                    const std::int32_t l = blockLink[b] + static_cast<std::int32_t>(a);
+                    linkTarget[l] = targets[a];
+                    linkSource[l] = static_cast<std::int32_t>(b);
+                    linkOf[targets[a]] = l;
+                }
+                for (std::int32_t k = k0; k < k1; ++k) {
+                    const std::int64_t bj = pairJ[k] / kParticleBlock;
+                    pairLink[k] = linkOf[bj];
+                    ++linkStart[static_cast<std::size_t>(pairLink[k]) + 1];  // room, one per slot
+                }
+            }
+        }
+    };
+    if (lists) sweep(false);
+    for (std::int64_t b = 0; b < nb; ++b) blockLink[b + 1] += blockLink[b];
+    const auto nl = static_cast<std::size_t>(blockLink[nb]);
+    linkStart.assign(nl + 1, 0);
+    linkTarget.resize(nl);
+    linkSource.resize(nl);
+    if (lists) sweep(true);
+    for (std::size_t l = 0; l < nl; ++l) linkStart[l + 1] += linkStart[l];
+    linkEnd.assign(linkStart.begin(), linkStart.end() - 1);
+    detail::reserveFor(shares, static_cast<std::size_t>(linkStart[nl]));
+    shares.resize(static_cast<std::size_t>(linkStart[nl]));
+    // The links into each block, in ascending source block (links are numbered by source).
+    targetStart.assign(static_cast<std::size_t>(nb + 1), 0);
+    for (std::int32_t bt : linkTarget) ++targetStart[static_cast<std::size_t>(bt) + 1];
+    for (std::int64_t b = 0; b < nb; ++b) targetStart[b + 1] += targetStart[b];
+    targetLink.resize(nl);
+    std::vector<std::int32_t>& fill = listScratch.fill;
+    fill.assign(targetStart.begin(), targetStart.end() - 1);
+    for (std::size_t l = 0; l < nl; ++l) targetLink[static_cast<std::size_t>(fill[linkTarget[l]]++)] = static_cast<std::int32_t>(l);
 }
 
 void Simulation::Impl::buildPlaneMask(const Simulation& sim) {

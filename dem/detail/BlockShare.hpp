@@ -12,6 +12,7 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <utility>
 #include <vector>
 
 namespace rockslide::dem::detail {
@@ -28,6 +29,16 @@ public:
         }
         for (int p = 0; p < parts; ++p)
             m_ranges[p].fb.store(pack(bounds[p], bounds[p + 1]), std::memory_order_relaxed);
+    }
+    // Part p is the blocks [ranges[p].first, ranges[p].second), in any order of the parts.
+    void reset(const std::vector<std::pair<std::int64_t, std::int64_t>>& ranges) {
+        const int parts = static_cast<int>(ranges.size());
+        if (parts != m_parts) {
+            m_ranges = std::make_unique<Range[]>(static_cast<std::size_t>(parts));
+            m_parts = parts;
+        }
+        for (int p = 0; p < parts; ++p)
+            m_ranges[p].fb.store(pack(ranges[p].first, ranges[p].second), std::memory_order_relaxed);
     }
     // nb blocks in `parts` parts of equal block counts.
     void resetEven(std::int64_t nb, int parts) {

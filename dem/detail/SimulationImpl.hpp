@@ -5,7 +5,9 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "dem/Simulation.hpp"
@@ -114,46 +116,51 @@ struct Simulation::Impl {
     void reorder(int nt);
     bool reorderDue = false;  // at the next list build
 
-    // Neighbour list: a HALF list (each pair once, as (i, j) with j > i, j ascending per i) and
-    // its transpose (for each j, the pair slots k with pairJ[k] == j, i ascending, at positions
-    // revStart[j] .. revStart[j+1]; revPos[k] is slot k's position there). A force evaluation
-    // has two passes: (1) per block of particles, each pair's force and torques are computed
-    // once, the first particle's share summed at once (after gravity, before walls) and the
-    // second's stored at the slot's transposed position; (2) each particle subtracts its
-    // stored shares, a contiguous run, in ascending partner order. Every sum runs in an order
-    // fixed by the lists and only its owner writes it, so results are bit-identical for any
-    // number of threads, with no atomics and no reduction; Newton's third law holds bit for
-    // bit. Which pairs a list holds beyond the touching ones changes no sum (a pair not
-    // touching adds nothing), so neither does when it is rebuilt.
+    // Neighbour list: a HALF list (each pair once, as (i, j) with j > i, j ascending per i). A
+    // force evaluation has two passes: (1) per block of particles, each pair's force and
+    // torques are computed once, the first particle's share summed at once (after gravity,
+    // before walls) and the second's appended to the link from this block to the second's;
+    // (2) per block, each particle subtracts the shares of the links into its block, in
+    // ascending source block, each link in the order its pairs were computed: in ascending
+    // partner. Every sum runs in an order fixed by the lists and only its owner writes it, so
+    // results are bit-identical for any number of threads, with no atomic sums and no
+    // reduction; Newton's third law holds bit for bit. Which pairs a list holds beyond the
+    // touching ones changes no sum (a pair not touching adds nothing), so neither does when
+    // it is rebuilt.
     bool listsValid = false;
     double skin = 0.0;
     std::vector<Vec3> xRef;  // positions at the last build
     std::vector<std::int32_t> pairStart, pairJ;
     std::vector<std::int32_t> pairI;  // first particle of each slot (derived)
-    std::vector<std::int32_t> revStart, revPos;  // transpose of the half list (derived)
     std::vector<std::uint16_t> pairLaw;
     std::int32_t uniformPairLaw = -1;  // the law of every slot if they share one, else -1 (derived)
     std::vector<Vec3> pairShear;  // incremental shear force on i (history)
     std::vector<std::uint8_t> pairTouch;
-    // Pass-1 result of a pair for its second particle j: the force on i (on j it is -f) and j's
-    // torque decrement; indexed by transposed position, so pass 2 reads each particle's shares
-    // in one contiguous run. +0 for a pair not touching (x - (+0) == x: subtracting it changes
-    // no bit), so pass 2 needs no test.
-    struct PairOut {
-        Vec3 f, tj;
+    // Links (derived from the list): link l carries the shares from one block to itself or a
+    // later one. The links of source block b are blockLink[b] .. blockLink[b + 1] (ascending
+    // target); those into target block B are targetLink[targetStart[B] .. targetStart[B + 1]]
+    // (ascending source: B's own link last). Link l owns shares[linkStart[l] .. linkStart[l +
+    // 1]), room for every slot of the list between its two blocks; pass 1 fills linkEnd[l] of
+    // them (the touching pairs), pass 2 reads them. pairLink[k]: slot k's link;
+    // linkSource[l], linkTarget[l]: link l's two blocks.
+    struct Share {
+        Vec3 f, tj;  // the force on i (on j it is -f) and j's torque decrement
+        std::int32_t j;  // j's index in its block
     };
-    std::vector<PairOut> pairOut;
-    // Work partition of the particle blocks among threads for pass 1 (threadBlock[t] ..
+    std::vector<std::int32_t> pairLink, blockLink, linkStart, linkEnd, linkTarget, targetStart, targetLink;
+    std::vector<std::int32_t> linkSource;
+    std::vector<Share> shares;
+    // Work partition of the particle blocks among threads for the force pass (threadBlock[t] ..
     // threadBlock[t+1] for thread t of splitThreads), balanced by its measured (else predicted)
-    // cost and redrawn at each list build. The per-particle loops (integration, refresh, pass
-    // 2), whose cost is the same for every particle, split the blocks evenly (forParticles).
+    // cost and redrawn at each list build. The per-particle loops (integration, refresh),
+    // whose cost is the same for every particle, split the blocks evenly (forParticles).
     // Each loop ends at a barrier, so each is balanced on its own, and a thread that finishes
     // its share first takes blocks from the other's (cores of a shared machine do not run at
     // the same speed); results depend on none of it.
     std::vector<std::int64_t> threadBlock;
     int splitThreads = 0;
-    // Measured seconds of pass 1 per block since the last plan: the next plan balances these
-    // (a clock only moves work between threads, never changes a result).
+    // Measured seconds of the force pass per block since the last plan: the next plan
+    // balances these (a clock only moves work between threads, never changes a result).
     std::vector<double> blockSeconds;
     // Per pair slot, constant while the list lives: effective mass m_i m_j / (m_i + m_j) and
     // radius r_i r_j / (r_i + r_j) (two divisions per contact saved; same operands, same bits).
@@ -168,8 +175,15 @@ struct Simulation::Impl {
         std::vector<std::uint8_t> code;  // touchingPairs() of the block's list entries
         detail::PairBatch batch;
         detail::WallBatch walls;
+        std::vector<std::int64_t> deferred;  // blocks whose finish waits for another thread
     };
     std::vector<TouchScratch> touchScratch;
+    // Per block, the number of the force pass whose pass 1 of it is done (release): another
+    // thread finishes a block once the blocks of its incoming links are (acquire).
+    std::unique_ptr<std::atomic<std::uint32_t>[]> blockDone;
+    std::int64_t blockDoneSize = 0;
+    std::uint32_t passNumber = 0;
+    std::vector<std::pair<std::int64_t, std::int64_t>> partRanges;  // the force pass's blocks, per part
     // The engine's positions and velocities (in its order), in the two records the pair kernel
     // reads of a neighbour: position and radius (32 bytes, all a distance check needs, and most
     // list entries are not touching) and motion (velocity and angular velocity, 64 bytes, read
@@ -224,15 +238,17 @@ struct Simulation::Impl {
 
     // Rebuilds the neighbour and wall candidate lists if invalid (SimulationNeighbours.cpp).
     void ensureLists(Simulation& sim, int nt);
-    // Derives pairI, revStart/revPos, pairConst, the cleared pairOut, the plane candidates and the
+    // Derives pairI, pairConst, the links between blocks, the plane candidates and the
     // thread partition from pairStart/pairJ and xRef (after a list build or a checkpoint load).
     void deriveListData(const Simulation& sim, int nt);
+    // The links between blocks (pairLink ... shares) from pairStart/pairJ (n particles).
+    void deriveLinks(std::int64_t n, int nt);
     // Redraws threadBlock for nt threads from the current lists.
     void planPartition(const Simulation& sim, int nt);
-    // The sharing of the loops among threads: pass 1 from threadBlock, the per-particle
+    // The sharing of the loops among threads: the force pass from threadBlock, the per-particle
     // loops from the even split (blocks t * nb / splitThreads .. (t + 1) * nb / splitThreads);
     // a thread that finishes early takes over blocks of another (detail/BlockShare.hpp).
-    detail::BlockShare pass1Share, pass2Share, particleShare;
+    detail::BlockShare pass1Share, particleShare;
     // Before a parallel region: share's parts are the even split of n particles' blocks.
     void shareEvenly(detail::BlockShare& share, std::int64_t n) const {
         share.resetEven((n + kParticleBlock - 1) / kParticleBlock, std::max(splitThreads, 1));

@@ -7,6 +7,7 @@
 #include <atomic>
 #include <chrono>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "dem/detail/BlockShare.hpp"
@@ -64,6 +65,21 @@ TEST(BlockShare, OneThreadTakesItsBlocksInOrder) {
     order.clear();
     share.run(0, 1, [&](std::int64_t b) { order.push_back(b); });
     EXPECT_TRUE(order.empty());
+}
+
+TEST(BlockShare, PartsGivenAsRangesRunInTheirOrder) {
+    // The force pass runs a part's tail first: parts as ranges, not in block order.
+    BlockShare share;
+    share.reset(std::vector<std::pair<std::int64_t, std::int64_t>>{{8, 12}, {3, 3}, {0, 8}});
+    std::vector<std::int64_t> order;
+    share.run(0, 1, [&](std::int64_t b) { order.push_back(b); });
+    const std::vector<std::int64_t> expect = {8, 9, 10, 11, 0, 1, 2, 3, 4, 5, 6, 7};
+    EXPECT_EQ(order, expect);
+    // Two threads: each block once, whoever takes it.
+    share.reset(std::vector<std::pair<std::int64_t, std::int64_t>>{{30, 40}, {90, 100}, {0, 30}, {40, 90}});
+    std::vector<int> count;
+    runShare(share, 2, 100, count);
+    for (std::int64_t b = 0; b < 100; ++b) ASSERT_EQ(count[static_cast<std::size_t>(b)], 1) << b;
 }
 
 TEST(BlockShare, AFreeThreadTakesOverTheBackOfASlowOnesPart) {
