@@ -385,22 +385,27 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt, bool anyRol
     };
     // The blocks in the order of the plan, each finished at once if its sources are done,
     // else deferred.
-    pass1Share.run(tid, omp_get_num_threads(), [&](std::int64_t b) {
-        pass1(b);
-        if (!ready(b)) {
-            deferred.push_back(b);
-            return;
-        }
+    auto timedFinish = [&](std::int64_t b) {
         const double clock0 = omp_get_wtime();
         finish(b);
         blockSeconds[b] += omp_get_wtime() - clock0;
+    };
+    pass1Share.run(tid, omp_get_num_threads(), [&](std::int64_t b) {
+        pass1(b);
+        deferred.push_back(b);
+        // This block and every deferred one whose sources are done by now.
+        std::size_t kept = 0;
+        for (const std::int64_t d : deferred)
+            if (ready(d))
+                timedFinish(d);
+            else
+                deferred[kept++] = d;
+        deferred.resize(kept);
     });
     for (const std::int64_t b : deferred) {
         for (int spin = 0; !ready(b); ++spin)
             if (spin > 64) std::this_thread::yield();
-        const double clock0 = omp_get_wtime();
-        finish(b);
-        blockSeconds[b] += omp_get_wtime() - clock0;
+        timedFinish(b);
     }
     }
     if (fuseKick) {
