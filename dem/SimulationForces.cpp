@@ -117,22 +117,14 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt, bool anyRol
     auto finish = [&](std::int64_t b) {
         const std::int64_t i0 = b * kBlock, iEnd = std::min(n, i0 + kBlock);
         const std::int32_t q0 = targetStart[b], q1 = targetStart[b + 1];
-        if (q0 != q1) {
-            for (std::int64_t i = i0; i < iEnd; ++i) {
-                fLoc[i - i0] = P.f[i];
-                tLoc[i - i0] = P.t[i];
-            }
-            for (std::int32_t q = q0; q < q1; ++q) {
-                const std::int32_t l = targetLink[q];
-                for (std::int32_t e = linkStart[l]; e < linkEnd[l]; ++e) {
-                    const Share& sh = shares[e];
-                    fLoc[sh.j] -= sh.f;
-                    tLoc[sh.j] -= sh.tj;
-                }
-            }
-            for (std::int64_t i = i0; i < iEnd; ++i) {
-                P.f[i] = fLoc[i - i0];
-                P.t[i] = tLoc[i - i0];
+        Vec3* f = P.f.data() + i0;
+        Vec3* t = P.t.data() + i0;
+        for (std::int32_t q = q0; q < q1; ++q) {
+            const std::int32_t l = targetLink[q];
+            for (std::int32_t e = linkStart[l]; e < linkEnd[l]; ++e) {
+                const Share& sh = shares[e];
+                f[sh.j] -= sh.f;
+                t[sh.j] -= sh.tj;
             }
         }
         if (fuse)
