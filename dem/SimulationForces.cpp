@@ -42,6 +42,7 @@ struct WallHit {
 };
 
 constexpr int kMaxHits = 24;
+constexpr std::int32_t kPairChunk = 64;  // contacts per pair-kernel call
 
 double springEnergy(const CompiledLaw& law, double delta, double rEff, const Vec3& shear) {
     double en, kt;
@@ -163,41 +164,45 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt, bool anyRol
             touchK[nTouch] = k;
             nTouch += c & 1;
         }
-        // The kernel over all the block's touching pairs at once (it reads their inputs in
-        // place), then their results summed and stored in the contacts' order (ascending i,
-        // then j): i's side is summed here, and so is j's when j is in the block too (a row's
-        // first entries, j ascending); a j of a later block gets its share in pass 2.
-        const detail::PairSource src{touchK.data(),           pairI.data(),         pairJ.data(),
-                                     &posr.data()->x,         &motion.data()->vx,   P.invI.data(),
-                                     pairShear.data()->data(), &pairConst.data()->meff, pairLaw.data()};
+        // The kernel over the block's touching pairs (it reads their inputs in place), then
+        // their results summed and stored in the contacts' order (ascending i, then j): i's
+        // side is summed here, j's appended to the link to j's block, for pass 2.
+        detail::PairSource src{touchK.data(),           pairI.data(),         pairJ.data(),
+                               &posr.data()->x,         &motion.data()->vx,   P.invI.data(),
+                               pairShear.data()->data(), &pairConst.data()->meff, pairLaw.data()};
         detail::PairBatch& batch = touchScratch[static_cast<std::size_t>(tid)].batch;
-        if constexpr (Mixed) {
-            batch.reserve(nTouch);
-            for (std::int32_t c = 0; c < nTouch; ++c) {
-                const CompiledLaw& law = compiled[pairLaw[touchK[c]]];
-                if (law.hertz)
-                    detail::pairContact<true, true>(src, batch.data.data(), batch.cap, c, law, dt);
-                else
-                    detail::pairContact<false, true>(src, batch.data.data(), batch.cap, c, law, dt);
-            }
-        } else {
-            detail::pairKernel(src, nTouch, compiled.data(), uniformPairLaw, Hertz, anyRolling, dt, batch);
-        }
         using F = detail::PairBatch::Field;
-        for (std::int32_t c = 0; c < nTouch; ++c) {
-            const std::int32_t k = touchK[c];
-            auto get = [&batch, c](F f) { return batch.get(f, c); };
-            const Vec3 force(get(F::Fx), get(F::Fy), get(F::Fz));
-            const std::int64_t li = pairI[k] - b * kBlock;
-            fLoc[li] += force;
-            tLoc[li] -= Vec3(get(F::Tix), get(F::Tiy), get(F::Tiz));
-            shares[linkEnd[pairLink[k]]++] = {force, Vec3(get(F::Tjx), get(F::Tjy), get(F::Tjz)),
-                                              static_cast<std::int32_t>(pairJ[k] & (kBlock - 1))};
-            pairShear[k] = Vec3(get(F::Sx), get(F::Sy), get(F::Sz));
-            pairTally.friction -= get(F::FricA);
-            pairTally.friction -= get(F::FricB);
-            pairTally.friction += get(F::FricC);
-            pairTally.damping += get(F::Damp);
+        // In chunks of kPairChunk contacts: a chunk's inputs and results stay in L1.
+        for (std::int32_t c0 = 0; c0 < nTouch; c0 += kPairChunk) {
+            const std::int32_t nc = std::min(kPairChunk, nTouch - c0);
+            src.k = touchK.data() + c0;
+            if constexpr (Mixed) {
+                batch.reserve(nc);
+                for (std::int32_t c = 0; c < nc; ++c) {
+                    const CompiledLaw& law = compiled[pairLaw[src.k[c]]];
+                    if (law.hertz)
+                        detail::pairContact<true, true>(src, batch.data.data(), batch.cap, c, law, dt);
+                    else
+                        detail::pairContact<false, true>(src, batch.data.data(), batch.cap, c, law, dt);
+                }
+            } else {
+                detail::pairKernel(src, nc, compiled.data(), uniformPairLaw, Hertz, anyRolling, dt, batch);
+            }
+            for (std::int32_t c = 0; c < nc; ++c) {
+                const std::int32_t k = src.k[c];
+                auto get = [&batch, c](F f) { return batch.get(f, c); };
+                const Vec3 force(get(F::Fx), get(F::Fy), get(F::Fz));
+                const std::int64_t li = pairI[k] - b * kBlock;
+                fLoc[li] += force;
+                tLoc[li] -= Vec3(get(F::Tix), get(F::Tiy), get(F::Tiz));
+                shares[linkEnd[pairLink[k]]++] = {force, Vec3(get(F::Tjx), get(F::Tjy), get(F::Tjz)),
+                                                  static_cast<std::int32_t>(pairJ[k] & (kBlock - 1))};
+                pairShear[k] = Vec3(get(F::Sx), get(F::Sy), get(F::Sz));
+                pairTally.friction -= get(F::FricA);
+                pairTally.friction -= get(F::FricB);
+                pairTally.friction += get(F::FricC);
+                pairTally.damping += get(F::Damp);
+            }
         }
         // Walls, per particle of the block (they do not depend on the pairs).
         Tally tally;
