@@ -280,10 +280,13 @@ void buildCsr(std::int64_t n, int nt, std::vector<std::int32_t>& start,
 #pragma omp parallel num_threads(nt)
     {
         const int tid = omp_get_thread_num();
-        auto& buf = buffers[tid];
+        // The thread's buffer is moved to its own stack while it grows: the vector objects
+        // of the threads share a cache line, and each insert writes its end pointer.
+        std::vector<std::int32_t> buf;
+        buf.swap(buffers[tid]);
         buf.clear();
         std::vector<std::int32_t> local;
-#pragma omp for schedule(dynamic, 256)
+#pragma omp for schedule(dynamic, 256) nowait
         for (std::int64_t i = 0; i < n; ++i) {
             local.clear();
             fill(i, local);
@@ -292,6 +295,7 @@ void buildCsr(std::int64_t n, int nt, std::vector<std::int32_t>& start,
             start[i + 1] = static_cast<std::int32_t>(local.size());
             buf.insert(buf.end(), local.begin(), local.end());
         }
+        buffers[tid].swap(buf);
     }
     for (std::int64_t i = 0; i < n; ++i) start[i + 1] += start[i];
     reserveFor(items, static_cast<std::size_t>(start[n]));
@@ -440,9 +444,9 @@ void Simulation::Impl::ensureLists(Simulation& sim, int nt) {
     detail::reserveFor(pairShear, np);
     detail::reserveFor(pairLaw, np);
     detail::reserveFor(pairTouch, np);
-    pairShear.assign(np, Vec3::Zero());
+    pairShear.resize(np);  // each slot written below (in parallel)
     pairLaw.resize(np);
-    pairTouch.assign(np, 0);
+    pairTouch.resize(np);
     // Histories carry over from the old list, where the pair is (a, b), a < b, of the two
     // particles' old places (a row ascending in b). The shear force is the one on the pair's
     // first particle: negated if the new order has swapped them (exact).
@@ -455,6 +459,8 @@ void Simulation::Impl::ensureLists(Simulation& sim, int nt) {
         for (std::int32_t k = pairStart[i]; k < pairStart[i + 1]; ++k) {
             const std::int32_t j = pairJ[k];
             pairLaw[k] = static_cast<std::uint16_t>(mi * nMaterials + placed.material[j]);
+            pairShear[k].setZero();
+            pairTouch[k] = 0;
             const std::int32_t oj = oldPlace[j];
             const std::int32_t a = std::min(oi, oj), b = std::max(oi, oj);
             if (a >= oldN) continue;
