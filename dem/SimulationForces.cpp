@@ -79,9 +79,10 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt, bool anyRol
     // sums is the lists' alone. With fuseKick, then the next step's kick and drift (run()).
     // A block's finish follows its pass 1 at once, its data still in the core's caches, if
     // the sources of its links are done (flagged; a part runs in ascending order and links run
-    // to later blocks, so within a part they are); else it waits for the end of the thread's
-    // blocks. The kick cannot change what another block reads: only the block itself and the
-    // sources of its links read its particles in pass 1.
+    // to later blocks, so within a part they are); else it is deferred, and done after the
+    // first later pass 1 that finds them done, or at the end. The kick cannot change what
+    // another block reads: only the block itself and the sources of its links read its
+    // particles in pass 1 (every list entry, touching or not, makes a link).
     if (blockDoneSize != nb) {
         blockDone = std::make_unique<std::atomic<std::uint32_t>[]>(static_cast<std::size_t>(nb));
         for (std::int64_t b = 0; b < nb; ++b) blockDone[b].store(passNumber, std::memory_order_relaxed);
@@ -380,13 +381,13 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt, bool anyRol
         blockDone[b].store(pass, std::memory_order_release);
         blockSeconds[b] += omp_get_wtime() - clock0;
     };
-    // The blocks in the order of the plan, each finished at once if its sources are done,
-    // else deferred.
     auto timedFinish = [&](std::int64_t b) {
         const double clock0 = omp_get_wtime();
         finish(b);
         blockSeconds[b] += omp_get_wtime() - clock0;
     };
+    // The blocks in the order of the plan, each finished at once if its sources are done,
+    // else deferred.
     pass1Share.run(tid, omp_get_num_threads(), [&](std::int64_t b) {
         pass1(b);
         deferred.push_back(b);

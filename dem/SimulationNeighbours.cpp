@@ -580,7 +580,8 @@ void Simulation::Impl::deriveLinks(std::int64_t n, int nt) {
     targetLink.resize(nl);
     std::vector<std::int32_t>& fill = listScratch.fill;
     fill.assign(targetStart.begin(), targetStart.end() - 1);
-    for (std::size_t l = 0; l < nl; ++l) targetLink[static_cast<std::size_t>(fill[linkTarget[l]]++)] = static_cast<std::int32_t>(l);
+    for (std::size_t l = 0; l < nl; ++l)
+        targetLink[static_cast<std::size_t>(fill[linkTarget[l]]++)] = static_cast<std::int32_t>(l);
 }
 
 void Simulation::Impl::buildPlaneMask(const Simulation& sim) {
