@@ -68,7 +68,7 @@ struct Plane {
 };
 
 constexpr int kWallSlots = 4;  // wall contacts with tangential history per particle
-constexpr std::int64_t kParticleBlock = 128;  // particles per block (energy tallies, partition)
+constexpr std::int64_t kParticleBlock = 512;  // particles per block (energy tallies, partition)
 
 struct Simulation::Impl {
     // Contact laws, indexed by material pair (materials and wall materials share ids).
