@@ -615,7 +615,8 @@ double Simulation::bytesPerParticle() const {
     bytes += sizeof(Vec3) * s.xRef.capacity();
     bytes += sizeof(std::int32_t) * (s.pairStart.capacity() + s.pairJ.capacity() + s.pairI.capacity());
     bytes += sizeof(std::int32_t) * (s.pairLink.capacity() + s.blockLink.capacity() + s.linkStart.capacity() +
-                                     s.linkEnd.capacity() + s.linkTarget.capacity() + s.targetStart.capacity() + s.targetLink.capacity());
+                                     s.linkEnd.capacity() + s.linkTarget.capacity() + s.linkSource.capacity() +
+                                     s.targetStart.capacity() + s.targetLink.capacity());
     bytes += sizeof(Impl::Share) * s.shares.capacity() + sizeof(Impl::PairConst) * s.pairConst.capacity();
     bytes += sizeof(std::uint16_t) * s.pairLaw.capacity() + s.pairTouch.capacity();
     bytes += sizeof(Vec3) * s.pairShear.capacity();

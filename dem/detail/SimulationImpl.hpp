@@ -175,7 +175,7 @@ struct Simulation::Impl {
         std::vector<std::uint8_t> code;  // touchingPairs() of the block's list entries
         detail::PairBatch batch;
         detail::WallBatch walls;
-        std::vector<std::int64_t> deferred;  // blocks whose finish waits for another thread
+        std::vector<std::int64_t> deferred;  // blocks whose finish waits for their links' sources
     };
     std::vector<TouchScratch> touchScratch;
     // Per block, the number of the force pass whose pass 1 of it is done (release): another
