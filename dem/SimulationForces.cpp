@@ -89,22 +89,7 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt, bool anyRol
         blockDoneSize = nb;
     }
     const std::uint32_t pass = ++passNumber;
-    // A part's tail, its blocks with links into a later part, runs first, so that the next
-    // part's first blocks find their sources done sooner. Parts of the share: the tails, then
-    // the rest of each part (thread t takes parts t, t + nt, ...; then helps with others').
-    const int parts = static_cast<int>(threadBlock.size()) - 1;
-    std::vector<std::pair<std::int64_t, std::int64_t>>& ranges = partRanges;
-    ranges.assign(static_cast<std::size_t>(2 * parts), {0, 0});
-    for (int p = 0; p < parts; ++p) {
-        const std::int64_t b0 = threadBlock[p], b1 = threadBlock[p + 1];
-        std::int64_t tail = b1;
-        for (std::int64_t b = b0; b < b1 && tail == b1; ++b)
-            for (std::int32_t l = blockLink[b]; l < blockLink[b + 1]; ++l)
-                if (linkTarget[l] >= b1) tail = b;
-        ranges[static_cast<std::size_t>(p)] = {tail, b1};
-        ranges[static_cast<std::size_t>(parts + p)] = {b0, tail};
-    }
-    pass1Share.reset(ranges);
+    pass1Share.reset(partRanges);  // a part's tail first (planPartition)
     constexpr double kInf = std::numeric_limits<double>::infinity();
     double maxDisp2 = 0.0;
     double lx = kInf, ly = kInf, lz = kInf, hx = -kInf, hy = -kInf, hz = -kInf;

@@ -636,6 +636,21 @@ void Simulation::Impl::planPartition(const Simulation& sim, int nt) {
         acc += cost[b];
         while (t < nt && acc >= total * static_cast<double>(t) / static_cast<double>(nt)) threadBlock[t++] = b + 1;
     }
+    // The force pass's parts: a part's tail, its blocks with links into a later part, runs
+    // first, so that the next part's first blocks find their sources done sooner. The tails
+    // are parts 0 .. nt - 1, the rest of each part parts nt .. 2 nt - 1 (thread t takes parts
+    // t and nt + t, then helps with others').
+    const bool links = blockLink.size() == static_cast<std::size_t>(nb + 1);
+    partRanges.assign(static_cast<std::size_t>(2 * nt), {0, 0});
+    for (int p = 0; p < nt; ++p) {
+        const std::int64_t b0 = threadBlock[p], b1 = threadBlock[p + 1];
+        std::int64_t tail = b1;
+        for (std::int64_t b = b0; links && b < b1 && tail == b1; ++b)
+            for (std::int32_t l = blockLink[b]; l < blockLink[b + 1]; ++l)
+                if (linkTarget[l] >= b1) tail = b;
+        partRanges[static_cast<std::size_t>(p)] = {tail, b1};
+        partRanges[static_cast<std::size_t>(nt + p)] = {b0, tail};
+    }
 }
 
 std::vector<std::pair<std::int32_t, std::int32_t>> Simulation::neighbourPairs(double gap) const {

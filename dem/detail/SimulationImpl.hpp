@@ -158,6 +158,7 @@ struct Simulation::Impl {
     // its share first takes blocks from the other's (cores of a shared machine do not run at
     // the same speed); results depend on none of it.
     std::vector<std::int64_t> threadBlock;
+    std::vector<std::pair<std::int64_t, std::int64_t>> partRanges;  // the force pass's parts (planPartition)
     int splitThreads = 0;
     // Measured seconds of the force pass per block since the last plan: the next plan
     // balances these (a clock only moves work between threads, never changes a result).
@@ -183,7 +184,6 @@ struct Simulation::Impl {
     std::unique_ptr<std::atomic<std::uint32_t>[]> blockDone;
     std::int64_t blockDoneSize = 0;
     std::uint32_t passNumber = 0;
-    std::vector<std::pair<std::int64_t, std::int64_t>> partRanges;  // the force pass's blocks, per part
     // The engine's positions and velocities (in its order), in the two records the pair kernel
     // reads of a neighbour: position and radius (32 bytes, all a distance check needs, and most
     // list entries are not touching) and motion (velocity and angular velocity, 64 bytes, read
@@ -243,7 +243,7 @@ struct Simulation::Impl {
     void deriveListData(const Simulation& sim, int nt);
     // The links between blocks (pairLink ... shares) from pairStart/pairJ (n particles).
     void deriveLinks(std::int64_t n, int nt);
-    // Redraws threadBlock for nt threads from the current lists.
+    // Redraws threadBlock and partRanges for nt threads from the current lists and links.
     void planPartition(const Simulation& sim, int nt);
     // The sharing of the loops among threads: the force pass from threadBlock, the per-particle
     // loops from the even split (blocks t * nb / splitThreads .. (t + 1) * nb / splitThreads);
