@@ -18,6 +18,7 @@
 #include <limits>
 #include <thread>
 
+#include "dem/detail/KickDrift.hpp"
 #include "dem/detail/SimulationImpl.hpp"
 #include "dem/detail/TriangleGeometry.hpp"
 
@@ -101,6 +102,8 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt, bool anyRol
     Vec3 fLoc[kBlock], tLoc[kBlock];  // the block's sums: gravity and own pairs (walls are added after)
     WallHit hits[kMaxHits];
     const bool fuse = fuseKick;
+    const detail::KickArrays kick{P.flags.data(), P.invM.data(), P.invI.data(), P.f.data(), P.t.data(),
+                                  xRef.data(),    &posr.data()->x, &motion.data()->vx};
     auto finish = [&](std::int64_t b) {
         const std::int64_t i0 = b * kBlock, iEnd = std::min(n, i0 + kBlock);
         const std::int32_t q0 = targetStart[b], q1 = targetStart[b + 1];
@@ -114,9 +117,20 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt, bool anyRol
                 t[sh.j] -= sh.tj;
             }
         }
-        if (fuse)
-            for (std::int64_t i = i0; i < iEnd; ++i)
+        if (!fuse) return;
+        // The free particles in SIMD lanes (not the last of the arrays: see kickDriftFree),
+        // the others one at a time; the same bits either way.
+        for (std::int64_t i = i0; i < iEnd;) {
+            detail::DriftBounds bounds{maxDisp2, {lx, ly, lz}, {hx, hy, hz}};
+            i = detail::kickDriftFree(kick, i, std::min(iEnd, n - 1), dt, bounds);
+            maxDisp2 = bounds.max2;
+            lx = bounds.lo[0], ly = bounds.lo[1], lz = bounds.lo[2];
+            hx = bounds.hi[0], hy = bounds.hi[1], hz = bounds.hi[2];
+            if (i < iEnd) {
                 detail::widenDrift(kickDrift(i, true, dt, P.f[i], P.t[i]), maxDisp2, lx, ly, lz, hx, hy, hz);
+                ++i;
+            }
+        }
     };
     // The blocks of b's incoming links are done (pass 1).
     auto ready = [&](std::int64_t b) {
