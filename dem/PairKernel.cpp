@@ -10,6 +10,7 @@
 #include <immintrin.h>
 #endif
 
+#include <cstddef>
 #include <cstring>
 
 namespace rockslide::dem::detail {
@@ -133,6 +134,103 @@ void touchingPairs(const double* posr, const std::int32_t* pairI, const std::int
     }
 #endif
     for (std::int64_t k = k0; k < k1; ++k) touchingOne(posr, pairI, pairJ, touch, k, k0, code);
+}
+
+namespace {
+
+// Contact c's results: i's sums, j's share, the history, the tallies (lane c % 4).
+void sumOne(const PairBatch& batch, const std::int32_t* kk, std::int64_t c, PairSums& s) {
+    using F = PairBatch::Field;
+    auto get = [&batch, c](F f) { return batch.get(f, c); };
+    const std::int32_t k = kk[c];
+    const std::int64_t li = s.i[k] - s.base;
+    double* f = s.f + 3 * li;
+    double* t = s.t + 3 * li;
+    const double fx = get(F::Fx), fy = get(F::Fy), fz = get(F::Fz);
+    f[0] += fx, f[1] += fy, f[2] += fz;
+    t[0] -= get(F::Tix), t[1] -= get(F::Tiy), t[2] -= get(F::Tiz);
+    s.shares[s.linkEnd[s.link[k]]++] = {Vec3(fx, fy, fz), Vec3(get(F::Tjx), get(F::Tjy), get(F::Tjz)), s.j[k] & s.jMask};
+    double* h = s.shear + 3 * k;
+    h[0] = get(F::Sx), h[1] = get(F::Sy), h[2] = get(F::Sz);
+    const int lane = static_cast<int>(c & 3);
+    s.tally[0][lane] += get(F::FricA);
+    s.tally[1][lane] += get(F::FricB);
+    s.tally[2][lane] += get(F::FricC);
+    s.tally[3][lane] += get(F::Damp);
+}
+
+#if defined(__x86_64__) && defined(__GNUC__)
+// Three arrays' four lanes (x of contacts 0-3, y, z) -> out[q] = (x, y, z, z) of contact q.
+__attribute__((target("avx2"))) inline void transpose3(__m256d x, __m256d y, __m256d z, __m256d out[4]) {
+    const __m256d a = _mm256_unpacklo_pd(x, y), b = _mm256_unpackhi_pd(x, y);  // x0 y0 x2 y2, x1 y1 x3 y3
+    const __m256d c = _mm256_unpacklo_pd(z, z), d = _mm256_unpackhi_pd(z, z);  // z0 z0 z2 z2, z1 z1 z3 z3
+    out[0] = _mm256_permute2f128_pd(a, c, 0x20);
+    out[1] = _mm256_permute2f128_pd(b, d, 0x20);
+    out[2] = _mm256_permute2f128_pd(a, c, 0x31);
+    out[3] = _mm256_permute2f128_pd(b, d, 0x31);
+}
+
+// Four contacts at a time: the batch's fields loaded four lanes at once and transposed to one
+// (x, y, z) register per contact; a sum's fourth lane (the next particle's x) is stored back
+// as it was loaded, and a share's two stores overlap (the second one's fourth lane is where
+// j goes, written after it).
+__attribute__((target("avx2"))) void sumPairResultsAvx2(const PairBatch& batch, const std::int32_t* kk,
+                                                        std::int64_t n, PairSums& s) {
+    using F = PairBatch::Field;
+    const double* d = batch.data.data();
+    const std::int64_t cap = batch.cap;
+    __m256d tally[4];
+    for (int a = 0; a < 4; ++a) tally[a] = _mm256_loadu_pd(s.tally[a]);
+    std::int64_t c = 0;
+    for (; c + 4 <= n; c += 4) {
+        const double* dc = d + c;
+        const auto load = [dc, cap](F f) __attribute__((target("avx2"))) { return _mm256_loadu_pd(dc + f * cap); };
+        __m256d force[4], ti[4], tj[4], shear[4];
+        transpose3(load(F::Fx), load(F::Fy), load(F::Fz), force);
+        transpose3(load(F::Tix), load(F::Tiy), load(F::Tiz), ti);
+        transpose3(load(F::Tjx), load(F::Tjy), load(F::Tjz), tj);
+        transpose3(load(F::Sx), load(F::Sy), load(F::Sz), shear);
+        tally[0] = _mm256_add_pd(tally[0], load(F::FricA));
+        tally[1] = _mm256_add_pd(tally[1], load(F::FricB));
+        tally[2] = _mm256_add_pd(tally[2], load(F::FricC));
+        tally[3] = _mm256_add_pd(tally[3], load(F::Damp));
+        for (int q = 0; q < 4; ++q) {
+            const std::int32_t k = kk[c + q];
+            const std::int64_t li = s.i[k] - s.base;
+            double* f = s.f + 3 * li;
+            double* t = s.t + 3 * li;
+            const __m256d f0 = _mm256_loadu_pd(f), t0 = _mm256_loadu_pd(t);
+            _mm256_storeu_pd(f, _mm256_blend_pd(_mm256_add_pd(f0, force[q]), f0, 0x8));
+            _mm256_storeu_pd(t, _mm256_blend_pd(_mm256_sub_pd(t0, ti[q]), t0, 0x8));
+            PairShare* sh = s.shares + s.linkEnd[s.link[k]]++;
+            _mm256_storeu_pd(sh->f.data(), force[q]);
+            _mm256_storeu_pd(sh->tj.data(), tj[q]);
+            sh->j = s.j[k] & s.jMask;
+            double* h = s.shear + 3 * k;
+            _mm_storeu_pd(h, _mm256_castpd256_pd128(shear[q]));
+            _mm_storel_pd(h + 2, _mm256_extractf128_pd(shear[q], 1));
+        }
+    }
+    for (int a = 0; a < 4; ++a) _mm256_storeu_pd(s.tally[a], tally[a]);
+    for (; c < n; ++c) sumOne(batch, kk, c, s);
+}
+#endif
+
+}  // namespace
+
+void sumPairResults(const PairBatch& batch, const std::int32_t* k, std::int64_t n, PairSums& s, bool simd) {
+    static_assert(offsetof(PairShare, tj) == 3 * sizeof(double) && offsetof(PairShare, j) == 6 * sizeof(double) &&
+                      sizeof(PairShare) >= 7 * sizeof(double),
+                  "a share's second 4-double store ends inside the share");
+#if defined(__x86_64__) && defined(__GNUC__)
+    static const bool avx2 = __builtin_cpu_supports("avx2");
+    if (simd && avx2) {
+        sumPairResultsAvx2(batch, k, n, s);
+        return;
+    }
+#endif
+    (void)simd;
+    for (std::int64_t c = 0; c < n; ++c) sumOne(batch, k, c, s);
 }
 
 namespace {

@@ -99,7 +99,9 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt, bool anyRol
     const int tid = omp_get_thread_num();
     std::vector<std::int32_t>& touchK = touchScratch[static_cast<std::size_t>(tid)].k;
     std::vector<std::uint8_t>& code = touchScratch[static_cast<std::size_t>(tid)].code;
-    Vec3 fLoc[kBlock], tLoc[kBlock];  // the block's sums: gravity and own pairs (walls are added after)
+    // The block's sums: gravity and own pairs (walls are added after); one more for the SIMD
+    // sums' fourth lane (sumPairResults).
+    Vec3 fLoc[kBlock + 1], tLoc[kBlock + 1];
     WallHit hits[kMaxHits];
     const bool fuse = fuseKick;
     const detail::KickArrays kick{P.flags.data(), P.invM.data(), P.invI.data(), P.f.data(), P.t.data(),
@@ -144,7 +146,6 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt, bool anyRol
     deferred.clear();
     auto pass1 = [&](std::int64_t b) {
         const double clock0 = omp_get_wtime();
-        Tally pairTally;
         const std::int64_t iEnd = std::min(n, (b + 1) * kBlock);
         const std::int32_t kBegin = pairStart[b * kBlock], kEnd = pairStart[iEnd];
         for (std::int64_t i = b * kBlock; i < iEnd; ++i) {
@@ -171,7 +172,9 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt, bool anyRol
                                &posr.data()->x,         &motion.data()->vx,   P.invI.data(),
                                pairShear.data()->data(), &pairConst.data()->meff, pairLaw.data()};
         detail::PairBatch& batch = touchScratch[static_cast<std::size_t>(tid)].batch;
-        using F = detail::PairBatch::Field;
+        detail::PairSums sums{pairI.data(), pairJ.data(), pairLink.data(), linkEnd.data(), shares.data(),
+                              pairShear.data()->data(), fLoc[0].data(), tLoc[0].data(), b * kBlock,
+                              static_cast<std::int32_t>(kBlock - 1), {}};
         // In chunks of kPairChunk contacts: a chunk's inputs and results stay in L1.
         for (std::int32_t c0 = 0; c0 < nTouch; c0 += kPairChunk) {
             const std::int32_t nc = std::min(kPairChunk, nTouch - c0);
@@ -188,21 +191,7 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt, bool anyRol
             } else {
                 detail::pairKernel(src, nc, compiled.data(), uniformPairLaw, Hertz, anyRolling, dt, batch);
             }
-            for (std::int32_t c = 0; c < nc; ++c) {
-                const std::int32_t k = src.k[c];
-                auto get = [&batch, c](F f) { return batch.get(f, c); };
-                const Vec3 force(get(F::Fx), get(F::Fy), get(F::Fz));
-                const std::int64_t li = pairI[k] - b * kBlock;
-                fLoc[li] += force;
-                tLoc[li] -= Vec3(get(F::Tix), get(F::Tiy), get(F::Tiz));
-                shares[linkEnd[pairLink[k]]++] = {force, Vec3(get(F::Tjx), get(F::Tjy), get(F::Tjz)),
-                                                  static_cast<std::int32_t>(pairJ[k] & (kBlock - 1))};
-                pairShear[k] = Vec3(get(F::Sx), get(F::Sy), get(F::Sz));
-                pairTally.friction -= get(F::FricA);
-                pairTally.friction -= get(F::FricB);
-                pairTally.friction += get(F::FricC);
-                pairTally.damping += get(F::Damp);
-            }
+            detail::sumPairResults(batch, src.k, nc, sums);
         }
         // Walls, per particle of the block (they do not depend on the pairs).
         Tally tally;
@@ -375,8 +364,10 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt, bool anyRol
             P.f[i] = f;
             P.t[i] = t;
         }
-        blockFriction[b] = pairTally.friction + tally.friction;
-        blockDamping[b] = pairTally.damping + tally.damping;
+        // The pairs' tallies, per lane (contact c in lane c % 4) and then over the lanes.
+        auto lanes = [&sums](int a) { return (sums.tally[a][0] + sums.tally[a][1]) + (sums.tally[a][2] + sums.tally[a][3]); };
+        blockFriction[b] = ((lanes(2) - lanes(0)) - lanes(1)) + tally.friction;
+        blockDamping[b] = lanes(3) + tally.damping;
         blockDone[b].store(pass, std::memory_order_release);
         blockSeconds[b] += omp_get_wtime() - clock0;
     };

@@ -20,6 +20,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "dem/Types.hpp"
+
 namespace rockslide::dem {
 
 // A contact law reduced to the coefficients the kernels use.
@@ -398,6 +400,32 @@ void wallKernel(const double* in, double* out, std::int64_t cap, std::int64_t n,
 // any law resists rolling (else src.invI is not read).
 void pairKernel(const PairSource& src, std::int64_t n, const CompiledLaw* laws,
                 std::int32_t uniformLaw, bool hertz, bool rolling, double dt, PairBatch& batch);
+
+// One touching pair's share of the second particle j, for the finish of j's block: the force
+// on i (on j it is -f), j's torque decrement, and j's index in its block.
+struct PairShare {
+    Vec3 f, tj;
+    std::int32_t j;
+};
+
+// Where a block's pair results go (sumPairResults).
+struct PairSums {
+    const std::int32_t *i, *j, *link;  // per list slot: the two particles and the slot's link
+    std::int32_t* linkEnd;             // per link: where its next share goes
+    PairShare* shares;
+    double* shear;          // per list slot: the shear history (3 doubles)
+    double *f, *t;          // the block's sums (3 doubles per particle, one more past the last)
+    std::int64_t base;      // the block's first particle
+    std::int32_t jMask;     // j's index in its block: j & jMask
+    double tally[4][4];     // friction A, B, C and damping (PairBatch's), per lane: contact c in c % 4
+};
+
+// The results of contacts [0, n) of a batch (slots k[c], ascending i then j), in that order:
+// i's force and torque summed into s.f, s.t, j's share appended to its link, the shear
+// history stored, the tallies summed per lane. Four contacts' loads at a time in AVX2 where
+// the CPU has it (simd), else one at a time: the same sums in the same order either way.
+// n must be a multiple of 4 unless it is a block's last chunk (the lanes follow c % 4).
+void sumPairResults(const PairBatch& batch, const std::int32_t* k, std::int64_t n, PairSums& s, bool simd = true);
 
 // Which pairs of list entries [k0, k1) overlap now: |x_i - x_j| < r_i + r_j, from records of
 // (x, y, z, r) per particle (posr, 4 doubles each). Writes code[k - k0] = touching now (bit 0)

@@ -143,10 +143,7 @@ struct Simulation::Impl {
     // 1]), room for every slot of the list between its two blocks; pass 1 fills linkEnd[l] of
     // them (the touching pairs), pass 2 reads them. pairLink[k]: slot k's link;
     // linkSource[l], linkTarget[l]: link l's two blocks.
-    struct Share {
-        Vec3 f, tj;  // the force on i (on j it is -f) and j's torque decrement
-        std::int32_t j;  // j's index in its block
-    };
+    using Share = detail::PairShare;
     std::vector<std::int32_t> pairLink, blockLink, linkStart, linkEnd, linkTarget, targetStart, targetLink;
     std::vector<std::int32_t> linkSource;
     std::vector<Share> shares;

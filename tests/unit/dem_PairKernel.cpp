@@ -308,6 +308,92 @@ TEST(WallBatch, SameBitsAsOneContactAtATime) {
     }
 }
 
+// A block's pair results summed four contacts at a time (AVX2) and one at a time: the same
+// bits in every sum, share, history and tally lane, with particles that take several
+// contacts in a row, the block's last particle (its sums' fourth lane is past the block) and
+// a count that is not a multiple of 4. Against a plain reference too, so both are right.
+TEST(SumPairResults, SimdGivesTheBitsOfOneContactAtATime) {
+    constexpr int kBlockN = 64, kSlots = 400, kOther = 3 * kBlockN;
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    // Slots of the block's particles (ascending i), j anywhere; every third slot touches.
+    std::vector<std::int32_t> si, sj, link, touching;
+    for (int k = 0; k < kSlots; ++k) {
+        si.push_back(kBlockN + k * kBlockN / kSlots);
+        sj.push_back(static_cast<std::int32_t>(rng() % kOther));
+        link.push_back(sj.back() / kBlockN);
+        if (k % 3 != 1 || k == kSlots - 1) touching.push_back(k);
+    }
+    ASSERT_EQ(si[touching.back()], 2 * kBlockN - 1);  // the block's last particle has a contact
+    const auto n = static_cast<std::int64_t>(touching.size());
+    ASSERT_NE(n % 4, 0);
+    PairBatch batch;
+    batch.reserve(n);
+    for (double& v : batch.data) v = 1e3 * u(rng);
+    struct Out {
+        std::vector<double> f, t, shear;
+        std::vector<detail::PairShare> shares;
+        std::vector<std::int32_t> linkEnd;
+        detail::PairSums sums;
+    };
+    std::vector<double> f0(3 * (kBlockN + 1)), t0(3 * (kBlockN + 1));  // the sums before
+    for (double& v : f0) v = u(rng);
+    for (double& v : t0) v = u(rng);
+    auto run = [&](bool simd) {
+        Out o;
+        o.f = f0;
+        o.t = t0;
+        o.shear.assign(3 * kSlots, -7.0);
+        o.shares.assign(kSlots, {Vec3::Zero(), Vec3::Zero(), -1});
+        o.linkEnd = {0, 130, 260};
+        o.sums = {si.data(), sj.data(), link.data(), o.linkEnd.data(), o.shares.data(), o.shear.data(),
+                  o.f.data(), o.t.data(), kBlockN, kBlockN - 1, {}};
+        detail::sumPairResults(batch, touching.data(), n, o.sums, simd);
+        return o;
+    };
+    const Out a = run(true);
+    const Out b = run(false);
+    auto same = [](const std::vector<double>& x, const std::vector<double>& y, const char* what) {
+        ASSERT_EQ(x.size(), y.size());
+        for (std::size_t q = 0; q < x.size(); ++q)
+            ASSERT_EQ(std::bit_cast<std::uint64_t>(x[q]), std::bit_cast<std::uint64_t>(y[q])) << what << " " << q;
+    };
+    same(a.f, b.f, "force sums");
+    same(a.t, b.t, "torque sums");
+    same(a.shear, b.shear, "shear");
+    EXPECT_EQ(a.linkEnd, b.linkEnd);
+    for (int q = 0; q < kSlots; ++q) {
+        EXPECT_EQ(a.shares[q].j, b.shares[q].j);
+        for (int d = 0; d < 3; ++d) {
+            EXPECT_EQ(a.shares[q].f[d], b.shares[q].f[d]);
+            EXPECT_EQ(a.shares[q].tj[d], b.shares[q].tj[d]);
+        }
+    }
+    for (int x = 0; x < 4; ++x)
+        for (int l = 0; l < 4; ++l) EXPECT_EQ(a.sums.tally[x][l], b.sums.tally[x][l]) << x << " lane " << l;
+    // The reference: each contact's results where they belong.
+    std::vector<double> rf = f0, rt = t0;
+    std::vector<std::int32_t> end = {0, 130, 260};
+    std::vector<double> tally(4, 0.0);
+    for (std::int64_t c = 0; c < n; ++c) {
+        const int k = touching[c], li = si[k] - kBlockN;
+        for (int d = 0; d < 3; ++d) {
+            rf[3 * li + d] += batch.get(static_cast<PairBatch::Field>(F::Fx + d), c);
+            rt[3 * li + d] -= batch.get(static_cast<PairBatch::Field>(F::Tix + d), c);
+            ASSERT_EQ(a.shear[3 * k + d], batch.get(static_cast<PairBatch::Field>(F::Sx + d), c));
+        }
+        const detail::PairShare& sh = a.shares[end[link[k]]++];
+        EXPECT_EQ(sh.j, sj[k] % kBlockN);
+        EXPECT_EQ(sh.f.x(), batch.get(F::Fx, c));
+        EXPECT_EQ(sh.tj.z(), batch.get(F::Tjz, c));
+        tally[c % 4] += batch.get(F::Damp, c);
+    }
+    same(a.f, rf, "force sums against the reference");
+    same(a.t, rt, "torque sums against the reference");
+    for (int l = 0; l < 4; ++l) EXPECT_EQ(a.sums.tally[3][l], tally[l]);
+    EXPECT_EQ(a.shear[3], -7.0);  // slot 1 does not touch: its history is left alone
+}
+
 INSTANTIATE_TEST_SUITE_P(LinearAndHertz, PairKernelTest, testing::Values(false, true),
                          [](const testing::TestParamInfo<bool>& p) {
                              return p.param ? "Hertz" : "Linear";
