@@ -2,7 +2,7 @@
 # Runs avalanche-bench in our engine and in the peers (LAMMPS, LIGGGHTS), back to back, at 1 and
 # 2 threads, and prints particle-steps/s with the ratios ours/peer for each thread count.
 # usage: bench/compare-peers.sh [BUILD_DIR] ; PEER_BENCH (default ../shared/bench), STEPS (20000),
-#        THREADS ("1 2"), REPEAT (1)
+#        THREADS ("1 2"), REPEAT (1), RUNS (1)
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
 build="${1:-$here/build}"
@@ -26,18 +26,36 @@ probe_cores() {
   done
   if [ "${#cores[@]}" -ge 2 ]; then "$build/bench/rockslide-bench" cores "${cores[0]}" "${cores[1]}" || true; fi
 }
+# RUNS=N runs each program N times per thread count, interleaved (ours, LAMMPS, LIGGGHTS, ours,
+# ...), so that a minute of a slow host falls on all three alike, and then prints the medians
+# of each and their ratios ("median" lines) beside the single runs.
+median() { sort -g | awk '{v[NR]=$1} END{print (NR%2 ? v[(NR+1)/2] : 0.5*(v[NR/2]+v[NR/2+1]))}'; }
 for rep in $(seq "${REPEAT:-1}"); do
   probe_cores
   for t in ${THREADS:-1 2}; do
-    # (Not `tee /dev/stderr`: with stderr sent to a file, opening /dev/stderr truncates it.)
-    out=$("$build/bench/rockslide-bench" avalanche --threads "$t" --steps "$STEPS")
-    echo "$out" >&2
-    ours=$(echo "$out" | awk -F= '/^avalanche-bench/{print $3}')
-    for code in lammps liggghts; do
-      line=$("$peer/run_$code.sh" "$t")
-      rate=$(echo "$line" | awk '{print $3}')
-      awk -v o="$ours" -v p="$rate" -v c="$code" -v t="$t" \
-        'BEGIN{printf("threads=%s ours=%.4g %s=%.4g ratio=%.2f\n", t, o, c, p, o/p)}'
+    all_ours=""; all_lammps=""; all_liggghts=""
+    for run in $(seq "${RUNS:-1}"); do
+      # (Not `tee /dev/stderr`: with stderr sent to a file, opening /dev/stderr truncates it.)
+      out=$("$build/bench/rockslide-bench" avalanche --threads "$t" --steps "$STEPS")
+      echo "$out" >&2
+      ours=$(echo "$out" | awk -F= '/^avalanche-bench/{print $3}')
+      all_ours="$all_ours $ours"
+      for code in lammps liggghts; do
+        line=$("$peer/run_$code.sh" "$t")
+        rate=$(echo "$line" | awk '{print $3}')
+        if [ "$code" = lammps ]; then all_lammps="$all_lammps $rate"; else all_liggghts="$all_liggghts $rate"; fi
+        awk -v o="$ours" -v p="$rate" -v c="$code" -v t="$t" \
+          'BEGIN{printf("threads=%s ours=%.4g %s=%.4g ratio=%.2f\n", t, o, c, p, o/p)}'
+      done
     done
+    if [ "${RUNS:-1}" -gt 1 ]; then
+      mo=$(echo $all_ours | tr ' ' '\n' | median)
+      for code in lammps liggghts; do
+        if [ "$code" = lammps ]; then v="$all_lammps"; else v="$all_liggghts"; fi
+        mp=$(echo $v | tr ' ' '\n' | median)
+        awk -v o="$mo" -v p="$mp" -v c="$code" -v t="$t" -v n="${RUNS}" \
+          'BEGIN{printf("threads=%s median_of=%s ours=%.4g %s=%.4g ratio=%.2f\n", t, n, o, c, p, o/p)}'
+      done
+    fi
   done
 done
