@@ -3,7 +3,8 @@
 // multiversioning). Without fused multiply-add (-ffp-contract=off on this library) every
 // version does the same IEEE operations per contact, so all of them give the same bits.
 // Its inputs are first staged into one array per field, from whole particle records
-// transposed four at a time (AVX2), and the list filter reads the records the same way.
+// transposed four at a time (AVX2), and the list filter reads the records the same way; its
+// results are summed into the block's accumulators and shares four contacts' loads at a time.
 #include "dem/detail/ContactKernel.hpp"
 
 #if defined(__x86_64__) && defined(__GNUC__)
@@ -149,7 +150,8 @@ void sumOne(const PairBatch& batch, const std::int32_t* kk, std::int64_t c, Pair
     const double fx = get(F::Fx), fy = get(F::Fy), fz = get(F::Fz);
     f[0] += fx, f[1] += fy, f[2] += fz;
     t[0] -= get(F::Tix), t[1] -= get(F::Tiy), t[2] -= get(F::Tiz);
-    s.shares[s.linkEnd[s.link[k]]++] = {Vec3(fx, fy, fz), Vec3(get(F::Tjx), get(F::Tjy), get(F::Tjz)), s.j[k] & s.jMask};
+    s.shares[s.linkEnd[s.link[k]]++] = {Vec3(fx, fy, fz), Vec3(get(F::Tjx), get(F::Tjy), get(F::Tjz)),
+                                        s.j[k] & s.jMask};
     double* h = s.shear + 3 * k;
     h[0] = get(F::Sx), h[1] = get(F::Sy), h[2] = get(F::Sz);
     const int lane = static_cast<int>(c & 3);

@@ -365,7 +365,9 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt, bool anyRol
             P.t[i] = t;
         }
         // The pairs' tallies, per lane (contact c in lane c % 4) and then over the lanes.
-        auto lanes = [&sums](int a) { return (sums.tally[a][0] + sums.tally[a][1]) + (sums.tally[a][2] + sums.tally[a][3]); };
+        auto lanes = [&sums](int a) {
+            return (sums.tally[a][0] + sums.tally[a][1]) + (sums.tally[a][2] + sums.tally[a][3]);
+        };
         blockFriction[b] = ((lanes(2) - lanes(0)) - lanes(1)) + tally.friction;
         blockDamping[b] = lanes(3) + tally.damping;
         blockDone[b].store(pass, std::memory_order_release);
