@@ -22,21 +22,13 @@ public:
     // Parts [bounds[p], bounds[p + 1]) for p < bounds.size() - 1. Called outside a parallel
     // region (its start orders these stores before the threads' loads).
     void reset(const std::vector<std::int64_t>& bounds) {
-        const int parts = static_cast<int>(bounds.size()) - 1;
-        if (parts != m_parts) {
-            m_ranges = std::make_unique<Range[]>(static_cast<std::size_t>(std::max(parts, 0)));
-            m_parts = parts;
-        }
+        const int parts = setParts(static_cast<int>(bounds.size()) - 1);
         for (int p = 0; p < parts; ++p)
             m_ranges[p].fb.store(pack(bounds[p], bounds[p + 1]), std::memory_order_relaxed);
     }
     // Part p is the blocks [ranges[p].first, ranges[p].second), in any order of the parts.
     void reset(const std::vector<std::pair<std::int64_t, std::int64_t>>& ranges) {
-        const int parts = static_cast<int>(ranges.size());
-        if (parts != m_parts) {
-            m_ranges = std::make_unique<Range[]>(static_cast<std::size_t>(parts));
-            m_parts = parts;
-        }
+        const int parts = setParts(static_cast<int>(ranges.size()));
         for (int p = 0; p < parts; ++p)
             m_ranges[p].fb.store(pack(ranges[p].first, ranges[p].second), std::memory_order_relaxed);
     }
@@ -74,6 +66,15 @@ private:
     struct alignas(64) Range {  // a cache line each: the owner updates it per block
         std::atomic<std::uint64_t> fb{0};
     };
+    // Room for `parts` parts (none if negative); returns how many.
+    int setParts(int parts) {
+        parts = std::max(parts, 0);
+        if (parts != m_parts) {
+            m_ranges = std::make_unique<Range[]>(static_cast<std::size_t>(parts));
+            m_parts = parts;
+        }
+        return parts;
+    }
     static std::uint64_t pack(std::int64_t f, std::int64_t b) {
         return static_cast<std::uint64_t>(f) << 32 | static_cast<std::uint64_t>(b);
     }
