@@ -10,7 +10,9 @@
 
 #include "dem/OpenMpWaitPolicy.hpp"
 #include "dem/bench/AvalancheScenario.hpp"
+#include "diagnosis/DiagnoseCommand.hpp"
 #include "ensemble/Sweep.hpp"
+#include "pipeline/Config.hpp"
 #include "pipeline/Errors.hpp"
 #include "pipeline/Provenance.hpp"
 #include "pipeline/Registry.hpp"
@@ -96,6 +98,28 @@ int main(int argc, char** argv) {
     int baThreads = 0;
     back->add_option("--threads", baThreads, "Threads per run, >= 1 (default: the config's)");
 
+    rockslide::DiagnoseRequest dg;
+    std::string dgConfig, dgObservation, dgOut;
+    auto* diag = app.add_subcommand(
+        "diagnose", "Where a simulation misses an observation, which unmodelled effect explains it, how far it closes the gap");
+    diag->add_option("config", dgConfig, "Pipeline config (terrain.site .. analyse)")->required();
+    diag->add_option("--observation", dgObservation, "Observation folder (docs/observation.md)")->required();
+    diag->add_option("--out", dgOut, "Output folder (default: <output_dir>/diagnose-<observation folder name>)");
+    diag->add_option("--jobs", dg.jobs, "Simulations at once (processes of one thread each)")->check(CLI::PositiveNumber);
+    diag->add_option("--seeds", dg.options.seeds, "Source seeds of the noise floor (>= 4)");
+    diag->add_option("--confirmation-seeds", dg.options.confirmationSeeds, "Fresh seeds each fitted candidate runs with")
+        ->check(CLI::PositiveNumber);
+    diag->add_option("--set", dg.overrides, "Override an option of every run: key.path=value");
+
+    rockslide::TwinRequest tw;
+    std::string twConfig, twOut;
+    auto* twin = app.add_subcommand("twin", "Make a synthetic observation with a withheld effect (the truth kept beside it)");
+    twin->add_option("config", twConfig, "Pipeline config")->required();
+    twin->add_option("--effect", tw.effect, "none, calibration, friction_zone, velocity_weakening or entrainment")->required();
+    twin->add_option("--seed", tw.seed, "Draws the effect's place and strength and the source packing")->required();
+    twin->add_option("--out", twOut, "Observation folder to write (the truth goes to <out>.truth.json)")->required();
+    twin->add_option("--set", tw.overrides, "Override an option: key.path=value");
+
     auto* bench = app.add_subcommand("bench", "Engine benchmarks");
     auto* avalanche = bench->add_subcommand("avalanche", "The peer benchmark scenario (docs/bench-scenario.md)");
     int benchThreads = 1;
@@ -134,6 +158,26 @@ int main(int argc, char** argv) {
             const auto result = rockslide::runBackAnalysis(baConfig, registry, ba, baThreads);
             std::cout << result.markdown();
             return result.converged ? 0 : 3;
+        }
+        if (diag->parsed()) {
+            dg.config = dgConfig;
+            dg.observation = dgObservation;
+            dg.outDir = dgOut.empty()
+                            ? loadConfig(dgConfig, registry, dg.overrides).outputDir /
+                                  ("diagnose-" + std::filesystem::path(dgObservation).lexically_normal().filename().string())
+                            : std::filesystem::path(dgOut);
+            const auto result = rockslide::runDiagnoseCommand(dg, registry);
+            std::cout << result.markdown();
+            std::cerr << fmt::format("rockslide: diagnosis in {} ({} simulations, {:.0f} s)\n", dg.outDir.string(),
+                                     result.simulations, result.wallSeconds);
+            return 0;
+        }
+        if (twin->parsed()) {
+            tw.config = twConfig;
+            tw.outDir = twOut;
+            const auto truth = rockslide::runTwinCommand(tw, registry);
+            std::cerr << fmt::format("rockslide: twin observation in {}; truth in {}.truth.json\n", twOut, twOut);
+            return 0;
         }
         if (avalanche->parsed()) {
             const auto r = rockslide::dem::bench::runAvalanche(benchData, benchThreads, benchSteps);

@@ -1,0 +1,376 @@
+#include "diagnosis/DiagnoseCommand.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <set>
+
+#include <fmt/format.h>
+
+#include "diagnosis/PathFrame.hpp"
+#include "ensemble/ProcessPool.hpp"
+#include "pipeline/AtomicFile.hpp"
+#include "pipeline/Config.hpp"
+#include "pipeline/Errors.hpp"
+#include "pipeline/Log.hpp"
+#include "pipeline/Progress.hpp"
+#include "pipeline/Provenance.hpp"
+#include "pipeline/Registry.hpp"
+#include "pipeline/Runner.hpp"
+#include "terrain/Polyline.hpp"
+#include "terrain/RasterIo.hpp"
+#include "terrain/SiteData.hpp"
+
+namespace rockslide {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const char* kTerrainStages[] = {"terrain.site", "terrain.ingest", "terrain.mesh", "terrain.products"};
+
+std::string stageList(const std::vector<std::string>& stages) {
+    std::string s = "stages=[";
+    for (std::size_t i = 0; i < stages.size(); ++i) s += (i ? ", " : "") + stages[i];
+    return s + "]";
+}
+
+// The config checked whole, and the stages each run needs (the config's, without render).
+struct Prepared {
+    ResolvedConfig config;
+    std::vector<std::string> runStages;
+    fs::path runsDir;
+    std::vector<std::string> overrides;  // the user's --set plus output_dir and stages
+};
+
+Prepared prepare(const fs::path& configFile, std::vector<std::string> overrides, const fs::path& runsDir,
+                 const Registry& registry) {
+    Prepared p;
+    p.config = loadConfig(configFile, registry, overrides);
+    for (const auto& s : p.config.stages)
+        if (s != "render") p.runStages.push_back(s);
+    for (const char* need : {"terrain.site", "source", "simulate", "analyse"})
+        if (std::find(p.runStages.begin(), p.runStages.end(), need) == p.runStages.end())
+            throw ConfigError(configFile.string(), "stages", fmt::format("the config has no '{}' stage", need),
+                              "the diagnosis runs terrain.site .. analyse: use a whole-pipeline config");
+    p.runsDir = fs::absolute(runsDir);
+    overrides.push_back("output_dir=" + p.runsDir.string());
+    overrides.push_back(stageList(p.runStages));
+    p.overrides = overrides;
+    // Every run's config loads (a bad --set fails here, before anything runs).
+    loadConfig(configFile, registry, p.overrides);
+    return p;
+}
+
+// Runs the terrain stages here and reads what the candidates need of them.
+BaseModel terrainBase(const Prepared& p, const Registry& registry) {
+    std::vector<std::string> terrain;
+    for (const auto& s : p.runStages)
+        if (std::find(std::begin(kTerrainStages), std::end(kTerrainStages), s) != std::end(kTerrainStages))
+            terrain.push_back(s);
+    std::vector<std::string> overrides = p.overrides;
+    overrides.push_back(stageList(terrain));
+    overrides.push_back("run=terrain");
+    RunRequest req;
+    req.configFile = p.config.file;
+    req.overrides = overrides;
+    req.threads = 1;
+    const RunReport report = Runner(registry).run(loadConfig(p.config.file, registry, overrides), req);
+    fs::path siteDir;
+    for (const auto& s : report.stages)
+        if (s.stage == "terrain.site") siteDir = s.dir;
+    BaseModel base;
+    const Options& sim = p.config.options.at("simulate");
+    base.wallFriction = sim.number("wall_friction");
+    base.weakeningSpeed = sim.number("weakening_speed_m_per_s");
+    base.entrainmentGrowthRate = sim.number("entrainment_growth_rate_per_m");
+    base.sourceSeed = static_cast<std::uint64_t>(p.config.options.at("source").integer("seed"));
+    base.dem = readRaster(siteDir / "dem.tif");
+    const fs::path siteFile = siteDir / "site.json";
+    const SitePath path = sitePathFromJson(nlohmann::json::parse(readFile(siteFile)), siteFile.string());
+    base.path = path.points;
+    base.pathLength = path.points.size() >= 2 ? path.fieldToeChainage() : 0.0;
+    if (fs::exists(siteDir / "source_parts.tif")) {
+        base.sourceMask = readRaster(siteDir / "source_parts.tif");
+        for (double& v : base.sourceMask.data()) v = std::isfinite(v) && v > 0 ? 1.0 : 0.0;
+    }
+    return base;
+}
+
+RunOutput readRun(const fs::path& runDir) {
+    RunOutput o;
+    o.thickness = readRaster(runDir / "analyse" / "deposit_thickness.tif");
+    o.metrics = nlohmann::json::parse(readFile(runDir / "analyse" / "metrics.json"));
+    o.summary = nlohmann::json::parse(readFile(runDir / "simulate" / "summary.json"));
+    return o;
+}
+
+// The run's own error message: the last line of its log that starts with "rockslide:".
+std::string lastErrorLine(const fs::path& log) {
+    std::string last = "no error message", text;
+    try {
+        text = readFile(log);
+    } catch (const std::exception&) {
+        return last;
+    }
+    std::size_t pos = 0;
+    while (pos < text.size()) {
+        const std::size_t end = std::min(text.find('\n', pos), text.size());
+        const std::string line = text.substr(pos, end - pos);
+        if (line.rfind("rockslide:", 0) == 0) last = line;
+        pos = end + 1;
+    }
+    return last;
+}
+
+// Runs specs as child processes. The first batch's first run goes alone: it makes the shared
+// stages (terrain, its source) that the others then only link. Runs whose overrides are equal
+// run once.
+class ProcessBatch {
+  public:
+    ProcessBatch(const Prepared& p, int jobs) : m_p(p), m_jobs(jobs), m_exe(selfExecutable()) {}
+
+    std::vector<RunOutput> operator()(const std::vector<RunSpec>& specs, const std::string& what) {
+        std::vector<ProcessJob> jobs;
+        std::vector<std::string> names;
+        std::set<std::string> seen;
+        for (const auto& s : specs) {
+            if (!seen.insert(s.name).second) throw Error("diagnose: two runs named " + s.name);
+            ProcessJob j;
+            j.argv = {m_exe.string(), "run", m_p.config.file.string(), "--threads", "1"};
+            std::vector<std::string> all = m_p.overrides;
+            all.insert(all.end(), s.overrides.begin(), s.overrides.end());
+            all.push_back("run=" + s.name);
+            for (const auto& o : all) j.argv.insert(j.argv.end(), {"--set", o});
+            j.log = m_p.runsDir / "logs" / (s.name + ".log");
+            jobs.push_back(j);
+            names.push_back(s.name);
+        }
+        Progress progress("diagnose");
+        progress.begin(what, static_cast<double>(jobs.size()), "runs");
+        std::size_t done = 0;
+        auto onDone = [&](std::size_t, const ProcessOutcome&) { progress.update(static_cast<double>(++done)); };
+        std::vector<ProcessOutcome> outcomes(jobs.size());
+        std::size_t from = 0;
+        if (!m_warm && !jobs.empty()) {
+            outcomes[0] = runProcesses({jobs[0]}, 1, onDone).front();
+            from = 1;
+            m_warm = true;
+        }
+        const std::vector<ProcessJob> rest(jobs.begin() + static_cast<long>(from), jobs.end());
+        const auto more = runProcesses(rest, m_jobs, onDone);
+        std::copy(more.begin(), more.end(), outcomes.begin() + static_cast<long>(from));
+        progress.end();
+        std::vector<RunOutput> out;
+        for (std::size_t i = 0; i < jobs.size(); ++i) {
+            if (outcomes[i].exitCode != 0) {
+                RunOutput failed;
+                failed.ok = false;
+                failed.failure = fmt::format("{} (exit {}; log {})", lastErrorLine(jobs[i].log), outcomes[i].exitCode,
+                                             jobs[i].log.string());
+                out.push_back(failed);
+                continue;
+            }
+            out.push_back(readRun(m_p.runsDir / names[i]));
+        }
+        return out;
+    }
+
+  private:
+    const Prepared& m_p;
+    int m_jobs;
+    fs::path m_exe;
+    bool m_warm = false;
+};
+
+void writeResidual(const Raster& r, const fs::path& file, const std::string& what, const nlohmann::json& prov) {
+    if (r.cols() == 0) return;
+    GeoTiffOptions o;
+    o.bandDescription = what;
+    o.unit = "m";
+    o.metadata["provenance"] = prov.dump();
+    writeGeoTiff(r, file, o);
+}
+
+nlohmann::json provenanceOf(const fs::path& config, const std::vector<std::string>& overrides) {
+    return {{"code_version", codeVersionString()},
+            {"created_utc", utcNowIso8601()},
+            {"config_file", fs::absolute(config).string()},
+            {"overrides", overrides}};
+}
+
+}  // namespace
+
+DiagnosisResult runDiagnoseCommand(const DiagnoseRequest& request, const Registry& registry) {
+    if (request.jobs < 1) throw ConfigError("diagnose", "--jobs", "must be >= 1", "give --jobs 1 or more");
+    // The observation first: a bad folder fails before anything runs.
+    Observation::inspect(request.observation);
+    if (fs::absolute(request.observation).lexically_normal() == fs::absolute(request.outDir).lexically_normal())
+        throw ConfigError("diagnose", "--out", "the output folder is the observation folder",
+                          "give another --out: the observation stays as it is");
+    const Prepared p = prepare(request.config, request.overrides, request.outDir / "runs", registry);
+    const BaseModel base = terrainBase(p, registry);
+    const Observation obs = Observation::read(request.observation, base.dem);
+    DiagnosisOptions options = request.options;
+    options.inputsDir = fs::absolute(request.outDir / "inputs");
+    ProcessBatch runner(p, request.jobs);
+    int batchNo = 0;
+    const char* names[] = {"seed ensemble", "candidate designs", "confirmation runs"};
+    const RunBatch batch = [&](const std::vector<RunSpec>& specs) {
+        return runner(specs, names[std::min(batchNo++, 2)]);
+    };
+    DiagnosisResult result = diagnose(obs, base, batch, options);
+
+    const fs::path out = request.outDir;
+    fs::create_directories(out);
+    nlohmann::json j = result.toJson();
+    j["provenance"] = provenanceOf(request.config, request.overrides);
+    j["provenance"]["observation"] = fs::absolute(request.observation).string();
+    j["provenance"]["observation_files"] = nlohmann::json::array();
+    for (const auto& f : Observation::files(request.observation)) j["provenance"]["observation_files"].push_back(f.filename().string());
+    j["provenance"]["jobs"] = request.jobs;
+    j["provenance"]["seeds"] = options.seeds;
+    j["provenance"]["confirmation_seeds"] = options.confirmationSeeds;
+    j["observation"] = obs.toJson();
+    j["units"] = {{"chi2", "1"}, {"weight", "1"}, {"closed_fraction", "1"}, {"mass_along_path", "m^3 per bin"},
+                  {"chainage", "m"}};
+    writeResidual(result.residualBefore, out / "residual_before.tif",
+                  "simulated (seed ensemble mean) minus observed deposit thickness (m)", j["provenance"]);
+    writeResidual(result.residualAfter, out / "residual_after.tif",
+                  "simulated (top candidate, confirmation runs' mean) minus observed deposit thickness (m)",
+                  j["provenance"]);
+    std::string csv = "# mass along the path: volume per chainage bin (m^3); chainage in m\n";
+    csv += "chainage_from_m,chainage_to_m,observed_m3,base_mean_m3,base_sigma_m3";
+    for (const auto& c : result.candidates)
+        if (c.effect != "none") csv += "," + c.effect + "_m3";
+    csv += "\n";
+    for (std::size_t b = 0; b < result.baseAlongPath.size(); ++b) {
+        csv += fmt::format("{:.1f},{:.1f},{},{:.6g},{:.6g}", result.binStart + b * result.binWidth,
+                           result.binStart + (b + 1) * result.binWidth,
+                           b < result.observedAlongPath.size() ? fmt::format("{:.6g}", result.observedAlongPath[b]) : "",
+                           result.baseAlongPath[b], result.baseAlongPathSigma[b]);
+        for (const auto& c : result.candidates)
+            if (c.effect != "none") csv += fmt::format(",{:.6g}", b < c.massAlongPath.size() ? c.massAlongPath[b] : 0.0);
+        csv += "\n";
+    }
+    writeFileAtomic(out / "mass_along_path.csv", csv);
+    writeFileAtomic(out / "diagnosis.md", result.markdown());
+    writeFileAtomic(out / "diagnosis.json", j.dump(2) + "\n");
+    return result;
+}
+
+const std::vector<std::string>& twinEffects() {
+    static const std::vector<std::string> effects = {"none", "calibration", "friction_zone", "velocity_weakening",
+                                                     "entrainment"};
+    return effects;
+}
+
+nlohmann::json runTwinCommand(const TwinRequest& request, const Registry& registry) {
+    const auto& effects = twinEffects();
+    if (std::find(effects.begin(), effects.end(), request.effect) == effects.end())
+        throw ConfigError("twin", "--effect", fmt::format("unknown effect '{}'", request.effect),
+                          "one of none, calibration, friction_zone, velocity_weakening, entrainment");
+    const fs::path out = fs::absolute(request.outDir);
+    const fs::path runs = out.string() + ".runs";
+    const fs::path truthFile = out.string() + ".truth.json";
+    const Prepared p = prepare(request.config, request.overrides, runs, registry);
+    const BaseModel base = terrainBase(p, registry);
+    if (base.path.size() < 2)
+        throw ConfigError(request.config.string(), "terrain.site", "the site has no path", "twins are placed along the path");
+
+    // The draw: one generator per (seed, effect), documented ranges (docs/diagnosis.md).
+    std::seed_seq seq{static_cast<std::uint64_t>(request.seed), static_cast<std::uint64_t>(std::hash<std::string>{}(request.effect))};
+    std::mt19937_64 rng(seq);
+    auto uniform = [&](double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); };
+    auto sign = [&] { return uniform(0, 1) < 0.5 ? -1.0 : 1.0; };
+    const double mu = base.wallFriction;
+    const double L = base.pathLength;
+    nlohmann::json truth = {{"effect", request.effect}, {"seed", request.seed}};
+    std::vector<std::string> overrides;
+    const fs::path inputs = runs / "inputs";
+    fs::create_directories(inputs);
+    const PathFrame frame(base.path);
+    const Raster chainage = frame.chainage(base.dem);
+    auto band = [&](double a, double b) {
+        Raster m = base.dem.likeThis(0.0);
+        for (std::size_t i = 0; i < m.data().size(); ++i) m.data()[i] = chainage.data()[i] >= a && chainage.data()[i] <= b;
+        return m;
+    };
+    if (request.effect == "calibration") {
+        const double change = sign() * uniform(0.15, 0.3) * mu;
+        overrides.push_back(fmt::format("simulate.wall_friction={:.6g}", mu + change));
+        truth["parameters"] = {{"wall_friction", mu + change}, {"wall_friction_change", change}};
+        truth["strength"] = {{"name", "wall_friction_change"}, {"value", change}};
+    } else if (request.effect == "velocity_weakening") {
+        const double ratio = uniform(0.4, 0.7);
+        overrides.push_back("simulate.velocity_weakening=true");
+        overrides.push_back(fmt::format("simulate.weak_friction={:.6g}", ratio * mu));
+        truth["parameters"] = {{"weak_friction", ratio * mu}, {"weak_to_static_friction_ratio", ratio}};
+        truth["strength"] = {{"name", "weak_friction"}, {"value", ratio * mu}};
+    } else if (request.effect == "friction_zone") {
+        const double from = uniform(0.2, 0.5) * L, length = uniform(0.15, 0.25) * L;
+        const double change = sign() * uniform(0.3, 0.5) * mu;
+        Raster map = band(from, from + length);
+        for (double& v : map.data()) v = v > 0.5 ? mu + change : std::nan("");
+        GeoTiffOptions o;
+        o.bandDescription = "wall friction coefficient of the twin's friction zone";
+        o.unit = "1";
+        writeGeoTiff(map, inputs / "twin_friction_zone.tif", o);
+        overrides.push_back("simulate.wall_friction_map=" + (inputs / "twin_friction_zone.tif").string());
+        truth["parameters"] = {{"friction_change", change}, {"zone_friction", mu + change}};
+        truth["zone"] = {{"chainage_min_m", from}, {"chainage_max_m", from + length}};
+        truth["strength"] = {{"name", "friction_change"}, {"value", change}};
+    } else if (request.effect == "entrainment") {
+        const double from = uniform(0.3, 0.55) * L, length = uniform(0.15, 0.25) * L;
+        const double depthMax = 4.0 * std::max(1.0, base.dem.cellSize() / 10.0);
+        const double depth = uniform(0.4, 0.8) * depthMax;
+        const double es = base.entrainmentGrowthRate > 0 ? base.entrainmentGrowthRate : std::log(2.0) / L;
+        Raster bed = band(from, from + length);
+        for (double& v : bed.data()) v = v > 0.5 ? depth : 0.0;
+        GeoTiffOptions o;
+        o.bandDescription = "erodible bed depth of the twin (m)";
+        o.unit = "m";
+        writeGeoTiff(bed, inputs / "twin_bed_depth.tif", o);
+        overrides.push_back(fmt::format("simulate.entrainment_growth_rate_per_m={:.6g}", es));
+        overrides.push_back("simulate.entrainment_depth_raster=" + (inputs / "twin_bed_depth.tif").string());
+        truth["parameters"] = {{"erodible_depth_m", depth}, {"growth_rate_per_m", es}};
+        truth["zone"] = {{"chainage_min_m", from}, {"chainage_max_m", from + length}};
+    }
+    const std::uint64_t sourceSeed = base.sourceSeed + 1000 + request.seed;
+    overrides.push_back(fmt::format("source.seed={}", sourceSeed));
+    truth["source_seed"] = sourceSeed;
+    truth["overrides"] = overrides;
+
+    ProcessBatch runner(p, 1);
+    const RunOutput run = runner({{RunSpec{"twin", overrides}}}, "twin").front();
+    if (!run.ok) throw Error("twin: the run failed: " + run.failure);
+    // The observation: deposit minus erosion depth (a post- minus pre-event difference).
+    Raster observed = run.thickness;
+    double eroded = 0;
+    const fs::path erosion = runs / "twin" / "simulate" / "erosion_depth.tif";
+    if (fs::exists(erosion)) {
+        const Raster e = readRaster(erosion);
+        for (std::size_t i = 0; i < observed.data().size() && i < e.data().size(); ++i)
+            if (std::isfinite(e.data()[i])) observed.data()[i] -= e.data()[i];
+        if (run.summary.contains("entrainment")) eroded = run.summary["entrainment"]["entrained_volume_m3"].get<double>();
+    }
+    if (request.effect == "entrainment") truth["strength"] = {{"name", "entrained_volume_m3"}, {"value", eroded}};
+    fs::create_directories(out);
+    GeoTiffOptions o;
+    o.bandDescription = "deposit thickness, post- minus pre-event surface (m); below zero: erosion";
+    o.unit = "m";
+    o.metadata["provenance"] = provenanceOf(request.config, request.overrides).dump();
+    writeGeoTiff(observed, out / Observation::kThicknessFile, o);
+    const double cell = base.dem.cellSize();
+    const double runout = run.metrics.value("path_runout_m", std::nan(""));
+    writeFileAtomic(out / Observation::kYamlFile,
+                    fmt::format("# A synthetic observation (rockslide twin, seed {}): its truth is kept apart.\n"
+                                "runout_m: {:.1f}\nrunout_m_sigma: {:.1f}\nthickness_sigma_m: 0.2\n",
+                                request.seed, runout, cell));
+    truth["observation"] = out.string();
+    truth["provenance"] = provenanceOf(request.config, request.overrides);
+    writeFileAtomic(truthFile, truth.dump(2) + "\n");
+    return truth;
+}
+
+}  // namespace rockslide
