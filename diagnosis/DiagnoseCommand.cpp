@@ -203,6 +203,11 @@ nlohmann::json provenanceOf(const fs::path& config, const std::vector<std::strin
 
 DiagnosisResult runDiagnoseCommand(const DiagnoseRequest& request, const Registry& registry) {
     if (request.jobs < 1) throw ConfigError("diagnose", "--jobs", "must be >= 1", "give --jobs 1 or more");
+    if (request.options.seeds < 4)
+        throw ConfigError("diagnose", "--seeds", fmt::format("{} seeds cannot give a noise floor", request.options.seeds),
+                          "use at least 4 (the scatter of fewer runs is no estimate)");
+    if (request.options.confirmationSeeds < 1)
+        throw ConfigError("diagnose", "--confirmation-seeds", "must be >= 1", "give 1 or more");
     // The observation first: a bad folder fails before anything runs.
     Observation::inspect(request.observation);
     if (fs::absolute(request.observation).lexically_normal() == fs::absolute(request.outDir).lexically_normal())

@@ -555,19 +555,36 @@ DiagnosisResult diagnose(const Observation& obs, const BaseModel& base, const Ru
         if (i > 0) sortedMeans.push_back(confirmMeans[i - 1]);
         else sortedMeans.push_back(baseMean);
     }
-    res.candidates = sorted;
+    // The named effect: the first by weight, except that a recalibration that already brings the
+    // misfit within the noise is preferred to any added physics (a calibration issue, not a
+    // missing effect); it then moves to the front of the list.
+    auto adequate = [&](const CandidateResult& c) {
+        return c.effect != "none" && std::isfinite(c.misfit.chi2) && c.misfit.chi2 <= res.noiseChi2;
+    };
     std::size_t top = 0;
-    while (top < res.candidates.size() && res.candidates[top].effect == "none") ++top;
-    if (top == res.candidates.size()) top = 0;
+    while (top < sorted.size() && sorted[top].effect == "none") ++top;
+    if (top == sorted.size()) top = 0;
+    for (std::size_t i = 0; i < sorted.size(); ++i)
+        if (sorted[i].effect == "calibration" && adequate(sorted[i])) top = i;
+    if (top != 0) {
+        std::rotate(sorted.begin(), sorted.begin() + static_cast<long>(top), sorted.begin() + static_cast<long>(top) + 1);
+        std::rotate(sortedMeans.begin(), sortedMeans.begin() + static_cast<long>(top),
+                    sortedMeans.begin() + static_cast<long>(top) + 1);
+        top = 0;
+    }
+    res.candidates = sorted;
     const CandidateResult& lead = res.candidates[top];
     if (lead.effect == "none" || (lead.closedFraction < 0.5 && lead.misfit.chi2 > res.noiseChi2))
         res.effect = "unexplained";
     else
         res.effect = lead.effect;
-    for (auto& c : res.candidates) {
-        if (&c == &res.candidates[top]) continue;
-        if (c.effect != "none" && c.weight >= res.candidates[top].weight / 3.0) {
-            c.ambiguousWith.push_back(res.candidates[top].effect);
+    // Ambiguous: another candidate also within the noise, or one whose weight is at least a third
+    // of the named one's.
+    for (std::size_t i = 1; i < res.candidates.size(); ++i) {
+        CandidateResult& c = res.candidates[i];
+        if (c.effect == "none") continue;
+        if ((adequate(c) && adequate(lead)) || c.weight >= lead.weight / 3.0) {
+            c.ambiguousWith.push_back(lead.effect);
             res.candidates[top].ambiguousWith.push_back(c.effect);
         }
     }

@@ -31,10 +31,13 @@
 // 4. Which. Akaike weights over the candidates and `none` (Burnham & Anderson 2002, Model
 //    Selection and Multimodel Inference, ch. 2): score = chi2 + 2 k, w ~ exp(-score / 2).
 //    closed_fraction = (chi2_0 - chi2_c) / (chi2_0 - n), the share of the gap above the
-//    noise's expected chi2 (n, the feature count) that the candidate removes (at most 1). The top
-//    candidate is the effect unless it closes less than half of that gap and its chi2 stays
-//    above the noise quantile: then `unexplained`. Candidates whose weight is at least a third
-//    of the top one's are `ambiguous_with` it.
+//    noise's expected chi2 (n, the feature count) that the candidate removes (at most 1). The
+//    named effect is the top candidate by weight, except that a recalibration whose chi2 is
+//    already below the noise quantile is named before any added physics (parsimony: a
+//    calibration issue, not a missing effect). It is `unexplained` instead when it closes less
+//    than half the gap and its chi2 stays above the noise quantile. Candidates whose weight is
+//    at least a third of the named one's, or that like it bring the chi2 below the noise
+//    quantile, are `ambiguous_with` it.
 #include <cstdint>
 #include <filesystem>
 #include <functional>
