@@ -3,7 +3,7 @@
 # knows no stage. Rendering through OSMesa needs two GL shims defined in the executable itself
 # (see render/OsMesaShim.cpp), hence ENABLE_EXPORTS and OSMesa first on the link line.
 add_executable(rockslide main.cpp ${CMAKE_SOURCE_DIR}/render/OsMesaShim.cpp)
-target_link_libraries(rockslide PRIVATE PkgConfig::OSMESA rockslide_stages rockslide_ensemble rockslide_diagnosis CLI11::CLI11 ${CMAKE_DL_LIBS})
+target_link_libraries(rockslide PRIVATE PkgConfig::OSMESA rockslide_stages rockslide_ensemble rockslide_diagnose_command CLI11::CLI11 ${CMAKE_DL_LIBS})
 # At build/rockslide, where the README, scripts and CI call it.
 set_target_properties(rockslide PROPERTIES ENABLE_EXPORTS ON RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_compile_options(rockslide PRIVATE ${ROCKSLIDE_WARNINGS})

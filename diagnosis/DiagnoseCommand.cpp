@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "diagnosis/DiagnosisFigures.hpp"
 #include "diagnosis/PathFrame.hpp"
 #include "ensemble/ProcessPool.hpp"
 #include "pipeline/AtomicFile.hpp"
@@ -259,6 +260,7 @@ DiagnosisResult runDiagnoseCommand(const DiagnoseRequest& request, const Registr
         csv += "\n";
     }
     writeFileAtomic(out / "mass_along_path.csv", csv);
+    writeDiagnosisFigures(result, base.dem, out / "figures", {{"provenance", j["provenance"].dump()}});
     writeFileAtomic(out / "diagnosis.md", result.markdown());
     writeFileAtomic(out / "diagnosis.json", j.dump(2) + "\n");
     return result;

@@ -556,10 +556,11 @@ DiagnosisResult diagnose(const Observation& obs, const BaseModel& base, const Ru
         else sortedMeans.push_back(baseMean);
     }
     // The named effect: the first by weight, except that a recalibration that already brings the
-    // misfit within the noise is preferred to any added physics (a calibration issue, not a
+    // misfit within the noise and closes at least 70 % of the gap is preferred to any added physics (a calibration issue, not a
     // missing effect); it then moves to the front of the list.
     auto adequate = [&](const CandidateResult& c) {
-        return c.effect != "none" && std::isfinite(c.misfit.chi2) && c.misfit.chi2 <= res.noiseChi2;
+        return c.effect != "none" && std::isfinite(c.misfit.chi2) && c.misfit.chi2 <= res.noiseChi2 &&
+               c.closedFraction >= 0.7;
     };
     std::size_t top = 0;
     while (top < sorted.size() && sorted[top].effect == "none") ++top;
@@ -578,8 +579,8 @@ DiagnosisResult diagnose(const Observation& obs, const BaseModel& base, const Ru
         res.effect = "unexplained";
     else
         res.effect = lead.effect;
-    // Ambiguous: another candidate also within the noise, or one whose weight is at least a third
-    // of the named one's.
+    // Ambiguous: another candidate that also brings the misfit within the noise and closes 70 % of
+    // the gap, or one whose weight is at least a third of the named one's.
     for (std::size_t i = 1; i < res.candidates.size(); ++i) {
         CandidateResult& c = res.candidates[i];
         if (c.effect == "none") continue;

@@ -33,11 +33,11 @@
 //    closed_fraction = (chi2_0 - chi2_c) / (chi2_0 - n), the share of the gap above the
 //    noise's expected chi2 (n, the feature count) that the candidate removes (at most 1). The
 //    named effect is the top candidate by weight, except that a recalibration whose chi2 is
-//    already below the noise quantile is named before any added physics (parsimony: a
+//    already below the noise quantile, closing at least 70 % of the gap, is named before any added physics (parsimony: a
 //    calibration issue, not a missing effect). It is `unexplained` instead when it closes less
 //    than half the gap and its chi2 stays above the noise quantile. Candidates whose weight is
 //    at least a third of the named one's, or that like it bring the chi2 below the noise
-//    quantile, are `ambiguous_with` it.
+//    quantile closing 70 % of the gap, are `ambiguous_with` it.
 #include <cstdint>
 #include <filesystem>
 #include <functional>

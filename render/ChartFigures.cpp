@@ -11,6 +11,7 @@
 #include <vtkNew.h>
 #include <vtkPen.h>
 #include <vtkPlot.h>
+#include <vtkStringArray.h>
 #include <vtkRenderer.h>
 #include <vtkTable.h>
 #include <vtkTextProperty.h>
@@ -275,6 +276,90 @@ RgbImage renderBrokenBonds(const BondSeries& s, const FigureOptions& opt) {
     chart->GetLegend()->SetVerticalAlignment(vtkChartLegend::CENTER);
     styleText(chart->GetLegend()->GetLabelProperties(), fontPx(opt.height, 22), false);
     chart->GetLegend()->SetSymbolWidth(fontPx(opt.height, 40));
+    return fig.capture(what);
+}
+
+RgbImage renderMassAlongPath(const AlongPathSeries& s, const FigureOptions& opt) {
+    const std::string what = "mass along the path";
+    const std::size_t n = s.chainage.size();
+    if (n < 2 || s.baseMean.size() != n || s.baseSigma.size() != n)
+        throw Error(what + ": needs matching chainage, mean and sd series (>= 2 bins)");
+    if ((!s.observed.empty() && s.observed.size() != n) || (!s.after.empty() && s.after.size() != n))
+        throw Error(what + ": the observed and fitted series must match the bins");
+    ChartFigure fig(opt, 1, 1, opt.title.empty() ? "Deposit volume along the path" : opt.title);
+    auto* chart = fig.chart(0);
+    const int fs = fontPx(opt.height, 24);
+    const double w = opt.height / 1200.0;
+    std::vector<double> lo(n), hi(n), base(n), obs(s.observed), after(s.after);
+    double top = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        base[i] = s.baseMean[i] / 1e3;
+        lo[i] = std::max(0.0, s.baseMean[i] - s.baseSigma[i]) / 1e3;
+        hi[i] = (s.baseMean[i] + s.baseSigma[i]) / 1e3;
+        top = std::max(top, hi[i]);
+    }
+    for (double& v : obs) top = std::max(top, v /= 1e3);
+    for (double& v : after) top = std::max(top, v /= 1e3);
+    const Rgb blue{0.15, 0.35, 0.75}, red{0.80, 0.15, 0.10};
+    addLine(chart, s.chainage, hi, "model, mean +- 1 sd", {blue, 1.5 * w + 0.4, vtkPen::DASH_LINE});
+    addLine(chart, s.chainage, lo, "", {blue, 1.5 * w + 0.4, vtkPen::DASH_LINE, 1.0, false});
+    addLine(chart, s.chainage, base, "model before (seed ensemble mean)", {blue, 3.0 * w + 0.5});
+    if (!after.empty()) addLine(chart, s.chainage, after, s.afterLabel, {red, 3.0 * w + 0.5});
+    if (!obs.empty()) addLine(chart, s.chainage, obs, "observed", {{0, 0, 0}, 3.5 * w + 0.5});
+    styleAxis(chart->GetAxis(vtkAxis::BOTTOM), "Chainage along the path (m)", fs);
+    styleAxis(chart->GetAxis(vtkAxis::LEFT), "Deposit volume per bin (thousand m\xc2\xb3)", fs);
+    fixRange(chart->GetAxis(vtkAxis::BOTTOM), s.chainage.front(), s.chainage.back());
+    fixRange(chart->GetAxis(vtkAxis::LEFT), 0, top > 0 ? top * 1.05 : 1);
+    chart->SetShowLegend(true);
+    chart->GetLegend()->SetHorizontalAlignment(vtkChartLegend::RIGHT);
+    chart->GetLegend()->SetVerticalAlignment(vtkChartLegend::TOP);
+    styleText(chart->GetLegend()->GetLabelProperties(), fontPx(opt.height, 22), false);
+    chart->GetLegend()->SetSymbolWidth(fontPx(opt.height, 40));
+    return fig.capture(what);
+}
+
+RgbImage renderCandidateRanking(const std::vector<CandidateBar>& cands, const FigureOptions& opt) {
+    const std::string what = "candidate ranking";
+    if (cands.empty()) throw Error(what + ": no candidates");
+    ChartFigure fig(opt, 1, 1, opt.title.empty() ? "Candidates: weight and gap closed" : opt.title);
+    auto* chart = fig.chart(0);
+    const int fs = fontPx(opt.height, 24);
+    vtkNew<vtkTable> table;
+    vtkNew<vtkDoubleArray> x, weight, closed;
+    x->SetName("candidate");
+    weight->SetName("Akaike weight");
+    closed->SetName("gap closed");
+    vtkNew<vtkDoubleArray> ticks;
+    vtkNew<vtkStringArray> labels;
+    for (std::size_t i = 0; i < cands.size(); ++i) {
+        x->InsertNextValue(static_cast<double>(i + 1));
+        weight->InsertNextValue(std::clamp(cands[i].weight, 0.0, 1.0));
+        closed->InsertNextValue(std::clamp(cands[i].closed, 0.0, 1.0));
+        ticks->InsertNextValue(static_cast<double>(i + 1));
+        labels->InsertNextValue(cands[i].name);
+    }
+    table->AddColumn(x);
+    table->AddColumn(weight);
+    table->AddColumn(closed);
+    // Two bar plots on one x: the chart sets them side by side.
+    const std::pair<int, Rgb> series[] = {{1, {0.15, 0.35, 0.75}}, {2, {0.85, 0.55, 0.10}}};
+    for (const auto& [column, colour] : series) {
+        vtkPlot* bars = chart->AddPlot(vtkChart::BAR);
+        bars->SetInputData(table, 0, column);
+        bars->SetColor(static_cast<unsigned char>(255 * colour.r), static_cast<unsigned char>(255 * colour.g),
+                       static_cast<unsigned char>(255 * colour.b), 255);
+        bars->SetLabel(column == 1 ? "Akaike weight" : "gap closed");
+    }
+    chart->SetBarWidthFraction(0.7f);
+    styleAxis(chart->GetAxis(vtkAxis::BOTTOM), "", fs);
+    styleAxis(chart->GetAxis(vtkAxis::LEFT), "Weight, fraction of the gap closed", fs);
+    chart->GetAxis(vtkAxis::BOTTOM)->SetCustomTickPositions(ticks, labels);
+    fixRange(chart->GetAxis(vtkAxis::BOTTOM), 0.4, cands.size() + 0.6);
+    fixRange(chart->GetAxis(vtkAxis::LEFT), 0, 1.05);
+    chart->SetShowLegend(true);
+    chart->GetLegend()->SetHorizontalAlignment(vtkChartLegend::RIGHT);
+    chart->GetLegend()->SetVerticalAlignment(vtkChartLegend::TOP);
+    styleText(chart->GetLegend()->GetLabelProperties(), fontPx(opt.height, 22), false);
     return fig.capture(what);
 }
 

@@ -127,6 +127,31 @@ RgbImage renderBrokenBonds(const BondSeries& series, const FigureOptions& opt);
 RgbImage renderAnimationFrame(const Raster& dem, const ParticleFrame& frame, double maxSpeed,
                               const FigureOptions& opt);
 
+// The diagnosis (docs/diagnosis.md): simulated minus observed deposit thickness (m) before and
+// after the named candidate, side by side over the hillshade on a diverging scale (blue: the
+// simulation has too little, red: too much; |r| under 5 % of the scale not coloured). `after`
+// may be empty (one panel). Labels name the panels.
+RgbImage renderResidualMaps(const Raster& dem, const Raster& before, const Raster& after,
+                            const std::string& beforeLabel, const std::string& afterLabel, const FigureOptions& opt);
+
+// The diagnosis's mass along the path: volume per chainage bin (m^3) against the bin's centre
+// (m), observed (may be empty), the seed ensemble's mean with its +- 1 sd band, and the named
+// candidate's mean after the fit (may be empty).
+struct AlongPathSeries {
+    std::vector<double> chainage;  // bin centres, m
+    std::vector<double> observed, baseMean, baseSigma, after;
+    std::string afterLabel;
+};
+RgbImage renderMassAlongPath(const AlongPathSeries& series, const FigureOptions& opt);
+
+// The diagnosis's candidates: each one's Akaike weight and the fraction of the gap it closes,
+// as bars, in the report's order.
+struct CandidateBar {
+    std::string name;
+    double weight = 0, closed = 0;  // 0..1
+};
+RgbImage renderCandidateRanking(const std::vector<CandidateBar>& candidates, const FigureOptions& opt);
+
 // A line of text on white, for checking that fonts render (FreeType through VTK).
 RgbImage renderTextSample(const std::string& text, int fontSize, int width, int height);
 

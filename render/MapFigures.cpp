@@ -460,6 +460,42 @@ RgbImage renderErosionDepth(const Raster& dem, const Raster& depth, const Figure
                        opt, "Basal entrainment", what);
 }
 
+RgbImage renderResidualMaps(const Raster& dem, const Raster& before, const Raster& after,
+                            const std::string& beforeLabel, const std::string& afterLabel, const FigureOptions& opt) {
+    const std::string what = "residual thickness map";
+    requireDem(dem, what);
+    if (before.cols() == 0) throw Error(what + ": the residual raster is empty");
+    double maxAbs = 0;
+    for (const Raster* r : {&before, &after})
+        for (double v : r->data())
+            if (std::isfinite(v)) maxAbs = std::max(maxAbs, std::abs(v));
+    if (!(maxAbs > 0)) throw Error(what + ": the residual is zero everywhere");
+    const double scale = niceCeil(maxAbs);
+    // Cells within 5 % of the scale are left as relief (NaN is never coloured).
+    auto shown = [&](const Raster& r) {
+        Raster out = r;
+        for (double& v : out.data())
+            if (!(std::abs(v) >= 0.05 * scale)) v = std::nan("");
+        return out;
+    };
+    const Raster b = shown(before), a = after.cols() ? shown(after) : Raster();
+    std::vector<FieldPanel> panels = {{beforeLabel, &b}};
+    if (after.cols()) panels.push_back({afterLabel, &a});
+    auto volume = [](const Raster& r, int sign) {
+        double v = 0;
+        for (double x : r.data())
+            if (std::isfinite(x) && x * sign > 0) v += x;
+        return v * r.cellSize() * r.cellSize();
+    };
+    std::string note = "Red: simulated too thick\nBlue: too thin\nNot coloured: under " + formatNumber(0.05 * scale) +
+                       " m\nBefore: +" + formatNumber(volume(before, 1), 0) + " / " + formatNumber(volume(before, -1), 0) +
+                       " m\xc2\xb3";
+    if (after.cols())
+        note += "\nAfter: +" + formatNumber(volume(after, 1), 0) + " / " + formatNumber(volume(after, -1), 0) + " m\xc2\xb3";
+    return fieldPanels(dem, panels, divergingLut(scale), -2 * scale, {}, "Simulated - observed (m)", note, opt,
+                       "Deposit thickness residual", what);
+}
+
 RgbImage renderSpeedFields(const Raster& dem, const std::vector<SpeedField>& fields,
                            double maxSpeed, const FigureOptions& opt) {
     const std::string what = "Fig. 13 (speed field)";

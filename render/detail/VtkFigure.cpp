@@ -467,6 +467,18 @@ vtkSmartPointer<vtkLookupTable> speedLut(double maxValue) {
                    maxValue);
 }
 
+vtkSmartPointer<vtkLookupTable> divergingLut(double maxAbs) {
+    auto lut = lutFrom({{0.0, 0.13, 0.30, 0.65},
+                        {0.25, 0.45, 0.65, 0.90},
+                        {0.5, 0.97, 0.97, 0.97},
+                        {0.75, 0.95, 0.55, 0.40},
+                        {1.0, 0.70, 0.08, 0.12}},
+                       1.0);
+    const double a = maxAbs > 0 ? maxAbs : 1.0;
+    lut->SetTableRange(-a, a);
+    return lut;
+}
+
 Rgb lutColour(vtkLookupTable* lut, double value) {
     double c[3];
     double* range = lut->GetTableRange();

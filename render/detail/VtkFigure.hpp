@@ -91,6 +91,8 @@ void addLegend(vtkRenderer* ren, const std::vector<std::pair<std::string, Rgb>>&
 vtkSmartPointer<vtkLookupTable> thicknessLut(double maxValue);
 // Speed colours (blue -> cyan -> green -> yellow -> red, as the paper's contours), 0..maxValue.
 vtkSmartPointer<vtkLookupTable> speedLut(double maxValue);
+// Diverging colours (blue -> white -> red) over -maxAbs .. +maxAbs.
+vtkSmartPointer<vtkLookupTable> divergingLut(double maxAbs);
 Rgb lutColour(vtkLookupTable* lut, double value);
 
 vtkSmartPointer<vtkScalarBarActor> addScalarBar(vtkRenderer* ren, vtkLookupTable* lut,

@@ -97,6 +97,36 @@ inline Raster erosionDepth() {
     return r;
 }
 
+// A diagnosis's residual: the model's deposit (variant 1) minus the "observed" one (variant 2,
+// farther), before; and after the fit, the variant-2 deposit scaled by 0.95 against it.
+inline Raster residual(bool after) {
+    const Raster obs = thickness(2), sim = thickness(after ? 2 : 1);
+    Raster r = obs;
+    for (std::size_t k = 0; k < r.data().size(); ++k)
+        r.data()[k] = (after ? 0.95 : 1.0) * sim.data()[k] - obs.data()[k];
+    return r;
+}
+
+// Mass along the path: three bell-shaped volume distributions along 0..900 m of chainage.
+inline AlongPathSeries alongPath() {
+    AlongPathSeries s;
+    auto bell = [](double x, double mu, double sd, double v) { return v * std::exp(-0.5 * (x - mu) * (x - mu) / (sd * sd)); };
+    for (double x = 10; x < 900; x += 20) {
+        s.chainage.push_back(x);
+        s.observed.push_back(bell(x, 620, 90, 9000));
+        s.baseMean.push_back(bell(x, 480, 80, 10000));
+        s.baseSigma.push_back(0.08 * bell(x, 480, 80, 10000) + 150);
+        s.after.push_back(bell(x, 610, 85, 9200));
+    }
+    s.afterLabel = "after: velocity weakening";
+    return s;
+}
+
+inline std::vector<CandidateBar> candidates() {
+    return {{"velocity_weakening", 0.71, 0.93}, {"calibration", 0.26, 0.88}, {"friction_zone", 0.03, 0.61},
+            {"entrainment", 0.0, 0.02}, {"none", 0.0, 0.0}};
+}
+
 inline std::vector<DepositVariant> variants(int n) {
     const char* labels[4] = {"friction 0.1", "friction 0.2", "friction 0.3", "friction 0.4"};
     std::vector<DepositVariant> out;

@@ -86,6 +86,28 @@ TEST(RenderFigures, ErosionDepth) {
     expectMatches("effect_erosion_depth", img, kFlat);
 }
 
+TEST(RenderFigures, DiagnosisResidualMaps) {
+    const auto img = timed("diagnosis_residual", [] {
+        return renderResidualMaps(synthetic::dem(), synthetic::residual(false), synthetic::residual(true),
+                                  "Before: seed ensemble", "After: velocity weakening", small("Residual thickness"));
+    });
+    expectMatches("diagnosis_residual", img, kFlat);
+}
+
+TEST(RenderFigures, DiagnosisMassAlongPath) {
+    const auto img = timed("diagnosis_mass_along_path", [] {
+        return renderMassAlongPath(synthetic::alongPath(), small("Deposit volume along the path"));
+    });
+    expectMatches("diagnosis_mass_along_path", img, kFlat);
+}
+
+TEST(RenderFigures, DiagnosisCandidates) {
+    const auto img = timed("diagnosis_candidates", [] {
+        return renderCandidateRanking(synthetic::candidates(), small("Candidates"));
+    });
+    expectMatches("diagnosis_candidates", img, kFlat);
+}
+
 TEST(RenderFigures, Deposit3d) {
     const auto img = timed("fig06_deposit_3d", [] {
         return renderDeposit3d(synthetic::mesh(), synthetic::variants(4), 215.0, 35.0,
