@@ -6,7 +6,8 @@
 #     CONFIG  default configs/diagnosis-chute.yaml (configs/reduced.yaml: the reduced Wenjiagou)
 #     OUT     default outputs/diagnose-twins
 #     SEEDS   default "1 2 3 4"
-# Environment: JOBS (default 2) simulations at once; ROCKSLIDE (default build/rockslide).
+# Environment: JOBS (default 2) simulations at once; ROCKSLIDE (default build/rockslide); KINDS
+# (default all six: none calibration friction_zone velocity_weakening entrainment terrain_change).
 # Each twin's truth goes to OUT/<kind>-<seed>.truth.json and is moved out of the observation's
 # reach (OUT/truth/) before its diagnosis runs; the table is OUT/table.md (python3).
 set -euo pipefail
@@ -16,7 +17,7 @@ out=${2:-$here/outputs/diagnose-twins}
 seeds=${3:-"1 2 3 4"}
 rockslide=${ROCKSLIDE:-$here/build/rockslide}
 jobs=${JOBS:-2}
-kinds="none calibration friction_zone velocity_weakening entrainment"
+kinds=${KINDS:-"none calibration friction_zone velocity_weakening entrainment terrain_change"}
 mkdir -p "$out/truth" "$out/twins" "$out/diagnoses"
 start=$(date +%s)
 for kind in $kinds; do

@@ -9,7 +9,7 @@ import os
 import sys
 
 out = sys.argv[1]
-kinds = ["none", "calibration", "friction_zone", "velocity_weakening", "entrainment"]
+kinds = ["none", "calibration", "friction_zone", "velocity_weakening", "entrainment", "terrain_change"]
 # The strength compared for each kind: truth's strength name -> the candidate's parameter.
 strength_key = {"calibration": "wall_friction_change", "friction_zone": "friction_change",
                 "velocity_weakening": "weak_friction", "entrainment": "entrained_volume_m3"}
@@ -30,11 +30,12 @@ for tf in sorted(glob.glob(os.path.join(out, "truth", "*.truth.json"))):
         continue
     truth, diag = json.load(open(tf)), json.load(open(df))
     kind = truth["effect"]
+    expected = truth.get("expected", kind)  # a terrain change: `unexplained`
     ranked = [c["effect"] for c in diag["candidates"] if c["effect"] != "none"]
     named = diag["effect"]
-    top2 = named == kind or kind in ranked[:2] if kind != "none" else named == "none"
+    top2 = named == expected or (expected not in ("none", "unexplained") and expected in ranked[:2])
     cand = next((c for c in diag["candidates"] if c["effect"] == kind), None)
-    r = {"name": name, "named": named, "first": named == kind, "top2": top2,
+    r = {"name": name, "named": named, "first": named == expected, "top2": top2,
          "iou": float("nan"), "strength_error": float("nan"), "closed": float("nan"),
          "sims": diag["simulations"], "wall": diag["wall_time_s"]}
     if cand and kind != "none":
@@ -43,7 +44,7 @@ for tf in sorted(glob.glob(os.path.join(out, "truth", "*.truth.json"))):
             r["iou"] = iou((truth["zone"]["chainage_min_m"], truth["zone"]["chainage_max_m"]),
                            (z["chainage_min_m"], z["chainage_max_m"]))
         true_value = truth["strength"]["value"]
-        fitted = cand["parameters"].get(strength_key[kind])
+        fitted = cand["parameters"].get(strength_key.get(kind, ""))
         if fitted is not None and true_value:
             r["strength_error"] = (fitted - true_value) / abs(true_value)
         if cand.get("closed_fraction") is not None:

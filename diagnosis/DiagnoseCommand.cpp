@@ -86,6 +86,14 @@ BaseModel terrainBase(const Prepared& p, const Registry& registry) {
     base.weakeningSpeed = sim.number("weakening_speed_m_per_s");
     base.entrainmentGrowthRate = sim.number("entrainment_growth_rate_per_m");
     base.sourceSeed = static_cast<std::uint64_t>(p.config.options.at("source").integer("seed"));
+    if (fs::exists(siteDir / "source_thickness.tif")) {
+        const Raster t = readRaster(siteDir / "source_thickness.tif");
+        double sum = 0;
+        int n = 0;
+        for (double v : t.data())
+            if (std::isfinite(v) && v > 0) sum += v, ++n;
+        base.sourceThickness = n ? sum / n : 0.0;
+    }
     base.dem = readRaster(siteDir / "dem.tif");
     const fs::path siteFile = siteDir / "site.json";
     const SitePath path = sitePathFromJson(nlohmann::json::parse(readFile(siteFile)), siteFile.string());
@@ -267,8 +275,8 @@ DiagnosisResult runDiagnoseCommand(const DiagnoseRequest& request, const Registr
 }
 
 const std::vector<std::string>& twinEffects() {
-    static const std::vector<std::string> effects = {"none", "calibration", "friction_zone", "velocity_weakening",
-                                                     "entrainment"};
+    static const std::vector<std::string> effects = {"none",        "calibration",   "friction_zone", "velocity_weakening",
+                                                     "entrainment", "terrain_change"};
     return effects;
 }
 
@@ -276,7 +284,7 @@ nlohmann::json runTwinCommand(const TwinRequest& request, const Registry& regist
     const auto& effects = twinEffects();
     if (std::find(effects.begin(), effects.end(), request.effect) == effects.end())
         throw ConfigError("twin", "--effect", fmt::format("unknown effect '{}'", request.effect),
-                          "one of none, calibration, friction_zone, velocity_weakening, entrainment");
+                          "one of none, calibration, friction_zone, velocity_weakening, entrainment, terrain_change");
     const fs::path out = fs::absolute(request.outDir);
     const fs::path runs = out.string() + ".runs";
     const fs::path truthFile = out.string() + ".truth.json";
@@ -342,7 +350,28 @@ nlohmann::json runTwinCommand(const TwinRequest& request, const Registry& regist
         overrides.push_back("simulate.entrainment_depth_raster=" + (inputs / "twin_bed_depth.tif").string());
         truth["parameters"] = {{"erodible_depth_m", depth}, {"growth_rate_per_m", es}};
         truth["zone"] = {{"chainage_min_m", from}, {"chainage_max_m", from + length}};
+    } else if (request.effect == "terrain_change") {
+        // A berm across the path that the diagnosis's terrain does not have: no candidate models
+        // it, so the right answer is `unexplained`. A Gaussian ridge of height H and standard
+        // deviation w (two cells) along the path, across the whole DEM.
+        const double at = uniform(0.55, 0.7) * L, height = uniform(0.4, 0.7) * base.sourceThickness;
+        const double w = 2 * base.dem.cellSize();
+        Raster dem = base.dem;
+        for (std::size_t i = 0; i < dem.data().size(); ++i) {
+            const double u = (chainage.data()[i] - at) / w;
+            dem.data()[i] += height * std::exp(-0.5 * u * u);
+        }
+        GeoTiffOptions o;
+        o.bandDescription = "elevation of the twin's terrain: the site's with a berm across the path (m)";
+        o.unit = "m";
+        writeGeoTiff(dem, inputs / "twin_dem.tif", o);
+        overrides.push_back("terrain.ingest.dem=" + (inputs / "twin_dem.tif").string());
+        truth["expected"] = "unexplained";
+        truth["parameters"] = {{"berm_chainage_m", at}, {"berm_height_m", height}, {"berm_sd_m", w}};
+        truth["zone"] = {{"chainage_min_m", at - 2 * w}, {"chainage_max_m", at + 2 * w}};
+        truth["strength"] = {{"name", "berm_height_m"}, {"value", height}};
     }
+    if (!truth.contains("expected")) truth["expected"] = request.effect;
     const std::uint64_t sourceSeed = base.sourceSeed + 1000 + request.seed;
     overrides.push_back(fmt::format("source.seed={}", sourceSeed));
     truth["source_seed"] = sourceSeed;

@@ -30,7 +30,9 @@ struct DiagnoseRequest {
 // DIR/residual_after.tif and DIR/mass_along_path.csv (atomically, the JSON last).
 DiagnosisResult runDiagnoseCommand(const DiagnoseRequest& request, const Registry& registry);
 
-// The effects a twin can withhold (the diagnosis's answers but `unexplained`).
+// The effects a twin can withhold: the diagnosis's answers but `unexplained`, and
+// `terrain_change` (a berm across the path that the diagnosed terrain lacks), whose right
+// answer is `unexplained`.
 const std::vector<std::string>& twinEffects();
 
 struct TwinRequest {

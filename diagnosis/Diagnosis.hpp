@@ -83,6 +83,7 @@ struct BaseModel {
     std::vector<Point2> path;            // site.json's path
     double pathLength = 0;               // to the field toe, m
     Raster sourceMask;                   // 1 on the source's cells (parts.tif), else 0
+    double sourceThickness = 0;          // mean vertical thickness of the source, m
 };
 
 struct DiagnosisOptions {
