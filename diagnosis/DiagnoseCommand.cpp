@@ -325,12 +325,8 @@ nlohmann::json runTwinCommand(const TwinRequest& request, const Registry& regist
     } else if (request.effect == "friction_zone") {
         const double from = uniform(0.2, 0.5) * L, length = uniform(0.15, 0.25) * L;
         const double change = sign() * uniform(0.3, 0.5) * mu;
-        Raster map = band(from, from + length);
-        for (double& v : map.data()) v = v > 0.5 ? mu + change : std::nan("");
-        GeoTiffOptions o;
-        o.bandDescription = "wall friction coefficient of the twin's friction zone";
-        o.unit = "1";
-        writeGeoTiff(map, inputs / "twin_friction_zone.tif", o);
+        writeReachRaster(inputs / "twin_friction_zone.tif", band(from, from + length), mu + change, std::nan(""),
+                         "wall friction coefficient of the twin's friction zone", "1");
         overrides.push_back("simulate.wall_friction_map=" + (inputs / "twin_friction_zone.tif").string());
         truth["parameters"] = {{"friction_change", change}, {"zone_friction", mu + change}};
         truth["zone"] = {{"chainage_min_m", from}, {"chainage_max_m", from + length}};
@@ -340,12 +336,8 @@ nlohmann::json runTwinCommand(const TwinRequest& request, const Registry& regist
         const double depthMax = 4.0 * std::max(1.0, base.dem.cellSize() / 10.0);
         const double depth = uniform(0.4, 0.8) * depthMax;
         const double es = base.entrainmentGrowthRate > 0 ? base.entrainmentGrowthRate : std::log(2.0) / L;
-        Raster bed = band(from, from + length);
-        for (double& v : bed.data()) v = v > 0.5 ? depth : 0.0;
-        GeoTiffOptions o;
-        o.bandDescription = "erodible bed depth of the twin (m)";
-        o.unit = "m";
-        writeGeoTiff(bed, inputs / "twin_bed_depth.tif", o);
+        writeReachRaster(inputs / "twin_bed_depth.tif", band(from, from + length), depth, 0.0,
+                         "erodible bed depth of the twin (m)", "m");
         overrides.push_back(fmt::format("simulate.entrainment_growth_rate_per_m={:.6g}", es));
         overrides.push_back("simulate.entrainment_depth_raster=" + (inputs / "twin_bed_depth.tif").string());
         truth["parameters"] = {{"erodible_depth_m", depth}, {"growth_rate_per_m", es}};

@@ -105,31 +105,6 @@ nlohmann::json reachZone(const PathGrid& grid, const Reach& reach, int epsg) {
             {"polygon", toGeoJson(traceOutline(mask, 0.5), epsg, {})}};
 }
 
-fs::path writeFrictionMap(const fs::path& dir, const std::string& name, const PathGrid& grid, const Reach& reach,
-                          double friction, const Raster& dem) {
-    Raster map = dem.likeThis(std::nan(""));
-    const Raster mask = reachMask(grid, reach);
-    for (std::size_t i = 0; i < map.data().size(); ++i)
-        if (mask.data()[i] > 0.5) map.data()[i] = friction;
-    const fs::path file = dir / (name + ".tif");
-    GeoTiffOptions o;
-    o.bandDescription = "wall friction coefficient of a candidate friction zone (nodata: the config's)";
-    o.unit = "1";
-    writeGeoTiff(map, file, o);
-    return file;
-}
-
-fs::path writeBedDepth(const fs::path& dir, const std::string& name, const Raster& zone, double depth) {
-    Raster map = zone.likeThis(0.0);
-    for (std::size_t i = 0; i < map.data().size(); ++i) map.data()[i] = zone.data()[i] > 0.5 ? depth : 0.0;
-    const fs::path file = dir / (name + ".tif");
-    GeoTiffOptions o;
-    o.bandDescription = "erodible bed depth of a candidate entrainment reach (m)";
-    o.unit = "m";
-    writeGeoTiff(map, file, o);
-    return file;
-}
-
 // One candidate's family: the parameter t in [lo, hi], t0 its no-effect value, the design points
 // and how a value becomes a run.
 struct Family {
@@ -145,6 +120,18 @@ struct Family {
 };
 
 }  // namespace
+
+std::filesystem::path writeReachRaster(const std::filesystem::path& file, const Raster& mask, double inside,
+                                       double outside, const std::string& description, const std::string& unit) {
+    Raster map = mask.likeThis(outside);
+    for (std::size_t i = 0; i < map.data().size(); ++i)
+        if (mask.data()[i] > 0.5) map.data()[i] = inside;
+    GeoTiffOptions o;
+    o.bandDescription = description;
+    o.unit = unit;
+    writeGeoTiff(map, file, o);
+    return file;
+}
 
 nlohmann::json misfitMeasures(const Observation& obs, const PathGrid& grid, const Raster& thickness,
                               const nlohmann::json& metrics) {
@@ -344,9 +331,10 @@ DiagnosisResult diagnose(const Observation& obs, const BaseModel& base, const Ru
         f.reach = reach;
         f.localised = true;
         const fs::path dir = options.inputsDir;
-        const Raster dem = base.dem;
         f.spec = [=](double t, const std::string& name) {
-            const fs::path map = writeFrictionMap(dir, name, grid, reach, std::max(0.0, mu + t), dem);
+            const fs::path map = writeReachRaster(dir / (name + ".tif"), reachMask(grid, reach), std::max(0.0, mu + t),
+                                                  std::nan(""), "wall friction coefficient of a candidate friction zone "
+                                                  "(nodata: the config's)", "1");
             return RunSpec{name, {seed0, "simulate.wall_friction_map=" + map.string()}};
         };
         families.push_back(f);
@@ -388,7 +376,8 @@ DiagnosisResult diagnose(const Observation& obs, const BaseModel& base, const Ru
         const fs::path dir = options.inputsDir;
         const Raster m = mask;
         f.spec = [=](double t, const std::string& name) {
-            const fs::path bed = writeBedDepth(dir, name, m, t);
+            const fs::path bed = writeReachRaster(dir / (name + ".tif"), m, t, 0.0,
+                                                  "erodible bed depth of a candidate entrainment reach (m)", "m");
             return RunSpec{name,
                            {seed0, fmt::format("simulate.entrainment_growth_rate_per_m={:.6g}", es),
                             "simulate.entrainment_depth_raster=" + bed.string()}};

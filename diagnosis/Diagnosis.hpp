@@ -137,6 +137,12 @@ struct DiagnosisResult {
 DiagnosisResult diagnose(const Observation& observation, const BaseModel& base, const RunBatch& batch,
                          const DiagnosisOptions& options);
 
+// A raster on `mask`'s grid: `inside` where the mask is above 0.5, `outside` elsewhere (NaN is
+// written as nodata), as GeoTIFF with its band description and unit: the friction maps and bed
+// depths that candidates and twins run with. Returns `file`.
+std::filesystem::path writeReachRaster(const std::filesystem::path& file, const Raster& mask, double inside,
+                                       double outside, const std::string& description, const std::string& unit);
+
 // The thickness measures of one run against the observation: thickness_rmse_m (over cells where
 // either has a deposit), earth_movers_distance_m, csi, runout_error_m (path run-out minus the
 // observed run-out or front), volume_error_m3.

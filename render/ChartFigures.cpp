@@ -310,11 +310,7 @@ RgbImage renderMassAlongPath(const AlongPathSeries& s, const FigureOptions& opt)
     styleAxis(chart->GetAxis(vtkAxis::LEFT), "Deposit volume per bin (thousand m\xc2\xb3)", fs);
     fixRange(chart->GetAxis(vtkAxis::BOTTOM), s.chainage.front(), s.chainage.back());
     fixRange(chart->GetAxis(vtkAxis::LEFT), 0, top > 0 ? top * 1.05 : 1);
-    chart->SetShowLegend(true);
-    chart->GetLegend()->SetHorizontalAlignment(vtkChartLegend::RIGHT);
-    chart->GetLegend()->SetVerticalAlignment(vtkChartLegend::TOP);
-    styleText(chart->GetLegend()->GetLabelProperties(), fontPx(opt.height, 22), false);
-    chart->GetLegend()->SetSymbolWidth(fontPx(opt.height, 40));
+    legendAt(chart, fontPx(opt.height, 22));
     return fig.capture(what);
 }
 
@@ -356,10 +352,7 @@ RgbImage renderCandidateRanking(const std::vector<CandidateBar>& cands, const Fi
     chart->GetAxis(vtkAxis::BOTTOM)->SetCustomTickPositions(ticks, labels);
     fixRange(chart->GetAxis(vtkAxis::BOTTOM), 0.4, cands.size() + 0.6);
     fixRange(chart->GetAxis(vtkAxis::LEFT), 0, 1.05);
-    chart->SetShowLegend(true);
-    chart->GetLegend()->SetHorizontalAlignment(vtkChartLegend::RIGHT);
-    chart->GetLegend()->SetVerticalAlignment(vtkChartLegend::TOP);
-    styleText(chart->GetLegend()->GetLabelProperties(), fontPx(opt.height, 22), false);
+    legendAt(chart, fontPx(opt.height, 22));
     return fig.capture(what);
 }
 
