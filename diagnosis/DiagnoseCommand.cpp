@@ -300,8 +300,6 @@ nlohmann::json runTwinCommand(const TwinRequest& request, const Registry& regist
     auto sign = [&] { return uniform(0, 1) < 0.5 ? -1.0 : 1.0; };
     const double mu = base.wallFriction;
     const double L = base.pathLength;
-    nlohmann::json truth = {{"effect", request.effect}, {"seed", request.seed}};
-    std::vector<std::string> overrides;
     const fs::path inputs = runs / "inputs";
     fs::create_directories(inputs);
     const PathFrame frame(base.path);
@@ -311,71 +309,99 @@ nlohmann::json runTwinCommand(const TwinRequest& request, const Registry& regist
         for (std::size_t i = 0; i < m.data().size(); ++i) m.data()[i] = chainage.data()[i] >= a && chainage.data()[i] <= b;
         return m;
     };
-    if (request.effect == "calibration") {
-        const double change = sign() * uniform(0.15, 0.3) * mu;
-        overrides.push_back(fmt::format("simulate.wall_friction={:.6g}", mu + change));
-        truth["parameters"] = {{"wall_friction", mu + change}, {"wall_friction_change", change}};
-        truth["strength"] = {{"name", "wall_friction_change"}, {"value", change}};
-    } else if (request.effect == "velocity_weakening") {
-        const double ratio = uniform(0.4, 0.7);
-        overrides.push_back("simulate.velocity_weakening=true");
-        overrides.push_back(fmt::format("simulate.weak_friction={:.6g}", ratio * mu));
-        truth["parameters"] = {{"weak_friction", ratio * mu}, {"weak_to_static_friction_ratio", ratio}};
-        truth["strength"] = {{"name", "weak_friction"}, {"value", ratio * mu}};
-    } else if (request.effect == "friction_zone") {
-        const double from = uniform(0.2, 0.5) * L, length = uniform(0.15, 0.25) * L;
-        const double change = sign() * uniform(0.3, 0.5) * mu;
-        writeReachRaster(inputs / "twin_friction_zone.tif", band(from, from + length), mu + change, std::nan(""),
-                         "wall friction coefficient of the twin's friction zone", "1");
-        overrides.push_back("simulate.wall_friction_map=" + (inputs / "twin_friction_zone.tif").string());
-        truth["parameters"] = {{"friction_change", change}, {"zone_friction", mu + change}};
-        truth["zone"] = {{"chainage_min_m", from}, {"chainage_max_m", from + length}};
-        truth["strength"] = {{"name", "friction_change"}, {"value", change}};
-    } else if (request.effect == "entrainment") {
-        const double from = uniform(0.3, 0.55) * L, length = uniform(0.15, 0.25) * L;
-        const double depthMax = 4.0 * std::max(1.0, base.dem.cellSize() / 10.0);
-        const double depth = uniform(0.4, 0.8) * depthMax;
-        const double es = base.entrainmentGrowthRate > 0 ? base.entrainmentGrowthRate : std::log(2.0) / L;
-        writeReachRaster(inputs / "twin_bed_depth.tif", band(from, from + length), depth, 0.0,
-                         "erodible bed depth of the twin (m)", "m");
-        overrides.push_back(fmt::format("simulate.entrainment_growth_rate_per_m={:.6g}", es));
-        overrides.push_back("simulate.entrainment_depth_raster=" + (inputs / "twin_bed_depth.tif").string());
-        truth["parameters"] = {{"erodible_depth_m", depth}, {"growth_rate_per_m", es}};
-        truth["zone"] = {{"chainage_min_m", from}, {"chainage_max_m", from + length}};
-    } else if (request.effect == "terrain_change") {
-        // A berm across the path that the diagnosis's terrain does not have: no candidate models
-        // it, so the right answer is `unexplained`. A Gaussian ridge of height H and standard
-        // deviation w (two cells) along the path, across the whole DEM.
-        const double at = uniform(0.55, 0.7) * L, height = uniform(0.4, 0.7) * base.sourceThickness;
-        const double w = 2 * base.dem.cellSize();
-        Raster dem = base.dem;
-        for (std::size_t i = 0; i < dem.data().size(); ++i) {
-            const double u = (chainage.data()[i] - at) / w;
-            dem.data()[i] += height * std::exp(-0.5 * u * u);
-        }
-        GeoTiffOptions o;
-        o.bandDescription = "elevation of the twin's terrain: the site's with a berm across the path (m)";
-        o.unit = "m";
-        writeGeoTiff(dem, inputs / "twin_dem.tif", o);
-        overrides.push_back("terrain.ingest.dem=" + (inputs / "twin_dem.tif").string());
-        truth["expected"] = "unexplained";
-        truth["parameters"] = {{"berm_chainage_m", at}, {"berm_height_m", height}, {"berm_sd_m", w}};
-        truth["zone"] = {{"chainage_min_m", at - 2 * w}, {"chainage_max_m", at + 2 * w}};
-        truth["strength"] = {{"name", "berm_height_m"}, {"value", height}};
-    }
-    if (!truth.contains("expected")) truth["expected"] = request.effect;
-    const std::uint64_t sourceSeed = base.sourceSeed + 1000 + request.seed;
-    overrides.push_back(fmt::format("source.seed={}", sourceSeed));
-    truth["source_seed"] = sourceSeed;
-    truth["overrides"] = overrides;
+    // Every draw first (the same whatever the retries below).
+    const double calibrationChange = sign() * uniform(0.15, 0.3) * mu;
+    const double weakRatio = uniform(0.4, 0.7);
+    const double zoneFrom = uniform(0.2, 0.5) * L, zoneLength = uniform(0.15, 0.25) * L;
+    const double zoneChange = sign() * uniform(0.3, 0.5) * mu;
+    const double bedFrom = uniform(0.3, 0.55) * L, bedLength = uniform(0.15, 0.25) * L;
+    const double depthMax = 4.0 * std::max(1.0, base.dem.cellSize() / 10.0);
+    const double bedDepth = uniform(0.4, 0.8) * depthMax;
+    const double es = base.entrainmentGrowthRate > 0 ? base.entrainmentGrowthRate : std::log(2.0) / L;
+    const double bermAt = uniform(0.55, 0.7) * L, bermHeight = uniform(0.4, 0.7) * base.sourceThickness;
+    const double bermSd = 2 * base.dem.cellSize();
 
+    // The effect at `scale` (1: as drawn) as overrides, its truth beside them.
+    auto build = [&](double scale, std::vector<std::string>& overrides, nlohmann::json& truth) {
+        truth = {{"effect", request.effect}, {"seed", request.seed}, {"expected", request.effect}};
+        overrides.clear();
+        if (request.effect == "calibration") {
+            const double change = scale * calibrationChange;
+            overrides.push_back(fmt::format("simulate.wall_friction={:.6g}", mu + change));
+            truth["parameters"] = {{"wall_friction", mu + change}, {"wall_friction_change", change}};
+            truth["strength"] = {{"name", "wall_friction_change"}, {"value", change}};
+        } else if (request.effect == "velocity_weakening") {
+            const double ratio = 1.0 - scale * (1.0 - weakRatio);
+            overrides.push_back("simulate.velocity_weakening=true");
+            overrides.push_back(fmt::format("simulate.weak_friction={:.6g}", ratio * mu));
+            truth["parameters"] = {{"weak_friction", ratio * mu}, {"weak_to_static_friction_ratio", ratio}};
+            truth["strength"] = {{"name", "weak_friction"}, {"value", ratio * mu}};
+        } else if (request.effect == "friction_zone") {
+            const double change = scale * zoneChange;
+            const fs::path map = inputs / fmt::format("twin_friction_zone_{:.3f}.tif", scale);
+            writeReachRaster(map, band(zoneFrom, zoneFrom + zoneLength), mu + change, std::nan(""),
+                             "wall friction coefficient of the twin's friction zone", "1");
+            overrides.push_back("simulate.wall_friction_map=" + map.string());
+            truth["parameters"] = {{"friction_change", change}, {"zone_friction", mu + change}};
+            truth["zone"] = {{"chainage_min_m", zoneFrom}, {"chainage_max_m", zoneFrom + zoneLength}};
+            truth["strength"] = {{"name", "friction_change"}, {"value", change}};
+        } else if (request.effect == "entrainment") {
+            const double depth = scale * bedDepth;
+            const fs::path bed = inputs / fmt::format("twin_bed_depth_{:.3f}.tif", scale);
+            writeReachRaster(bed, band(bedFrom, bedFrom + bedLength), depth, 0.0, "erodible bed depth of the twin (m)", "m");
+            overrides.push_back(fmt::format("simulate.entrainment_growth_rate_per_m={:.6g}", es));
+            overrides.push_back("simulate.entrainment_depth_raster=" + bed.string());
+            truth["parameters"] = {{"erodible_depth_m", depth}, {"growth_rate_per_m", es}};
+            truth["zone"] = {{"chainage_min_m", bedFrom}, {"chainage_max_m", bedFrom + bedLength}};
+        } else if (request.effect == "terrain_change") {
+            // A berm across the path that the diagnosis's terrain does not have: no candidate
+            // models it, so the right answer is `unexplained`. A Gaussian ridge of height H and
+            // standard deviation two cells along the path, across the whole DEM.
+            const double height = scale * bermHeight;
+            Raster dem = base.dem;
+            for (std::size_t i = 0; i < dem.data().size(); ++i) {
+                const double u = (chainage.data()[i] - bermAt) / bermSd;
+                dem.data()[i] += height * std::exp(-0.5 * u * u);
+            }
+            GeoTiffOptions o;
+            o.bandDescription = "elevation of the twin's terrain: the site's with a berm across the path (m)";
+            o.unit = "m";
+            const fs::path file = inputs / fmt::format("twin_dem_{:.3f}.tif", scale);
+            writeGeoTiff(dem, file, o);
+            overrides.push_back("terrain.ingest.dem=" + file.string());
+            truth["expected"] = "unexplained";
+            truth["parameters"] = {{"berm_chainage_m", bermAt}, {"berm_height_m", height}, {"berm_sd_m", bermSd}};
+            truth["zone"] = {{"chainage_min_m", bermAt - 2 * bermSd}, {"chainage_max_m", bermAt + 2 * bermSd}};
+            truth["strength"] = {{"name", "berm_height_m"}, {"value", height}};
+        }
+        const std::uint64_t sourceSeed = base.sourceSeed + 1000 + request.seed;
+        overrides.push_back(fmt::format("source.seed={}", sourceSeed));
+        truth["source_seed"] = sourceSeed;
+        truth["strength_scale"] = scale;
+        truth["overrides"] = overrides;
+    };
+
+    // A draw whose run fails (the debris leaves the site, say) is halved towards no effect, at
+    // most three times; the truth records the scale that ran.
     ProcessBatch runner(p, 1);
-    const RunOutput run = runner({{RunSpec{"twin", overrides}}}, "twin").front();
-    if (!run.ok) throw Error("twin: the run failed: " + run.failure);
+    nlohmann::json truth;
+    std::vector<std::string> overrides;
+    RunOutput run;
+    std::string runName;
+    std::vector<std::string> failures;
+    for (double scale = 1.0; failures.size() < 4; scale /= 2) {
+        build(scale, overrides, truth);
+        runName = fmt::format("twin-{}", failures.size());
+        run = runner({{RunSpec{runName, overrides}}}, "twin").front();
+        if (run.ok) break;
+        failures.push_back(run.failure);
+    }
+    if (!run.ok) throw Error("twin: the run failed at every strength tried; the last: " + failures.back());
+    if (!failures.empty()) truth["failed_at_larger_strengths"] = failures;
     // The observation: deposit minus erosion depth (a post- minus pre-event difference).
     Raster observed = run.thickness;
     double eroded = 0;
-    const fs::path erosion = runs / "twin" / "simulate" / "erosion_depth.tif";
+    const fs::path erosion = runs / runName / "simulate" / "erosion_depth.tif";
     if (fs::exists(erosion)) {
         const Raster e = readRaster(erosion);
         for (std::size_t i = 0; i < observed.data().size() && i < e.data().size(); ++i)

@@ -71,6 +71,7 @@ TEST(CliDiagnose, ANullTwinIsWithinTheNoise) {
         EXPECT_TRUE(diag.contains(key)) << key;
     EXPECT_EQ(diag["simulations"], 4);  // the seed ensemble alone: no candidate runs within the noise
     EXPECT_LE(diag["misfit_before"]["chi2"].get<double>(), diag["noise_floor"]["chi2_noise_quantile"].get<double>());
+    if (!HasFailure()) fs::remove_all(scratch());  // each test is its own process: its own scratch
 }
 
 TEST(CliDiagnose, AWithheldEffectIsNamedAndClosed) {
@@ -84,6 +85,9 @@ TEST(CliDiagnose, AWithheldEffectIsNamedAndClosed) {
     const double wanted = truth["strength"]["value"].get<double>();
     EXPECT_NEAR(fitted, wanted, 0.25 * std::abs(wanted));
     EXPECT_GT(diag["misfit_before"]["chi2"].get<double>(), diag["noise_floor"]["chi2_noise_quantile"].get<double>());
+    for (const char* f : {"residual_maps.png", "mass_along_path.png", "candidates.png"})
+        EXPECT_TRUE(fs::exists(scratch() / "diag" / "calibration-1" / "figures" / f)) << f;
+    if (!HasFailure()) fs::remove_all(scratch());
 }
 
 TEST(CliDiagnose, BadInputFailsBeforeAnyRun) {
@@ -110,4 +114,5 @@ TEST(CliDiagnose, BadInputFailsBeforeAnyRun) {
     r = runCli("twin " + kConfig + " --effect landslide_dam --seed 1 --out " + (d / "t").string());
     EXPECT_NE(r.code, 0);
     EXPECT_NE(r.output.find("--effect"), std::string::npos) << r.output;
+    if (!HasFailure()) fs::remove_all(scratch());
 }
