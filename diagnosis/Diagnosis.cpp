@@ -239,7 +239,7 @@ DiagnosisResult diagnose(const Observation& obs, const BaseModel& base, const Ru
     res.beforeMeasures = meanMeasures(seedMeasures);
     const Raster baseMean = meanThickness(seedRasters);
 
-    // Mass along the path: bins of two cells over everything any run or the observation holds.
+    // Mass along the path: bins of two cells over everything any seed run or the observation holds.
     double sMin = std::numeric_limits<double>::infinity(), sMax = -sMin;
     auto extend = [&](const Raster& t) {
         const PathSamples p = samplesAlongPath(t, grid.chainage, grid.offset);
@@ -247,6 +247,9 @@ DiagnosisResult diagnose(const Observation& obs, const BaseModel& base, const Ru
     };
     for (const Raster* r : seedRasters) extend(*r);
     if (obs.hasThickness()) extend(obs.deposit());
+    // The candidates' deposits may lie beyond both: the bins also span the whole path polyline.
+    sMin = std::min(sMin, 0.0);
+    sMax = std::max(sMax, frame.length());
     res.binWidth = 2 * base.dem.cellSize();
     res.binStart = std::floor(sMin / res.binWidth) * res.binWidth;
     const int bins = std::max(1, static_cast<int>(std::ceil((sMax - res.binStart) / res.binWidth)) + 1);
