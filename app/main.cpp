@@ -115,7 +115,8 @@ int main(int argc, char** argv) {
     std::string twConfig, twOut;
     auto* twin = app.add_subcommand("twin", "Make a synthetic observation with a withheld effect (the truth kept beside it)");
     twin->add_option("config", twConfig, "Pipeline config")->required();
-    twin->add_option("--effect", tw.effect, "none, calibration, friction_zone, velocity_weakening or entrainment")->required();
+    twin->add_option("--effect", tw.effect, "none, calibration, friction_zone, velocity_weakening, entrainment or terrain_change")
+        ->required();
     twin->add_option("--seed", tw.seed, "Draws the effect's place and strength and the source packing")->required();
     twin->add_option("--out", twOut, "Observation folder to write (the truth goes to <out>.truth.json)")->required();
     twin->add_option("--set", tw.overrides, "Override an option: key.path=value");
@@ -162,10 +163,11 @@ int main(int argc, char** argv) {
         if (diag->parsed()) {
             dg.config = dgConfig;
             dg.observation = dgObservation;
-            dg.outDir = dgOut.empty()
-                            ? loadConfig(dgConfig, registry, dg.overrides).outputDir /
-                                  ("diagnose-" + std::filesystem::path(dgObservation).lexically_normal().filename().string())
-                            : std::filesystem::path(dgOut);
+            std::filesystem::path obsName = std::filesystem::path(dgObservation).lexically_normal();
+            if (obsName.filename().empty()) obsName = obsName.parent_path();  // "folder/"
+            dg.outDir = dgOut.empty() ? loadConfig(dgConfig, registry, dg.overrides).outputDir /
+                                            ("diagnose-" + obsName.filename().string())
+                                      : std::filesystem::path(dgOut);
             const auto result = rockslide::runDiagnoseCommand(dg, registry);
             std::cout << result.markdown();
             std::cerr << fmt::format("rockslide: diagnosis in {} ({} simulations, {:.0f} s)\n", dg.outDir.string(),
@@ -175,7 +177,7 @@ int main(int argc, char** argv) {
         if (twin->parsed()) {
             tw.config = twConfig;
             tw.outDir = twOut;
-            const auto truth = rockslide::runTwinCommand(tw, registry);
+            rockslide::runTwinCommand(tw, registry);
             std::cerr << fmt::format("rockslide: twin observation in {}; truth in {}.truth.json\n", twOut, twOut);
             return 0;
         }
