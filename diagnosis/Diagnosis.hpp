@@ -15,9 +15,9 @@
 //      calibration          the wall friction scaled by f in [0.6, 1.4] (1 parameter);
 //      friction_zone        the wall friction changed by dmu in [-0.3, 0.3] over a reach of the
 //                           path [s_a, s_b] (a friction map over every cell of that chainage); the
-//                           reach is one of three windows splitting the span between the
-//                           deposit's tail and the farthest front, chosen by the emulated fit
-//                           (3 parameters);
+//                           reach is one of three equal windows from the crown (chainage 0) to
+//                           the farthest front of the runs and the observation, chosen by the
+//                           emulated fit (3 parameters);
 //      velocity_weakening   mu_w = r mu_s, r in [0.25, 1] (1 parameter; U_w the config's);
 //      entrainment          an erodible bed of depth d in [0, 4] m over a reach of the path: the
 //                           chainage span of the observation's erosion cells (thickness < 0) away
