@@ -10,6 +10,7 @@
 #include "pipeline/AtomicFile.hpp"
 #include "pipeline/Log.hpp"
 #include "pipeline/StageContext.hpp"
+#include "stages/BondOptions.hpp"
 
 namespace rockslide {
 
@@ -85,11 +86,7 @@ void CalibrateUcsStage::run(StageContext& ctx) const {
     s.contactNormalStiffness = o.number("contact_normal_stiffness_n_per_m");
     s.contactShearStiffness = o.number("contact_shear_stiffness_n_per_m");
     s.friction = o.number("friction");
-    s.bond.radiusMultiplier = o.number("pb_radius_multiplier");
-    s.bond.normalStiffness = o.number("pb_normal_stiffness_n_per_m3");
-    s.bond.shearStiffness = o.number("pb_shear_stiffness_n_per_m3");
-    s.bond.tensileStrength = o.number("pb_tensile_strength_pa");
-    s.bond.shearStrength = o.number("pb_shear_strength_pa");
+    readParallelBondOptions(o, s.bond);
     s.strainPerCrossing = o.number("strain_per_crossing");
     s.threads = ctx.threads();
     dem::UcsTargets t;

@@ -18,6 +18,7 @@
 #include "pipeline/StageContext.hpp"
 #include "dem/Errors.hpp"
 #include "run/AvalancheRun.hpp"
+#include "stages/BondOptions.hpp"
 #include "run/EntrainmentLayer.hpp"
 #include "run/SimulationFile.hpp"
 #include "run/SourceFile.hpp"
@@ -51,11 +52,7 @@ AvalancheSettings avalancheSettings(const Options& opt, int threads) {
     s.ballWeakFriction = opt.isNull("ball_weak_friction") ? -1.0 : opt.number("ball_weak_friction");
     s.lockRotation = opt.flag("lock_rotation");
     s.restitution = opt.number("restitution");
-    s.bonds.radiusMultiplier = opt.number("pb_radius_multiplier");
-    s.bonds.normalStiffness = opt.number("pb_normal_stiffness_n_per_m3");
-    s.bonds.shearStiffness = opt.number("pb_shear_stiffness_n_per_m3");
-    s.bonds.tensileStrength = opt.number("pb_tensile_strength_pa");
-    s.bonds.shearStrength = opt.number("pb_shear_strength_pa");
+    readParallelBondOptions(opt, s.bonds);
     s.timestepSafety = opt.number("timestep_safety");
     s.threads = threads;
     s.maxSpeed = opt.number("max_speed_m_s");
