@@ -13,6 +13,7 @@
 
 #include "tests/support/Cli.hpp"
 #include "tests/support/TestPaths.hpp"
+#include "tests/support/Scratch.hpp"
 
 namespace fs = std::filesystem;
 using rockslide::testing::runCli;
@@ -21,12 +22,7 @@ namespace {
 const std::string kConfig = std::string(ROCKSLIDE_SOURCE_DIR) + "/configs/diagnosis-chute.yaml";
 
 fs::path scratch() {
-    static const fs::path d = [] {
-        const fs::path p = fs::temp_directory_path() / ("rockslide-diagnose-" + std::to_string(::getpid()));
-        fs::remove_all(p);
-        fs::create_directories(p);
-        return p;
-    }();
+    static const fs::path d = rockslide::testing::freshScratchDir("diagnose");
     return d;
 }
 

@@ -47,13 +47,22 @@ TEST(ValidationScores, PerfectAndNoSkill) {
     EXPECT_GT(std::abs(h.hss - (2.0 * 50 - 6) / (7.0 * 12 + 8.0 * 13)), 0.01);
 }
 
+namespace {
+// 4 x 4 grid; observed thickness in the NW 2 x 2, simulated in the top row (4 cells) + one NaN.
+struct TopRowOverCorner {
+    Raster obs{4, 4, 0, 40, 10}, sim{4, 4, 0, 40, 10};
+    TopRowOverCorner() {
+        for (int r = 0; r < 2; ++r)
+            for (int c = 0; c < 2; ++c) obs.at(c, r) = 3.0;
+        for (int c = 0; c < 4; ++c) sim.at(c, 0) = 2.0;
+        sim.at(3, 3) = std::nan("");
+    }
+};
+}  // namespace
+
 TEST(ValidationScores, ConfusionFromRastersWithBothNegativeDomains) {
-    // 4 x 4 grid; observed thickness in the NW 2 x 2, simulated in the top row (4 cells) + one NaN.
-    Raster obs(4, 4, 0, 40, 10), sim(4, 4, 0, 40, 10);
-    for (int r = 0; r < 2; ++r)
-        for (int c = 0; c < 2; ++c) obs.at(c, r) = 3.0;
-    for (int c = 0; c < 4; ++c) sim.at(c, 0) = 2.0;
-    sim.at(3, 3) = std::nan("");
+    const TopRowOverCorner grids;
+    const Raster &obs = grids.obs, &sim = grids.sim;
     // By hand: TP = (0,0),(1,0) = 2; FP = (2,0),(3,0) = 2; FN = (0,1),(1,1) = 2; TN = 16-6-1 = 9.
     const ConfusionMatrix g = confusion(sim, 1.0, obs, 1.0, NegativeDomain::Grid);
     EXPECT_EQ(g.tp, 2);
@@ -72,11 +81,8 @@ TEST(ValidationScores, ConfusionFromRastersWithBothNegativeDomains) {
 
 TEST(ValidationScores, TheConfusionMapHoldsTheSameCellsAsTheCounts) {
     // The grid of the test above: TP (0,0),(1,0); FP (2,0),(3,0); FN (0,1),(1,1); NaN (3,3).
-    Raster obs(4, 4, 0, 40, 10), sim(4, 4, 0, 40, 10);
-    for (int r = 0; r < 2; ++r)
-        for (int c = 0; c < 2; ++c) obs.at(c, r) = 3.0;
-    for (int c = 0; c < 4; ++c) sim.at(c, 0) = 2.0;
-    sim.at(3, 3) = std::nan("");
+    const TopRowOverCorner grids;
+    const Raster &obs = grids.obs, &sim = grids.sim;
     const Raster m = confusionClasses(sim, 1.0, obs, 1.0);
     EXPECT_EQ(m.at(0, 0), 1);
     EXPECT_EQ(m.at(1, 0), 1);

@@ -11,6 +11,7 @@
 #include "diagnosis/Observation.hpp"
 #include "pipeline/Errors.hpp"
 #include "terrain/RasterIo.hpp"
+#include "tests/support/Scratch.hpp"
 
 using namespace rockslide;
 namespace fs = std::filesystem;
@@ -22,12 +23,8 @@ const double kWest = 450000, kNorth = 3500000;
 class ObservationTest : public ::testing::Test {
   protected:
     void SetUp() override {
-        m_dir = fs::temp_directory_path() / ("rockslide_observation_" + std::to_string(::getpid()));
-        fs::remove_all(m_dir);
-        fs::create_directories(m_dir);
-        m_grid = Raster(40, 30, kWest, kNorth, 30.0, 0.0);
-        m_grid.setEpsg(32648);
-        m_grid.setCrsWkt(wktFromEpsg(32648));
+        m_dir = rockslide::testing::freshScratchDir("observation");
+        m_grid = rockslide::testing::utm48Grid(40, 30, kWest, kNorth, 30.0);
     }
     void TearDown() override { fs::remove_all(m_dir); }
     void write(const std::string& name, const std::string& text) const {

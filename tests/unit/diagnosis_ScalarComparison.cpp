@@ -11,6 +11,7 @@
 
 #include "diagnosis/ScalarComparison.hpp"
 #include "terrain/RasterIo.hpp"
+#include "tests/support/Scratch.hpp"
 
 using namespace rockslide;
 namespace fs = std::filesystem;
@@ -20,12 +21,8 @@ namespace {
 class ScalarComparisonTest : public ::testing::Test {
   protected:
     void SetUp() override {
-        m_dir = fs::temp_directory_path() / ("rockslide_scalars_" + std::to_string(::getpid()));
-        fs::remove_all(m_dir);
-        fs::create_directories(m_dir);
-        m_grid = Raster(10, 10, 450000, 3500000, 30.0, 0.0);
-        m_grid.setEpsg(32648);
-        m_grid.setCrsWkt(wktFromEpsg(32648));
+        m_dir = rockslide::testing::freshScratchDir("scalars");
+        m_grid = rockslide::testing::utm48Grid(10, 10, 450000, 3500000, 30.0);
     }
     void TearDown() override { fs::remove_all(m_dir); }
     Observation observe(const std::string& yaml) const {

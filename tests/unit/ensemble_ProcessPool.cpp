@@ -11,16 +11,14 @@
 
 #include "ensemble/ProcessPool.hpp"
 #include "pipeline/Errors.hpp"
+#include "tests/support/Scratch.hpp"
 
 using namespace rockslide;
 namespace fs = std::filesystem;
 
 namespace {
 fs::path scratch(const std::string& name) {
-    const fs::path d = fs::temp_directory_path() / ("rockslide-pool-" + name + "-" + std::to_string(::getpid()));
-    fs::remove_all(d);
-    fs::create_directories(d);
-    return d;
+    return rockslide::testing::freshScratchDir("pool_" + name);
 }
 std::string slurp(const fs::path& p) {
     std::ifstream in(p);

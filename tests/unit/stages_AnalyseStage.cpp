@@ -15,6 +15,7 @@
 #include "pipeline/StageContext.hpp"
 #include "stages/AnalyseStage.hpp"
 #include "terrain/RasterIo.hpp"
+#include "tests/support/Scratch.hpp"
 
 using namespace rockslide;
 namespace fs = std::filesystem;
@@ -379,9 +380,7 @@ TEST_F(AnalyseStageTest, AnObservationFolderGivesTheScoresAndEachScalarAgainstTh
 }
 
 TEST(AnalyseStageOptions, ABadObservationFolderFailsAtValidation) {
-    const fs::path obs = fs::temp_directory_path() / ("rockslide_analyse_obs_" + std::to_string(::getpid()));
-    fs::remove_all(obs);
-    fs::create_directories(obs);
+    const fs::path obs = rockslide::testing::freshScratchDir("analyse_obs");
     writeFileAtomic(obs / "observation.yaml", "runout_m: -3\n");
     const std::string e = loadError("analyse:\n  observation: " + obs.string() + "\n");
     EXPECT_NE(e.find("observation.yaml"), std::string::npos) << e;

@@ -9,6 +9,7 @@
 #include "pipeline/Errors.hpp"
 #include "terrain/RasterIo.hpp"
 #include "terrain/RasterReproject.hpp"
+#include "tests/support/Scratch.hpp"
 
 using namespace rockslide;
 namespace fs = std::filesystem;
@@ -20,12 +21,8 @@ const double kWest = 450000, kNorth = 3500000;
 class RasterReprojectTest : public ::testing::Test {
   protected:
     void SetUp() override {
-        m_dir = fs::temp_directory_path() / ("rockslide_reproject_" + std::to_string(::getpid()));
-        fs::remove_all(m_dir);
-        fs::create_directories(m_dir);
-        m_grid = Raster(100, 80, kWest, kNorth, 30.0, 0.0);
-        m_grid.setEpsg(32648);
-        m_grid.setCrsWkt(wktFromEpsg(32648));
+        m_dir = rockslide::testing::freshScratchDir("reproject");
+        m_grid = rockslide::testing::utm48Grid(100, 80, kWest, kNorth, 30.0);
     }
     void TearDown() override { fs::remove_all(m_dir); }
     // A linear field of the EPSG:32648 coordinates (m).
