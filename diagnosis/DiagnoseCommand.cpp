@@ -212,11 +212,7 @@ nlohmann::json provenanceOf(const fs::path& config, const std::vector<std::strin
 
 DiagnosisResult runDiagnoseCommand(const DiagnoseRequest& request, const Registry& registry) {
     if (request.jobs < 1) throw ConfigError("diagnose", "--jobs", "must be >= 1", "give --jobs 1 or more");
-    if (request.options.seeds < 4)
-        throw ConfigError("diagnose", "--seeds", fmt::format("{} seeds cannot give a noise floor", request.options.seeds),
-                          "use at least 4 (the scatter of fewer runs is no estimate)");
-    if (request.options.confirmationSeeds < 1)
-        throw ConfigError("diagnose", "--confirmation-seeds", "must be >= 1", "give 1 or more");
+    checkDiagnosisOptions(request.options);  // before the terrain runs
     // The observation first: a bad folder fails before anything runs.
     Observation::inspect(request.observation);
     if (fs::absolute(request.observation).lexically_normal() == fs::absolute(request.outDir).lexically_normal())
@@ -304,11 +300,6 @@ nlohmann::json runTwinCommand(const TwinRequest& request, const Registry& regist
     fs::create_directories(inputs);
     const PathFrame frame(base.path);
     const Raster chainage = frame.chainage(base.dem);
-    auto band = [&](double a, double b) {
-        Raster m = base.dem.likeThis(0.0);
-        for (std::size_t i = 0; i < m.data().size(); ++i) m.data()[i] = chainage.data()[i] >= a && chainage.data()[i] <= b;
-        return m;
-    };
     // Every draw first (the same whatever the retries below).
     const double calibrationChange = sign() * uniform(0.15, 0.3) * mu;
     const double weakRatio = uniform(0.4, 0.7);
@@ -339,7 +330,7 @@ nlohmann::json runTwinCommand(const TwinRequest& request, const Registry& regist
         } else if (request.effect == "friction_zone") {
             const double change = scale * zoneChange;
             const fs::path map = inputs / fmt::format("twin_friction_zone_{:.3f}.tif", scale);
-            writeReachRaster(map, band(zoneFrom, zoneFrom + zoneLength), mu + change, std::nan(""),
+            writeReachRaster(map, reachMask(chainage, zoneFrom, zoneFrom + zoneLength), mu + change, std::nan(""),
                              "wall friction coefficient of the twin's friction zone", "1");
             overrides.push_back("simulate.wall_friction_map=" + map.string());
             truth["parameters"] = {{"friction_change", change}, {"zone_friction", mu + change}};
@@ -348,7 +339,7 @@ nlohmann::json runTwinCommand(const TwinRequest& request, const Registry& regist
         } else if (request.effect == "entrainment") {
             const double depth = scale * bedDepth;
             const fs::path bed = inputs / fmt::format("twin_bed_depth_{:.3f}.tif", scale);
-            writeReachRaster(bed, band(bedFrom, bedFrom + bedLength), depth, 0.0, "erodible bed depth of the twin (m)", "m");
+            writeReachRaster(bed, reachMask(chainage, bedFrom, bedFrom + bedLength), depth, 0.0, "erodible bed depth of the twin (m)", "m");
             overrides.push_back(fmt::format("simulate.entrainment_growth_rate_per_m={:.6g}", es));
             overrides.push_back("simulate.entrainment_depth_raster=" + bed.string());
             truth["parameters"] = {{"erodible_depth_m", depth}, {"growth_rate_per_m", es}};

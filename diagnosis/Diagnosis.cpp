@@ -90,12 +90,7 @@ struct Reach {
 };
 
 Raster reachMask(const PathGrid& grid, const Reach& reach) {
-    Raster m = grid.chainage.likeThis(0.0);
-    for (std::size_t i = 0; i < m.data().size(); ++i) {
-        const double s = grid.chainage.data()[i];
-        m.data()[i] = (s >= reach.from && s <= reach.to) ? 1.0 : 0.0;
-    }
-    return m;
+    return reachMask(grid.chainage, reach.from, reach.to);
 }
 
 nlohmann::json reachZone(const PathGrid& grid, const Reach& reach, int epsg) {
@@ -120,6 +115,15 @@ struct Family {
 };
 
 }  // namespace
+
+Raster reachMask(const Raster& chainage, double from, double to) {
+    Raster m = chainage.likeThis(0.0);
+    for (std::size_t i = 0; i < m.data().size(); ++i) {
+        const double s = chainage.data()[i];
+        m.data()[i] = (s >= from && s <= to) ? 1.0 : 0.0;
+    }
+    return m;
+}
 
 std::filesystem::path writeReachRaster(const std::filesystem::path& file, const Raster& mask, double inside,
                                        double outside, const std::string& description, const std::string& unit) {
@@ -194,13 +198,18 @@ std::vector<double> meanAlongPath(const std::vector<const Raster*>& runs, const 
 
 }  // namespace
 
-DiagnosisResult diagnose(const Observation& obs, const BaseModel& base, const RunBatch& batch,
-                         const DiagnosisOptions& options) {
-    const auto t0 = std::chrono::steady_clock::now();
+void checkDiagnosisOptions(const DiagnosisOptions& options) {
     if (options.seeds < 4)
         throw ConfigError("diagnose", "--seeds", fmt::format("{} seeds cannot give a noise floor", options.seeds),
                           "use at least 4 (the scatter of fewer runs is no estimate)");
-    if (options.confirmationSeeds < 1) throw Error("diagnose: at least one confirmation seed");
+    if (options.confirmationSeeds < 1)
+        throw ConfigError("diagnose", "--confirmation-seeds", "must be >= 1", "give 1 or more");
+}
+
+DiagnosisResult diagnose(const Observation& obs, const BaseModel& base, const RunBatch& batch,
+                         const DiagnosisOptions& options) {
+    const auto t0 = std::chrono::steady_clock::now();
+    checkDiagnosisOptions(options);
     if (base.path.size() < 2)
         throw ConfigError("diagnose", "terrain.site", "the site has no path (site.json's \"path\")",
                           "the diagnosis compares along the path: give the site a path");

@@ -133,9 +133,16 @@ struct DiagnosisResult {
     std::string markdown() const;
 };
 
-// The whole diagnosis, runs through `batch`.
+// Throws ConfigError naming the option for fewer than 4 seeds or no confirmation seed.
+void checkDiagnosisOptions(const DiagnosisOptions& options);
+
+// The whole diagnosis, runs through `batch` (checks its options first).
 DiagnosisResult diagnose(const Observation& observation, const BaseModel& base, const RunBatch& batch,
                          const DiagnosisOptions& options);
+
+// 1 on the cells whose chainage (PathFrame::chainage) lies in [from, to], else 0: a reach of the
+// path across its whole width, where candidates and twins place a friction zone or a bed.
+Raster reachMask(const Raster& chainage, double from, double to);
 
 // A raster on `mask`'s grid: `inside` where the mask is above 0.5, `outside` elsewhere (NaN is
 // written as nodata), as GeoTIFF with its band description and unit: the friction maps and bed
