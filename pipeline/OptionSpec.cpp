@@ -18,6 +18,7 @@ std::string optionTypeName(OptionType type) {
         case OptionType::Path: return "path";
         case OptionType::NumberList: return "list of numbers";
         case OptionType::StringList: return "list of strings";
+        case OptionType::PathList: return "list of paths";
         case OptionType::Json: return "structured value";
     }
     return "?";
@@ -217,6 +218,31 @@ json OptionSpec::normalise(const json& value, const std::string& baseDir, std::s
                 }
             }
             break;
+        case OptionType::PathList: {
+            if (!value.is_array()) {
+                error = fmt::format("expected a list of file paths, got {}", value.dump());
+                fix = "write a YAML list: [a.gpkg, b.tif]";
+                return value;
+            }
+            json out = json::array();
+            for (std::size_t i = 0; i < value.size(); ++i) {
+                if (!value[i].is_string()) {
+                    error = fmt::format("item {}: expected a file path, got {}", i, value[i].dump());
+                    return value;
+                }
+                std::filesystem::path p = value[i].get<std::string>();
+                if (p.is_relative()) p = std::filesystem::path(baseDir) / p;
+                p = p.lexically_normal();
+                if (m_mustExist && !std::filesystem::exists(p)) {
+                    error = fmt::format("item {}: file '{}' does not exist", i, p.string());
+                    fix = "check the path (relative paths are read from the config file's folder)";
+                    return value;
+                }
+                out.push_back(p.string());
+            }
+            if (m_check) error = m_check(out);
+            return out;
+        }
         case OptionType::Json:
             break;
     }

@@ -19,6 +19,7 @@ enum class OptionType {
     Path,        // a file path, resolved relative to the config file's folder
     NumberList,  // a list of doubles; may carry a unit
     StringList,
+    PathList,    // a list of file paths, each resolved like Path
     Json,        // a structured value checked by a custom check
 };
 
@@ -35,7 +36,7 @@ public:
     OptionSpec& max(double v, bool exclusive = false);
     OptionSpec& choices(std::vector<std::string> c);
     OptionSpec& listSize(std::size_t minSize, std::size_t maxSize);
-    OptionSpec& mustExist();  // Path: the file must exist
+    OptionSpec& mustExist();  // Path, PathList: the file(s) must exist
     OptionSpec& nullable();   // null is a valid value (e.g. "no observation given")
     // Extra check for Json options (and any other): return an error message or "".
     OptionSpec& check(std::function<std::string(const nlohmann::json&)> fn);
