@@ -193,8 +193,10 @@ stages:
   terrain.ingest:
     description: >-
       The DEM the rest of the pipeline uses: terrain.site's or a user's GeoTIFF, in a projected
-      CRS (a geographic one is reprojected to its UTM zone), holes filled, resampled to at most
-      max_resolution_m.
+      CRS (a geographic one is reprojected to its UTM zone), cropped to terrain.ingest.domain or,
+      when nodata reaches its border (a reprojection's wedges, a ragged margin), to the largest
+      rectangle free of that nodata that holds terrain.ingest.contain's features; interior holes
+      filled; resampled to at most max_resolution_m.
     files:
       dem.tif: {format: geotiff, units: m, frame: crs, description: "elevation, float32"}
       ingest.json:
@@ -207,13 +209,23 @@ stages:
           crs: {type: string, description: the output CRS}
           epsg: {type: integer, description: the output CRS's EPSG code}
           reprojected: {type: boolean, description: whether it was reprojected}
-          cropped: {type: boolean, description: whether it was cropped to terrain.ingest.domain}
+          cropped: {type: boolean, description: "whether it was cropped (crop.reason says why)"}
           cols: {type: integer, description: columns}
           rows: {type: integer, description: rows}
           resolution_m: {type: number, units: m, description: cell size}
           extent: {type: array, length: 4, units: m, description: "west, south, east, north (crs)"}
           nodata_filled_cells: {type: integer, description: nodata cells filled by interpolation}
-          nodata_filled_holes: {type: integer, description: holes (connected nodata areas) filled}
+          nodata_filled_holes: {type: integer, description: "holes (4-connected nodata areas not touching the border) filled"}
+          crop:
+            type: object
+            description: what the crop did
+            keys:
+              reason: {type: string, description: "none; domain (terrain.ingest.domain); edge_nodata (cropped automatically to the largest rectangle free of nodata connected to the border)"}
+              uncropped_extent: {type: array, length: 4, units: m, description: "west, south, east, north before the crop, after any reprojection (crs)"}
+              edge_nodata_cells: {type: integer, description: "nodata cells 4-connected to the border before the crop: all cropped away"}
+              data_cells_cropped: {type: integer, description: cells with an elevation that the crop cut off}
+              contain: {type: array, description: "terrain.ingest.contain: the files whose features the crop had to keep"}
+              contain_extent: {type: array|null, length: 4, units: m, description: "west, south, east, north of those features (crs); null without contain files"}
           min_elevation_m: {type: number, units: m, description: lowest elevation}
           max_elevation_m: {type: number, units: m, description: highest elevation}
           source: {type: string, description: "where the DEM came from: terrain.site or file"}

@@ -1,6 +1,9 @@
 #include "stages/TerrainIngestStage.hpp"
 
+#include <fmt/format.h>
+
 #include "pipeline/AtomicFile.hpp"
+#include "pipeline/Log.hpp"
 #include "pipeline/StageContext.hpp"
 #include "terrain/DemIngest.hpp"
 #include "terrain/RasterIo.hpp"
@@ -9,7 +12,8 @@ namespace rockslide {
 
 std::string TerrainIngestStage::name() const { return "terrain.ingest"; }
 std::string TerrainIngestStage::summary() const {
-    return "reads a DEM (any GDAL raster, or terrain.site's), reprojects to metres, crops, fills small holes";
+    return "reads a DEM (any GDAL raster, or terrain.site's), reprojects to metres, crops (to domain, or off the "
+           "nodata at its edges), fills small holes";
 }
 
 void TerrainIngestStage::declareOptions(OptionSet& o) const {
@@ -29,7 +33,9 @@ void TerrainIngestStage::declareOptions(OptionSet& o) const {
         .unit("m")
         .min(0.0)
         .defaultValue(0.0);
-    o.add("domain", OptionType::NumberList, "crop to [xmin, ymin, xmax, ymax] in the output CRS; null = whole DEM")
+    o.add("domain", OptionType::NumberList,
+          "crop to [xmin, ymin, xmax, ymax] in the output CRS; null = whole DEM, or, when nodata reaches its border, "
+          "the largest rectangle free of that nodata (that holds the contain files)")
         .unit("m")
         .listSize(4, 4)
         .nullable()
@@ -38,9 +44,16 @@ void TerrainIngestStage::declareOptions(OptionSet& o) const {
         .unit("m")
         .min(0.0, true)
         .defaultValue(100.0);
-    o.add("max_hole_cells", OptionType::Integer, "nodata regions up to this size are filled (IDW), larger ones refused")
+    o.add("max_hole_cells", OptionType::Integer,
+          "interior nodata regions up to this size are filled (IDW), larger ones refused (nodata connected to the "
+          "border is cropped away instead)")
         .min(0)
         .defaultValue(25);
+    o.add("contain", OptionType::PathList,
+          "GIS files the DEM must still hold after the crop: vector features (GeoJSON, GeoPackage, Shapefile, ...; "
+          "their bounding box) or rasters (their valid cells), in any CRS")
+        .mustExist()
+        .defaultValue(nlohmann::json::array());
 }
 
 std::vector<std::string> TerrainIngestStage::inputs(const Options& o) const {
@@ -57,8 +70,18 @@ void TerrainIngestStage::validate(const Options& o, Validator& v) const {
 }
 
 std::vector<std::filesystem::path> TerrainIngestStage::externalFiles(const Options& o) const {
-    if (o.string("dem") == "site") return {};
-    return {o.string("dem")};
+    std::vector<std::filesystem::path> files;
+    if (o.string("dem") != "site") files.emplace_back(o.string("dem"));
+    for (const auto& c : o.strings("contain")) {
+        files.emplace_back(c);
+        // A Shapefile's geometry, attributes and CRS live in its companions.
+        if (files.back().extension() == ".shp")
+            for (const char* ext : {".shx", ".dbf", ".prj"}) {
+                std::filesystem::path side = std::filesystem::path(c).replace_extension(ext);
+                if (std::filesystem::exists(side)) files.push_back(side);
+            }
+    }
+    return files;
 }
 
 void TerrainIngestStage::run(StageContext& ctx) const {
@@ -75,6 +98,7 @@ void TerrainIngestStage::run(StageContext& ctx) const {
     }
     opt.maxResolutionM = o.number("max_resolution_m");
     opt.maxHoleCells = static_cast<int>(o.integer("max_hole_cells"));
+    for (const auto& c : o.strings("contain")) opt.contain.emplace_back(c);
     DemIngestReport rep;
     Raster dem = ingestDem(file, opt, &rep);
     GeoTiffOptions g;
@@ -94,6 +118,17 @@ void TerrainIngestStage::run(StageContext& ctx) const {
     s["extent"] = j["extent"];
     s["nodata_filled_cells"] = rep.filledCells;
     s["reprojected"] = rep.reprojected;
+    s["crop"] = j["crop"]["reason"];
+    if (rep.cropReason == "edge_nodata") {
+        s["edge_nodata_cells_cropped"] = rep.edgeNodataCells;
+        log::info("terrain.ingest: cropped {} from [{:.1f}, {:.1f}, {:.1f}, {:.1f}] to [{:.1f}, {:.1f}, {:.1f}, {:.1f}] "
+                  "(EPSG:{}): the largest rectangle free of the {} nodata cells connected to its border{} ({} cells "
+                  "with an elevation cut off with them)",
+                  file.string(), rep.uncroppedExtent[0], rep.uncroppedExtent[1], rep.uncroppedExtent[2],
+                  rep.uncroppedExtent[3], rep.extent[0], rep.extent[1], rep.extent[2], rep.extent[3], rep.epsg,
+                  rep.edgeNodataCells, rep.containFiles.empty() ? "" : " that holds terrain.ingest.contain's features",
+                  rep.dataCellsCropped);
+    }
 }
 
 }  // namespace rockslide

@@ -14,6 +14,7 @@
 
 #include "pipeline/Errors.hpp"
 #include "terrain/GdalSupport.hpp"
+#include "terrain/VectorExtent.hpp"
 
 namespace rockslide {
 namespace {
@@ -108,7 +109,94 @@ void fillHoles(Raster& r, int maxCells, const std::string& file, const std::stri
     }
 }
 
+std::string boxText(const std::array<double, 4>& b) {
+    return fmt::format("[{:.1f}, {:.1f}, {:.1f}, {:.1f}]", b[0], b[1], b[2], b[3]);
+}
+
+std::array<double, 4> windowBox(const Raster& r, const CellWindow& w) {
+    return {r.originX() + w.col0 * r.cellSize(), r.originY() - w.row1 * r.cellSize(), r.originX() + w.col1 * r.cellSize(),
+            r.originY() - w.row0 * r.cellSize()};
+}
+
+// The cells a box touches (a point or a line still touches one cell across).
+CellWindow cellsOf(const Raster& r, const std::array<double, 4>& b) {
+    CellWindow w;
+    w.col0 = static_cast<int>(std::floor((b[0] - r.originX()) / r.cellSize() + 1e-9));
+    w.col1 = static_cast<int>(std::ceil((b[2] - r.originX()) / r.cellSize() - 1e-9));
+    w.row0 = static_cast<int>(std::floor((r.originY() - b[3]) / r.cellSize() + 1e-9));
+    w.row1 = static_cast<int>(std::ceil((r.originY() - b[1]) / r.cellSize() - 1e-9));
+    w.col0 = std::max(w.col0, 0);
+    w.row0 = std::max(w.row0, 0);
+    w.col1 = std::min(std::max(w.col1, w.col0 + 1), r.cols());
+    w.row1 = std::min(std::max(w.row1, w.row0 + 1), r.rows());
+    return w;
+}
+
+Raster cropTo(const Raster& dem, const CellWindow& w) {
+    Raster cropped(w.cols(), w.rows(), dem.originX() + w.col0 * dem.cellSize(), dem.originY() - w.row0 * dem.cellSize(),
+                   dem.cellSize());
+    for (int r = w.row0; r < w.row1; ++r)
+        for (int c = w.col0; c < w.col1; ++c) cropped.at(c - w.col0, r - w.row0) = dem.at(c, r);
+    cropped.setCrsWkt(dem.crsWkt());
+    cropped.setEpsg(dem.epsg());
+    return cropped;
+}
+
 }  // namespace
+
+std::vector<char> edgeNodataMask(const Raster& r) {
+    const int nc = r.cols(), nr = r.rows();
+    std::vector<char> edge(static_cast<std::size_t>(nc) * nr, 0);
+    std::vector<std::size_t> stack;
+    auto seed = [&](int c, int row) {
+        const std::size_t k = static_cast<std::size_t>(row) * nc + c;
+        if (!edge[k] && std::isnan(r.data()[k])) {
+            edge[k] = 1;
+            stack.push_back(k);
+        }
+    };
+    for (int c = 0; c < nc; ++c) seed(c, 0), seed(c, nr - 1);
+    for (int row = 0; row < nr; ++row) seed(0, row), seed(nc - 1, row);
+    while (!stack.empty()) {
+        const std::size_t k = stack.back();
+        stack.pop_back();
+        const int c = static_cast<int>(k % nc), row = static_cast<int>(k / nc);
+        if (c > 0) seed(c - 1, row);
+        if (c + 1 < nc) seed(c + 1, row);
+        if (row > 0) seed(c, row - 1);
+        if (row + 1 < nr) seed(c, row + 1);
+    }
+    return edge;
+}
+
+std::optional<CellWindow> largestFreeWindow(const std::vector<char>& free, int cols, int rows,
+                                            const std::optional<CellWindow>& required) {
+    if (cols < 0 || rows < 0 || free.size() != static_cast<std::size_t>(cols) * rows)
+        throw std::invalid_argument("largestFreeWindow: the mask is not cols x rows");
+    std::vector<int> height(static_cast<std::size_t>(cols), 0), stack;
+    stack.reserve(static_cast<std::size_t>(cols));
+    std::optional<CellWindow> best;
+    for (int row = 0; row < rows; ++row) {
+        for (int c = 0; c < cols; ++c) height[c] = free[static_cast<std::size_t>(row) * cols + c] ? height[c] + 1 : 0;
+        // The stack holds columns of strictly increasing height; a column popped by a lower (or
+        // equal) one is the lowest bar of the rectangle from the column under it to c - 1, as
+        // high as that bar, with its bottom on this row.
+        stack.clear();
+        for (int c = 0; c <= cols; ++c) {
+            const int h = c < cols ? height[c] : 0;
+            while (!stack.empty() && height[stack.back()] >= h) {
+                const int top = height[stack.back()];
+                stack.pop_back();
+                if (top == 0) continue;
+                const CellWindow w{stack.empty() ? 0 : stack.back() + 1, row - top + 1, c, row + 1};
+                if (required && !w.contains(*required)) continue;
+                if (!best || w.cells() > best->cells()) best = w;
+            }
+            if (c < cols) stack.push_back(c);
+        }
+    }
+    return best;
+}
 
 int utmEpsgFor(double lonDeg, double latDeg) {
     int zone = static_cast<int>(std::floor((lonDeg + 180.0) / 6.0)) + 1;
@@ -130,6 +218,15 @@ nlohmann::json DemIngestReport::toJson() const {
             {"extent", {extent[0], extent[1], extent[2], extent[3]}},
             {"nodata_filled_cells", filledCells},
             {"nodata_filled_holes", filledHoles},
+            {"crop",
+             {{"reason", cropReason},
+              {"uncropped_extent", {uncroppedExtent[0], uncroppedExtent[1], uncroppedExtent[2], uncroppedExtent[3]}},
+              {"edge_nodata_cells", edgeNodataCells},
+              {"data_cells_cropped", dataCellsCropped},
+              {"contain", containFiles},
+              {"contain_extent", containExtent ? nlohmann::json{(*containExtent)[0], (*containExtent)[1],
+                                                                (*containExtent)[2], (*containExtent)[3]}
+                                               : nlohmann::json()}}},
             {"min_elevation_m", minElevation},
             {"max_elevation_m", maxElevation}};
 }
@@ -293,6 +390,53 @@ Raster ingestDem(const std::filesystem::path& file, const DemIngestOptions& opt,
                                       opt.maxResolutionM),
                           "use a finer DEM or raise " + key + ".max_resolution_m");
 
+    // Nodata connected to the border (the reprojection's wedges, a ragged margin) is cropped away;
+    // the rest are holes, filled or refused below.
+    std::vector<char> edge;
+    if (std::any_of(dem.data().begin(), dem.data().end(), [](double v) { return std::isnan(v); })) {
+        edge = edgeNodataMask(dem);
+        rep.edgeNodataCells = static_cast<long>(std::count(edge.begin(), edge.end(), char(1)));
+    }
+    rep.uncroppedExtent = {dem.minX(), dem.minY(), dem.maxX(), dem.maxY()};
+    const std::string epsgText = dem.epsg() > 0 ? fmt::format("EPSG:{}", dem.epsg()) : std::string("the output CRS");
+
+    // What the crop must keep: the contain files' features, in the output CRS.
+    std::optional<CellWindow> required;
+    std::string containNames;
+    if (!opt.contain.empty()) {
+        std::array<double, 4> box{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+                                  -std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
+        for (const auto& c : opt.contain) {
+            const VectorExtent e = readVectorExtent(c, dem.crsWkt(), key + ".contain");
+            box = {std::min(box[0], e.box[0]), std::min(box[1], e.box[1]), std::max(box[2], e.box[2]),
+                   std::max(box[3], e.box[3])};
+            rep.containFiles.push_back(c.string());
+            containNames += (containNames.empty() ? "" : ", ") + c.string();
+        }
+        rep.containExtent = box;
+        const double tol = 1e-6 * dem.cellSize();
+        if (box[0] < dem.minX() - tol || box[2] > dem.maxX() + tol || box[1] < dem.minY() - tol ||
+            box[3] > dem.maxY() + tol)
+            throw ConfigError(f, key + ".contain",
+                              fmt::format("the features of {} lie in {} ({}), not inside the DEM's extent {}",
+                                          containNames, boxText(box), epsgText, boxText(rep.uncroppedExtent)),
+                              "give a DEM that covers them, or check the files' CRS");
+        required = cellsOf(dem, box);
+    }
+    std::vector<char> free;
+    if (!edge.empty()) {
+        free.resize(edge.size());
+        for (std::size_t k = 0; k < edge.size(); ++k) free[k] = !edge[k];
+    }
+    // The largest valid extent, constrained by the features if that has a solution, for messages.
+    auto validExtentText = [&]() {
+        if (free.empty()) return boxText(rep.uncroppedExtent) + " (" + epsgText + ")";
+        std::optional<CellWindow> w = largestFreeWindow(free, dem.cols(), dem.rows(), required);
+        if (!w) w = largestFreeWindow(free, dem.cols(), dem.rows());
+        return w ? boxText(windowBox(dem, *w)) + " (" + epsgText + ")" : std::string("none");
+    };
+
+    std::optional<CellWindow> window;
     if (opt.domain) {
         const auto& d = *opt.domain;
         if (!(d[0] < d[2] && d[1] < d[3]))
@@ -314,13 +458,46 @@ Raster ingestDem(const std::filesystem::path& file, const DemIngestOptions& opt,
         r1 = std::min(r1, dem.rows());
         if (c1 - c0 < 2 || r1 - r0 < 2)
             throw ConfigError(f, key + ".domain", "domain covers fewer than 2 x 2 cells", "enlarge the domain");
-        Raster cropped(c1 - c0, r1 - r0, dem.originX() + c0 * dem.cellSize(), dem.originY() - r0 * dem.cellSize(),
-                       dem.cellSize());
-        for (int r = r0; r < r1; ++r)
-            for (int c = c0; c < c1; ++c) cropped.at(c - c0, r - r0) = dem.at(c, r);
-        cropped.setCrsWkt(dem.crsWkt());
-        cropped.setEpsg(dem.epsg());
-        dem = std::move(cropped);
+        window = CellWindow{c0, r0, c1, r1};
+        if (required && !window->contains(*required))
+            throw ConfigError(f, key + ".domain",
+                              fmt::format("domain {} does not contain the features of {} ({} {})",
+                                          boxText(windowBox(dem, *window)), containNames, key + ".contain",
+                                          boxText(*rep.containExtent)),
+                              "enlarge the domain to contain them, or null to crop automatically");
+        long inside = 0;
+        if (!edge.empty())
+            for (int r = r0; r < r1; ++r)
+                for (int c = c0; c < c1; ++c) inside += edge[static_cast<std::size_t>(r) * dem.cols() + c];
+        if (inside > 0)
+            throw ConfigError(f, key + ".domain",
+                              fmt::format("domain {} holds {} cells of edge nodata (nodata connected to the DEM's "
+                                          "border: a reprojection's wedges or the DEM's own margin)",
+                                          boxText(windowBox(dem, *window)), inside),
+                              "give a domain inside " + validExtentText() +
+                                  ", the largest rectangle free of edge nodata, or null to crop to it automatically");
+        rep.cropReason = "domain";
+    } else if (rep.edgeNodataCells > 0) {
+        window = largestFreeWindow(free, dem.cols(), dem.rows(), required);
+        if (!window && required)
+            throw ConfigError(f, key + ".contain",
+                              fmt::format("no rectangle free of edge nodata (nodata connected to the DEM's border: a "
+                                          "reprojection's wedges or the DEM's own margin) contains the features of {}, "
+                                          "which lie in {} ({}); the largest rectangle free of edge nodata is {}",
+                                          containNames, boxText(*rep.containExtent), epsgText, validExtentText()),
+                              "give a DEM whose data reaches farther past the features, or set " + key +
+                                  ".domain to an extent inside the valid one and drop " + key + ".contain");
+        if (!window || window->cols() < 2 || window->rows() < 2)
+            throw IoError(f, "no rectangle of 2 x 2 cells is free of nodata connected to the DEM's border",
+                          "check the file is the DEM you meant, or fill its nodata in a GIS");
+        rep.cropReason = "edge_nodata";
+    }
+    if (window) {
+        long kept = 0;
+        for (int r = window->row0; r < window->row1; ++r)
+            for (int c = window->col0; c < window->col1; ++c) kept += !std::isnan(dem.at(c, r));
+        rep.dataCellsCropped = std::count_if(dem.data().begin(), dem.data().end(), [](double v) { return !std::isnan(v); }) - kept;
+        dem = cropTo(dem, *window);
         rep.cropped = true;
     }
     if (std::none_of(dem.data().begin(), dem.data().end(), [](double v) { return !std::isnan(v); }))
