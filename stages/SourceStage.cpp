@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "dem/Errors.hpp"
 #include "dem/source/SourcePacker.hpp"
 #include "pipeline/AtomicFile.hpp"
 #include "pipeline/Errors.hpp"
@@ -18,7 +19,11 @@
 namespace rockslide {
 
 void SourceStage::declareOptions(OptionSet& o) const {
-    o.add("particle_count", OptionType::Integer, "number of spheres in the source").defaultValue(12500).min(10);
+    o.add("particle_count", OptionType::Integer,
+          "number of spheres in the source; too few to fill it (spheres wider than 0.72 of the source's median "
+          "thickness before packing, or a packing porosity outside 0.25-0.65 after) is an error that names a count "
+          "that fills it (reduced Wenjiagou: 875 and more pack, 1,400 suggested; tiny chute: 85 and more)")
+        .defaultValue(12500).min(10);
     o.add("radius_ratio", OptionType::Number, "Rmax / Rmin, radii uniform between").unit("1").defaultValue(1.66).min(1.0);
     o.add("seed", OptionType::Integer, "random seed of the packing").defaultValue(20080512).min(0);
     o.add("bond_gap_ratio", OptionType::Number,
@@ -59,6 +64,19 @@ long particlesForMonitors(long count, const std::array<double, 3>& share, const 
     long n = count;
     while (!fits(n) && n < 100000000) n = std::max(n + 1, n + n / 8);
     return n;
+}
+
+dem::PackingOptions packingOptions(const Options& opt, int threads) {
+    dem::PackingOptions po;
+    po.count = static_cast<int>(opt.integer("particle_count"));
+    po.radiusRatio = opt.number("radius_ratio");
+    po.seed = static_cast<std::uint64_t>(opt.integer("seed"));
+    po.bondGapRatio = opt.number("bond_gap_ratio");
+    const auto monitors = opt.numbers("monitors");
+    for (int k = 0; k < 3; ++k) po.monitors[k] = static_cast<int>(monitors[k]);
+    po.overlapTolerance = opt.number("overlap_tolerance");
+    po.threads = threads;
+    return po;
 }
 
 }  // namespace
@@ -126,7 +144,15 @@ void SourceStage::run(StageContext& ctx) const {
             }
         for (double& s : share) s /= total;
         const long count = opt.integer("particle_count");
-        const long needed = particlesForMonitors(count, share, opt.numbers("monitors"));
+        long needed = particlesForMonitors(count, share, opt.numbers("monitors"));
+        // The count asked for must also fill the source (SourcePacker::fillCheck).
+        for (int pass = 0; pass < 4 && needed > count; ++pass) {
+            dem::PackingOptions probe = packingOptions(opt, ctx.threads());
+            probe.count = static_cast<int>(needed);
+            const long fill = dem::SourcePacker(probe).fillCheck(grid).suggestedCount;
+            if (fill <= needed) break;
+            needed = particlesForMonitors(fill, share, opt.numbers("monitors"));
+        }
         if (needed > count)
             throw Error(fmt::format(
                 "source.particle_count = {}: too few for the monitors of source.monitors: parts I, II, III hold "
@@ -135,17 +161,15 @@ void SourceStage::run(StageContext& ctx) const {
                 count, 100 * share[0], 100 * share[1], 100 * share[2], needed));
     }
 
-    dem::PackingOptions po;
-    po.count = static_cast<int>(opt.integer("particle_count"));
-    po.radiusRatio = opt.number("radius_ratio");
-    po.seed = static_cast<std::uint64_t>(opt.integer("seed"));
-    po.bondGapRatio = opt.number("bond_gap_ratio");
-    const auto monitors = opt.numbers("monitors");
-    for (int k = 0; k < 3; ++k) po.monitors[k] = static_cast<int>(monitors[k]);
-    po.overlapTolerance = opt.number("overlap_tolerance");
-    po.threads = ctx.threads();
     ctx.progress().begin("packing", 1.0, "packs");
-    const dem::SourcePacking pack = dem::SourcePacker(po).pack(grid);
+    dem::SourcePacking pack;
+    try {
+        pack = dem::SourcePacker(packingOptions(opt, ctx.threads())).pack(grid);
+    } catch (const dem::ParameterError& e) {
+        if (e.field() != "particle_count") throw;
+        throw Error(fmt::format("source.particle_count = {}: {} ({})", opt.integer("particle_count"), e.message(),
+                                e.fix()));
+    }
     ctx.progress().end();
 
     const std::size_t n = pack.position.size();

@@ -7,6 +7,8 @@
 #include <random>
 #include <string>
 
+#include <fmt/format.h>
+
 #include "dem/Errors.hpp"
 
 namespace rockslide::dem {
@@ -182,7 +184,59 @@ Residual relax(const SourceGrid& g, std::vector<Vec3>& x, const std::vector<doub
     return {worst, total / static_cast<double>(n)};
 }
 
+// The radii before packing: uniform in [1, ratio], scaled to the initial solid fraction of the
+// source's bulk volume. Draws `count` values from `rng`.
+std::vector<double> initialRadii(const PackingOptions& o, double bulkVolume, std::mt19937_64& rng) {
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    std::vector<double> r(static_cast<std::size_t>(o.count));
+    double vol = 0.0;
+    for (double& ri : r) {
+        ri = 1.0 + (o.radiusRatio - 1.0) * unit(rng);
+        vol += 4.0 / 3.0 * kPi * ri * ri * ri;
+    }
+    const double scale = std::cbrt(o.initialSolidFraction * bulkVolume / vol);
+    for (double& ri : r) ri *= scale;
+    return r;
+}
+
+// The thickness below which half the source volume lies (cells weighted by their volume).
+double medianThickness(const SourceGrid& g) {
+    std::vector<double> t;
+    double total = 0.0;
+    for (std::size_t c = 0; c < g.thickness.size(); ++c)
+        if (g.part[c] > 0 && g.thickness[c] > 0) {
+            t.push_back(g.thickness[c]);
+            total += g.thickness[c];
+        }
+    std::sort(t.begin(), t.end());
+    double acc = 0.0;
+    for (double ti : t)
+        if ((acc += ti) >= 0.5 * total) return ti;
+    return t.empty() ? 0.0 : t.back();
+}
+
+// Rounds up to two significant digits (1359 -> 1400).
+long roundUpTwoDigits(double n) {
+    double unitStep = 1.0;
+    while (n / unitStep >= 100.0) unitStep *= 10.0;
+    return static_cast<long>(std::ceil(n / unitStep) * unitStep);
+}
+
 }  // namespace
+
+FillCheck SourcePacker::fillCheck(const SourceGrid& g) const {
+    g.check();
+    std::mt19937_64 rng(m_options.seed);
+    const std::vector<double> r = initialRadii(m_options, g.bulkVolume(), rng);
+    FillCheck f;
+    f.largestDiameter = 2.0 * *std::max_element(r.begin(), r.end());
+    f.medianThickness = medianThickness(g);
+    f.fits = f.largestDiameter <= kMaxDiameterToThickness * f.medianThickness;
+    // Sphere diameters scale as count^(-1/3).
+    const double ratio = f.largestDiameter / (kSuggestedDiameterToThickness * f.medianThickness);
+    f.suggestedCount = std::max<long>(m_options.count, roundUpTwoDigits(m_options.count * ratio * ratio * ratio));
+    return f;
+}
 
 SourcePacker::SourcePacker(PackingOptions options) : m_options(options) {
     if (options.count < 2 || !(options.radiusRatio >= 1.0) || !(options.bondGapRatio >= 0.0) ||
@@ -200,18 +254,22 @@ SourcePacking SourcePacker::pack(const SourceGrid& g) const {
     out.bulkVolume = g.bulkVolume();
     const std::size_t n = static_cast<std::size_t>(o.count);
 
+    const FillCheck fill = fillCheck(g);
+    if (!fill.fits)
+        throw ParameterError(
+            "particle_count",
+            fmt::format("{} particles cannot fill the source: at the initial solid fraction {:g} the largest sphere is "
+                        "already {:.3g} m across, more than {:g} of the source's median thickness ({:.3g} m), so the "
+                        "grown pack would not fit between the slip surface and the top (its porosity would come out "
+                        "far below {:g})",
+                        o.count, o.initialSolidFraction, fill.largestDiameter, kMaxDiameterToThickness,
+                        fill.medianThickness, o.minPorosity),
+            fmt::format("use at least {} particles", fill.suggestedCount));
+
     std::mt19937_64 rng(o.seed);
     std::uniform_real_distribution<double> unit(0.0, 1.0);
-
     // Radii uniform in [Rmin, ratio Rmin], scaled to the initial solid fraction.
-    std::vector<double> r(n);
-    double vol = 0.0;
-    for (double& ri : r) {
-        ri = 1.0 + (o.radiusRatio - 1.0) * unit(rng);
-        vol += 4.0 / 3.0 * kPi * ri * ri * ri;
-    }
-    double scale = std::cbrt(o.initialSolidFraction * out.bulkVolume / vol);
-    for (double& ri : r) ri *= scale;
+    std::vector<double> r = initialRadii(o, out.bulkVolume, rng);
 
     // Seed centres: a cell with probability proportional to its thickness, uniform inside it.
     std::vector<double> cdf;
@@ -313,6 +371,23 @@ SourcePacking SourcePacker::pack(const SourceGrid& g) const {
         out.solidVolume += 4.0 / 3.0 * kPi * r[i] * r[i] * r[i];
     }
     out.porosity = 1.0 - out.solidVolume / out.bulkVolume;
+    if (out.porosity < o.minPorosity)
+        throw ParameterError(
+            "particle_count",
+            fmt::format("{} particles cannot fill the source: the pack's porosity is {:.3g}, below {:g} (the spheres "
+                        "grew wider than the source is thick and cross its top and bottom; largest {:.3g} m across "
+                        "against a median thickness of {:.3g} m)",
+                        o.count, out.porosity, o.minPorosity, 2.0 * *std::max_element(r.begin(), r.end()),
+                        fill.medianThickness),
+            fmt::format("use at least {} particles",
+                        std::max(fill.suggestedCount, roundUpTwoDigits(1.5 * static_cast<double>(o.count)))));
+    if (out.porosity > o.maxPorosity)
+        throw ParameterError(
+            "particle_count",
+            fmt::format("{} particles packed loose: porosity {:.3g}, above {:g} (the relaxation ran out of sweeps "
+                        "before the spheres jammed)",
+                        o.count, out.porosity, o.maxPorosity),
+            "raise the overlap tolerance, or change the particle count");
 
     // Neighbours within the gap; bonds only inside a part (the scarps stay open).
     std::size_t neighbours = 0;

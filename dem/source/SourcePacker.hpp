@@ -11,6 +11,14 @@
 // undone and retried with half the growth, until the growth is negligible: the pack is then
 // jammed. Finally all radii shrink by the residual overlap so the pack starts force-free.
 // Deterministic for a seed and any thread count (Jacobi sweeps, fixed neighbour order).
+//
+// Too few particles cannot fill a source: spheres grown to fill the volume become thicker than
+// the mass, cross its top and bottom surfaces, and the packing porosity comes out negative
+// (200 particles on the Wenjiagou source: -6.4). The packer refuses such a count before it
+// packs when the largest sphere at the initial solid fraction is already wider than
+// kMaxDiameterToThickness of the source's median thickness (fillCheck), and after packing when
+// the porosity is outside [minPorosity, maxPorosity]; both name "particle_count" and a count
+// that fills the source.
 #include <array>
 #include <cstdint>
 #include <utility>
@@ -39,7 +47,20 @@ struct PackingOptions {
     int maxGrowthSteps = 2000;
     int maxSweeps = 600;  // bounds the run time (about 1 ms per 1000 particles per sweep)
     double initialSolidFraction = 0.25;
+    // A packing porosity outside this range is an error (a pack of spheres with a ratio of
+    // radii below 2 jams between about 0.36 and 0.55 here; far outside, the spheres do not fit
+    // the source or did not grow).
+    double minPorosity = 0.25, maxPorosity = 0.65;
     int threads = 1;
+};
+
+// The check made before packing (SourcePacker::fillCheck).
+struct FillCheck {
+    double largestDiameter = 0.0;    // m, of the largest sphere at the initial solid fraction
+    double medianThickness = 0.0;    // m, half the source volume is thinner than this
+    bool fits = true;                // largestDiameter <= kMaxDiameterToThickness x median
+    long suggestedCount = 0;         // a count whose largest sphere is kSuggestedDiameterToThickness
+                                     // x the median (>= the count; rounded up to two digits)
 };
 
 struct SourcePacking {
@@ -60,7 +81,16 @@ struct SourcePacking {
 
 class SourcePacker {
 public:
+    // Measured on the Wenjiagou source (2,000-cell median thickness 41.3 m) and the tiny chute
+    // (14.3 m): packs fail (negative porosity) from a ratio of 0.70 and 0.67, and fill from
+    // 0.69 and 0.65 down. Refusing above 0.72 before packing never refuses a count that
+    // packs; the band between is caught by the porosity check after packing.
+    static constexpr double kMaxDiameterToThickness = 0.72;
+    static constexpr double kSuggestedDiameterToThickness = 0.6;
+
     explicit SourcePacker(PackingOptions options);
+    // The largest sphere against the source's thickness, before packing (cheap: draws radii).
+    FillCheck fillCheck(const SourceGrid& grid) const;
     // Throws ParameterError on an empty source or impossible options.
     SourcePacking pack(const SourceGrid& grid) const;
 

@@ -94,11 +94,106 @@ TEST(SourcePacker, DensePackInsideVolumeWithBondsWithinParts) {
     for (int m = 1; m <= 18; ++m) EXPECT_EQ(seen[m], 1);
 }
 
-TEST(SourcePacker, DeterministicForSeedAndThreads) {
-    const SourceGrid g = slab();
+TEST(SourcePacker, RejectsAnEmptySource) {
+    SourceGrid g = slab();
+    std::fill(g.part.begin(), g.part.end(), 0);
+    EXPECT_THROW(SourcePacker(PackingOptions{}).pack(g), rockslide::dem::ParameterError);
+}
+
+namespace {
+
+// A 100 m x 60 m block, 12 m thick, on a plane dipping 30 deg towards -y: one part.
+SourceGrid block() {
+    SourceGrid g;
+    g.cols = 14;
+    g.rows = 10;
+    g.cellSize = 10.0;
+    g.originX = 0.0;
+    g.originY = 100.0;
+    const std::size_t n = static_cast<std::size_t>(g.cols) * g.rows;
+    g.bottom.resize(n);
+    g.thickness.assign(n, 0.0);
+    g.part.assign(n, 0);
+    const double tanDip = std::tan(30.0 * std::numbers::pi / 180.0);
+    for (int r = 0; r < g.rows; ++r)
+        for (int c = 0; c < g.cols; ++c) {
+            g.bottom[g.index(c, r)] = 500.0 + (g.originY - (r + 0.5) * g.cellSize) * tanDip;
+            if (c >= 2 && c < 12 && r >= 2 && r < 8) {
+                g.thickness[g.index(c, r)] = 12.0;
+                g.part[g.index(c, r)] = 1;
+            }
+        }
+    return g;
+}
+
+long suggestedCount(const std::string& fix) {
+    const auto at = fix.find("use at least ");
+    if (at == std::string::npos) return -1;
+    return std::stol(fix.substr(at + 13));
+}
+
+}  // namespace
+
+// Too few particles for the volume: the spheres would grow thicker than the block and the pack's
+// porosity come out negative (as 200 particles on Wenjiagou did: -6.4). Refused before packing,
+// naming particle_count and a count that does pack.
+TEST(SourcePacker, RefusesACountThatCannotFillTheSource) {
+    const SourceGrid g = block();
     PackingOptions o;
-    o.count = 300;
-    o.monitors = {2, 2, 2};
+    o.count = 20;
+    o.monitors = {0, 0, 0};
+    const FillCheck f = SourcePacker(o).fillCheck(g);
+    EXPECT_FALSE(f.fits);
+    EXPECT_DOUBLE_EQ(f.medianThickness, 12.0);
+    EXPECT_GT(f.largestDiameter, SourcePacker::kMaxDiameterToThickness * 12.0);
+    long suggested = -1;
+    try {
+        SourcePacker(o).pack(g);
+        ADD_FAILURE() << "20 particles in a 12 m thick block were packed";
+    } catch (const ParameterError& e) {
+        EXPECT_EQ(e.field(), "particle_count");
+        EXPECT_NE(e.message().find("cannot fill the source"), std::string::npos) << e.message();
+        suggested = suggestedCount(e.fix());
+    }
+    ASSERT_GT(suggested, 20);
+    EXPECT_EQ(suggested, f.suggestedCount);
+    o.count = static_cast<int>(suggested);
+    EXPECT_TRUE(SourcePacker(o).fillCheck(g).fits);
+    const SourcePacking p = SourcePacker(o).pack(g);
+    EXPECT_GE(p.porosity, 0.25);
+    EXPECT_LE(p.porosity, 0.65);
+}
+
+// The check after packing: a porosity outside [minPorosity, maxPorosity] is refused (here a
+// sound pack against a range that excludes it; the fill check alone lets it through).
+TEST(SourcePacker, RefusesAPorosityOutsideTheRangeAfterPacking) {
+    const SourceGrid g = block();
+    PackingOptions o;
+    o.count = 150;
+    o.monitors = {0, 0, 0};
+    const SourcePacking p = SourcePacker(o).pack(g);
+    ASSERT_GT(p.porosity, 0.3);
+    o.minPorosity = p.porosity + 0.01;
+    try {
+        SourcePacker(o).pack(g);
+        ADD_FAILURE() << "a porosity of " << p.porosity << " below the minimum was accepted";
+    } catch (const ParameterError& e) {
+        EXPECT_EQ(e.field(), "particle_count");
+        EXPECT_NE(e.message().find("porosity"), std::string::npos) << e.message();
+        EXPECT_GT(suggestedCount(e.fix()), 150);
+    }
+    o.minPorosity = 0.25;
+    o.maxPorosity = p.porosity - 0.01;
+    EXPECT_THROW(SourcePacker(o).pack(g), ParameterError);
+}
+
+// 150 particles in the 12 m block (300 in the 30 m slab were too few to fill it: the fill check
+// refuses them).
+TEST(SourcePacker, DeterministicForSeedAndThreads) {
+    const SourceGrid g = block();
+    PackingOptions o;
+    o.count = 150;
+    o.monitors = {3, 0, 0};
     const SourcePacking a = SourcePacker(o).pack(g);
     o.threads = 2;
     const SourcePacking b = SourcePacker(o).pack(g);
@@ -110,8 +205,3 @@ TEST(SourcePacker, DeterministicForSeedAndThreads) {
     EXPECT_NE(a.position[0], c.position[0]);
 }
 
-TEST(SourcePacker, RejectsAnEmptySource) {
-    SourceGrid g = slab();
-    std::fill(g.part.begin(), g.part.end(), 0);
-    EXPECT_THROW(SourcePacker(PackingOptions{}).pack(g), rockslide::dem::ParameterError);
-}
