@@ -321,8 +321,8 @@ TEST_F(TerrainDemIngest, GeographicDemIsCroppedOffItsReprojectionWedges) {
     // The wedges: far more than max_hole_cells (25), and all of them cropped, not filled.
     EXPECT_GT(rep.edgeNodataCells, 1000);
     EXPECT_EQ(rep.filledHoles, 1);
-    // The 3 x 2 arc-second hole (about 65 m x 62 m) in cells of dem.cellSize(): a bilinear kernel
-    // touching it gives nodata, so up to one more cell on each side.
+    // The 3 x 2 arc-second hole (about 66 m x 62 m) in cells of dem.cellSize(), allowing a cell
+    // more on each side for where the output cells fall on it.
     const double holeW = 3 * 30.87 * std::cos(45.05 * M_PI / 180), holeH = 2 * 30.87;
     EXPECT_GE(rep.filledCells, 2);
     EXPECT_LE(rep.filledCells, std::lround((holeW / dem.cellSize() + 2) * (holeH / dem.cellSize() + 2)));
