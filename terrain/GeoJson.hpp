@@ -19,8 +19,15 @@ struct GeoJsonPolygon {
     nlohmann::json properties = nlohmann::json::object();  // null is written as {}
 };
 
+struct GeoJsonLine {
+    std::vector<Point2> points;  // CRS coordinates
+    nlohmann::json properties = nlohmann::json::object();
+};
+
 // epsg > 0 adds the "crs" member; a non-empty name adds "name" (the layer name GDAL reads).
 nlohmann::json polygonFeatureCollection(const std::vector<GeoJsonPolygon>& features, int epsg,
                                         const std::string& name = "");
+// The same for LineString features (a path, profile lines).
+nlohmann::json lineFeatureCollection(const std::vector<GeoJsonLine>& features, int epsg, const std::string& name = "");
 
 }  // namespace rockslide

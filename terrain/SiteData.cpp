@@ -71,10 +71,18 @@ nlohmann::json measureSiteBasics(const SiteData& site) {
             tmax = std::max(tmax, t);
         }
     }
+    // Per part 1..N, N the site's part count (the largest id on the raster).
+    const int parts = std::max<int>(static_cast<int>(site.sourceParts.size()), area.empty() ? 0 : area.rbegin()->first);
+    double totalArea = 0.0;
+    j["part_area_m2"] = nlohmann::json::array();
+    j["part_volume_m3"] = nlohmann::json::array();
+    for (int p = 1; p <= parts; ++p) {
+        totalArea += area[p];
+        j["part_area_m2"].push_back(area[p]);
+        j["part_volume_m3"].push_back(vol[p]);
+    }
     j["source_volume_m3"] = volume;
-    j["source_area_m2"] = area[1] + area[2] + area[3];
-    j["part_area_m2"] = {area[1], area[2], area[3]};
-    j["part_volume_m3"] = {vol[1], vol[2], vol[3]};
+    j["source_area_m2"] = totalArea;
     j["source_vertical_thickness_m"] = {tmin, tmax};
     Polyline path(site.path);
     j["path_polyline_length_m"] = path.length();
