@@ -11,7 +11,7 @@ terrain:
   site:
     kind: wenjiagou          # the embedded reconstruction (no copy of the real DEM exists here)
   ingest:
-    dem: site                # a user with the real GeoTIFF writes its path here; nothing else changes
+    dem: site                # the site's DEM (with the real GeoTIFF: terrain.site kind files, docs/your-landslide.md)
     max_resolution_m: 30
   mesh:
     target_triangles: 13146  # as in the paper

@@ -126,11 +126,29 @@ every_stage:
 stages:
   terrain.site:
     description: >-
-      A synthetic site (kind wenjiagou: the reconstruction of docs/wenjiagou-site.md; kind chute:
-      the test chute): the sliding surface, the source and its parts, the path and the profile
-      lines.
+      The site, in one form for every kind (files: a user's landslide from GIS files, see
+      docs/your-landslide.md; wenjiagou: the reconstruction of docs/wenjiagou-site.md; chute: the
+      test chute): the bed the flow runs on, the source and its parts, the path and the profile
+      lines, and the same site as the GIS files a user gives (inputs/).
     files:
-      dem.tif: {format: geotiff, units: m, frame: crs, description: "sliding-surface elevation (the source removed), float32"}
+      dem.tif: {format: geotiff, units: m, frame: crs, description: "elevation of the bed the flow runs on (the sliding surface under the source), float32"}
+      inputs/release.geojson: {format: geojson, frame: crs, description: "the release parts as polygons with the attributes kind files reads: part, name, release_time_s, vx_m_s, vy_m_s, vz_m_s"}
+      inputs/release_thickness.tif: {format: geotiff, units: m, frame: crs, description: "the release's vertical thickness on top of dem.tif, float32 (the same as source_thickness.tif)"}
+      inputs/path.geojson: {format: geojson, frame: crs, description: "the path as one LineString, crown first (derived from the DEM when a user gave none: edit it and give it back as terrain.site.path)", when: the site has a path}
+      inputs/profiles.geojson: {format: geojson, frame: crs, description: "the profile lines as LineStrings with a name", when: the site has profile lines}
+      site_inputs.json:
+        format: json
+        description: what terrain.site read and derived
+        keys:
+          kind: {type: string, description: "files, wenjiagou or chute"}
+          dem: {type: object, open: true, description: "the DEM's ingest (as terrain.ingest's ingest.json: CRS, reprojection, crop, holes filled)", when: kind is files}
+          parts: {type: array, description: "per part: part, name, cells, volume_m3, release_time_s", when: kind is files}
+          thickness: {type: object, open: true, description: "the thickness input: uniform_m, raster or slip_surface", when: kind is files}
+          volume_m3: {type: number, units: m^3, description: the release's volume, when: kind is files}
+          path: {type: string, description: "given or derived", when: kind is files}
+          path_reversed: {type: boolean, description: the given path was reversed to start at the release, when: the given path ran towards the release}
+          path_d8_cells: {type: integer, description: cells of the steepest-descent walk before smoothing, when: the path was derived}
+          provenance: {type: object, like: provenance, description: the stage's provenance}
       source_thickness.tif: {format: geotiff, units: m, frame: crs, description: "source thickness, vertical; nodata outside the source"}
       source_parts.tif: {format: geotiff, units: "1", frame: crs, description: "source part of each cell (0 none, 1 I, 2 II, 3 III), uint8"}
       surface_ids.tif: {format: geotiff, units: "1", frame: crs, description: "surface class of each cell (site.json surface_ids), uint8; the metadata names each id"}
@@ -139,7 +157,7 @@ stages:
         format: json
         description: the site's geometry and the numbers measured on it
         keys:
-          kind: {type: string, description: "the site's kind: wenjiagou or chute"}
+          kind: {type: string, description: "the site's kind: files, wenjiagou or chute"}
           epsg: {type: integer, description: the CRS's EPSG code}
           origin: {type: array, length: 2, units: m, description: "the DEM's south-west corner (crs): the local frame's origin"}
           resolution_m: {type: number, units: m, description: the DEM's cell size}
@@ -306,6 +324,8 @@ stages:
       source_parts.geojson: {format: geojson, frame: crs, description: "the source parts (terrain.site's) with this stage's provenance"}
       source_parts.gpkg: {format: gpkg, frame: crs, description: the same polygons as a GeoPackage layer source_parts}
       source_parts_wgs84.geojson: {format: geojson, frame: "WGS 84 longitude, latitude (RFC 7946)", description: the same polygons in WGS 84}
+      path.geojson: {format: geojson, frame: crs, description: "the site's path (terrain.site's inputs/path.geojson) with this stage's provenance", when: the site has a path}
+      profiles.geojson: {format: geojson, frame: crs, description: "the site's profile lines with this stage's provenance", when: the site has profile lines}
 
   source:
     description: >-

@@ -10,7 +10,7 @@ namespace rockslide {
 
 std::string TerrainProductsStage::name() const { return "terrain.products"; }
 std::string TerrainProductsStage::summary() const {
-    return "GIS products: DEM, hillshade, slope, source thickness and part polygons (GeoJSON + GeoPackage)";
+    return "GIS products: DEM, hillshade, slope, source thickness, part polygons (GeoJSON + GeoPackage), path and profile lines";
 }
 
 void TerrainProductsStage::declareOptions(OptionSet& o) const {
@@ -69,8 +69,18 @@ void TerrainProductsStage::run(StageContext& ctx) const {
     }
     writePolygonsGpkg(features, epsg, ctx.output("source_parts.gpkg"), "source_parts", ctx.provenance().attributes());
     writeFileAtomic(ctx.output("source_parts_wgs84.geojson"), polygonFeatureCollection(wgs, 0, "source_parts").dump(1));
-    ctx.summary()["files"] = {"dem.tif", "hillshade.tif", "slope.tif", "source_thickness.tif", "source_parts.geojson",
-                              "source_parts.gpkg", "source_parts_wgs84.geojson"};
+    nlohmann::json files = {"dem.tif", "hillshade.tif", "slope.tif", "source_thickness.tif", "source_parts.geojson",
+                            "source_parts.gpkg", "source_parts_wgs84.geojson"};
+    // The path and the profile lines, where the site has them (terrain.site's inputs/).
+    for (const char* name : {"path.geojson", "profiles.geojson"}) {
+        const auto from = site / "inputs" / name;
+        if (!std::filesystem::exists(from)) continue;
+        nlohmann::json fc = nlohmann::json::parse(readFile(from));
+        fc["provenance"] = ctx.provenance().toJson();
+        writeFileAtomic(ctx.output(name), fc.dump(1));
+        files.push_back(name);
+    }
+    ctx.summary()["files"] = files;
 }
 
 }  // namespace rockslide
