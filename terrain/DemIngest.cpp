@@ -401,26 +401,30 @@ Raster ingestDem(const std::filesystem::path& file, const DemIngestOptions& opt,
     const std::string epsgText = dem.epsg() > 0 ? fmt::format("EPSG:{}", dem.epsg()) : std::string("the output CRS");
 
     // What the crop must keep: the contain files' features, in the output CRS.
+    const std::string containKey = opt.containKey.empty() ? key + ".contain" : opt.containKey;
     std::optional<CellWindow> required;
     std::string containNames;
     if (!opt.contain.empty()) {
         std::array<double, 4> box{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
                                   -std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
+        const double tol = 1e-6 * dem.cellSize();
         for (const auto& c : opt.contain) {
-            const VectorExtent e = readVectorExtent(c, dem.crsWkt(), key + ".contain");
-            box = {std::min(box[0], e.box[0]), std::min(box[1], e.box[1]), std::max(box[2], e.box[2]),
-                   std::max(box[3], e.box[3])};
+            const VectorExtent e = readVectorExtent(c, dem.crsWkt(), containKey);
+            const auto& b = e.box;
+            // Each file on its own, so that the error names the one that misses the DEM.
+            if (b[0] < dem.minX() - tol || b[2] > dem.maxX() + tol || b[1] < dem.minY() - tol || b[3] > dem.maxY() + tol) {
+                const bool disjoint = b[2] <= dem.minX() || b[0] >= dem.maxX() || b[3] <= dem.minY() || b[1] >= dem.maxY();
+                throw ConfigError(f, containKey,
+                                  fmt::format("the features of {} lie in {} ({}), {} the DEM's extent {}", c.string(),
+                                              boxText(b), epsgText, disjoint ? "outside" : "partly outside",
+                                              boxText(rep.uncroppedExtent)),
+                                  "give a DEM that covers them, or check the files' CRS");
+            }
+            box = {std::min(box[0], b[0]), std::min(box[1], b[1]), std::max(box[2], b[2]), std::max(box[3], b[3])};
             rep.containFiles.push_back(c.string());
             containNames += (containNames.empty() ? "" : ", ") + c.string();
         }
         rep.containExtent = box;
-        const double tol = 1e-6 * dem.cellSize();
-        if (box[0] < dem.minX() - tol || box[2] > dem.maxX() + tol || box[1] < dem.minY() - tol ||
-            box[3] > dem.maxY() + tol)
-            throw ConfigError(f, key + ".contain",
-                              fmt::format("the features of {} lie in {} ({}), not inside the DEM's extent {}",
-                                          containNames, boxText(box), epsgText, boxText(rep.uncroppedExtent)),
-                              "give a DEM that covers them, or check the files' CRS");
         required = cellsOf(dem, box);
     }
     std::vector<char> free;
@@ -462,7 +466,7 @@ Raster ingestDem(const std::filesystem::path& file, const DemIngestOptions& opt,
         if (required && !window->contains(*required))
             throw ConfigError(f, key + ".domain",
                               fmt::format("domain {} does not contain the features of {} ({} {})",
-                                          boxText(windowBox(dem, *window)), containNames, key + ".contain",
+                                          boxText(windowBox(dem, *window)), containNames, containKey,
                                           boxText(*rep.containExtent)),
                               "enlarge the domain to contain them, or null to crop automatically");
         long inside = 0;
@@ -480,13 +484,13 @@ Raster ingestDem(const std::filesystem::path& file, const DemIngestOptions& opt,
     } else if (rep.edgeNodataCells > 0) {
         window = largestFreeWindow(free, dem.cols(), dem.rows(), required);
         if (!window && required)
-            throw ConfigError(f, key + ".contain",
+            throw ConfigError(f, containKey,
                               fmt::format("no rectangle free of edge nodata (nodata connected to the DEM's border: a "
                                           "reprojection's wedges or the DEM's own margin) contains the features of {}, "
                                           "which lie in {} ({}); the largest rectangle free of edge nodata is {}",
                                           containNames, boxText(*rep.containExtent), epsgText, validExtentText()),
                               "give a DEM whose data reaches farther past the features, or set " + key +
-                                  ".domain to an extent inside the valid one and drop " + key + ".contain");
+                                  ".domain to an extent inside the valid one and drop " + containKey);
         if (!window || window->cols() < 2 || window->rows() < 2)
             throw IoError(f, "no rectangle of 2 x 2 cells is free of nodata connected to the DEM's border",
                           "check the file is the DEM you meant, or fill its nodata in a GIS");

@@ -26,6 +26,7 @@ struct DemIngestOptions {
     int maxHoleCells = 25;     // interior nodata regions up to this many cells are filled, larger refused
     // GIS files (vector features, or rasters: their valid cells) the cropped DEM must contain.
     std::vector<std::filesystem::path> contain;
+    std::string containKey;  // the config key that gave `contain`, for errors ("" = keyPrefix + ".contain")
     std::string keyPrefix = "terrain.ingest";     // for error messages
 };
 

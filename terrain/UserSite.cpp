@@ -201,6 +201,11 @@ SiteData buildUserSite(const UserSiteSpec& spec, nlohmann::json* reportOut) {
 
     DemIngestOptions ingest = spec.ingest;
     ingest.keyPrefix = spec.keyPrefix;
+    // Where the DEM has nodata at its edges (a reprojection's wedges), it is cropped to the
+    // largest rectangle free of them that still holds the release and the path.
+    ingest.contain.push_back(spec.release);
+    if (spec.path) ingest.contain.push_back(*spec.path);
+    ingest.containKey = spec.keyPrefix + (spec.path ? ".release and " + spec.keyPrefix + ".path" : ".release");
     DemIngestReport ingestReport;
     Raster dem = ingestDem(spec.dem, ingest, &ingestReport);
     if (dem.epsg() <= 0)

@@ -461,7 +461,7 @@ TEST_F(TerrainDemIngest, ContainKeepsTheFeaturesOrSaysWhichExtentIsValid) {
     for (auto& p : away.ring) p[0] -= 0.1;
     writePolygonsGpkg({away}, 4326, m_dir / "away.gpkg", "release", {});
     opt.contain = {m_dir / "away.gpkg"};
-    expectError<ConfigError>(file, opt, "not inside the DEM's extent");
+    expectError<ConfigError>(file, opt, "outside the DEM's extent");
 }
 
 TEST_F(TerrainDemIngest, DomainOverTheEdgeNodataSaysWhichExtentIsValid) {

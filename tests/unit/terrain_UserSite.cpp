@@ -202,7 +202,9 @@ TEST_F(TerrainUserSite, EveryBadGeometryIsOneErrorNamingTheFile) {
     s.release = dir / "far.geojson";
     std::string e = errorOf(s);
     EXPECT_NE(e.find("far.geojson"), std::string::npos) << e;
-    EXPECT_NE(e.find("lies outside the DEM"), std::string::npos) << e;
+    EXPECT_NE(e.find("outside the DEM"), std::string::npos) << e;
+    EXPECT_EQ(e.find("partly"), std::string::npos) << e;
+    EXPECT_NE(e.find("terrain.site.release"), std::string::npos) << e;
     s.release = dir / "edge.geojson";
     e = errorOf(s);
     EXPECT_NE(e.find("partly outside the DEM"), std::string::npos) << e;
@@ -241,7 +243,9 @@ TEST_F(TerrainUserSite, EveryBadGeometryIsOneErrorNamingTheFile) {
     s.path = dir / "path.geojson";
     e = errorOf(s);
     EXPECT_NE(e.find("path.geojson"), std::string::npos) << e;
-    EXPECT_NE(e.find("leaves the DEM"), std::string::npos) << e;
+    EXPECT_NE(e.find("partly outside the DEM"), std::string::npos) << e;
+    EXPECT_NE(e.find("terrain.site.path"), std::string::npos) << e;
+    EXPECT_EQ(e.find("release.gpkg"), std::string::npos) << e;
 
     // Two thickness inputs at once.
     s = spec;
