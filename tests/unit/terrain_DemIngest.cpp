@@ -501,3 +501,42 @@ TEST_F(TerrainDemIngest, WithoutEdgeNodataContainOnlyChecks) {
     EXPECT_FALSE(with.cropped);
     EXPECT_EQ(with.edgeNodataCells, 0);
 }
+
+TEST_F(TerrainDemIngest, ProjectedDemWithARaggedMarginIsCroppedWithoutResampling) {
+    // A projected DEM whose west margin is ragged (nodata 1 to 3 cells deep, touching the border)
+    // and whose north-east corner is missing: the crop drops them, and keeps the values as read.
+    Raster src = plane();
+    for (int r = 0; r < src.rows(); ++r)
+        for (int c = 0; c < 1 + r % 3; ++c) src.at(c, r) = std::nan("");
+    for (int r = 0; r < 4; ++r)
+        for (int c = 36; c < 40; ++c) src.at(c, r) = std::nan("");
+    src.at(20, 15) = std::nan("");  // an interior hole: filled, not cropped
+    DemIngestReport rep;
+    const fs::path file = write(src, "ragged.tif");
+    const Raster dem = ingestDem(file, {}, &rep);
+    EXPECT_FALSE(rep.reprojected);
+    EXPECT_EQ(rep.cropReason, "edge_nodata");
+    EXPECT_EQ(rep.edgeNodataCells, 10 * 1 + 10 * 2 + 10 * 3 + 16);
+    EXPECT_EQ(rep.filledHoles, 1);
+    EXPECT_EQ(rep.filledCells, 1);
+    // Columns 3..35 over all 30 rows (990 cells) beat columns 3..39 below the corner (37 x 26 = 962).
+    EXPECT_EQ(dem.cols(), 33);
+    EXPECT_EQ(dem.rows(), 30);
+    EXPECT_DOUBLE_EQ(dem.minX(), src.minX() + 3 * 30.0);
+    const Raster asRead = readRaster(file);
+    for (int r = 0; r < dem.rows(); ++r)
+        for (int c = 0; c < dem.cols(); ++c)
+            if (!(c + 3 == 20 && r == 15)) ASSERT_EQ(dem.at(c, r), asRead.at(c + 3, r)) << c << ", " << r;
+    EXPECT_EQ(rep.dataCellsCropped, 40 * 30 - rep.edgeNodataCells - 1 - 33 * 30 + 1);
+
+    // A domain that does not hold the contain features is refused, naming both keys.
+    PolygonFeature f;
+    f.ring = {{src.minX() + 100, src.maxY() - 100}, {src.minX() + 200, src.maxY() - 100}, {src.minX() + 200, src.maxY() - 200}};
+    writePolygonsGpkg({f}, 32648, m_dir / "release.gpkg", "release", {});
+    DemIngestOptions opt;
+    opt.contain = {m_dir / "release.gpkg"};
+    opt.domain = std::array<double, 4>{src.minX() + 300, src.minY(), src.minX() + 900, src.maxY() - 300};
+    const std::string what = expectError<ConfigError>(file, opt, "terrain.ingest.domain");
+    EXPECT_NE(what.find("does not contain the features"), std::string::npos) << what;
+    EXPECT_NE(what.find("terrain.ingest.contain"), std::string::npos) << what;
+}
