@@ -11,6 +11,7 @@
 
 #include "pipeline/Errors.hpp"
 #include "terrain/GdalSupport.hpp"
+#include "terrain/VectorFile.hpp"
 
 namespace rockslide {
 namespace {
@@ -131,50 +132,34 @@ FrictionMap FrictionMap::open(const std::filesystem::path& path, int targetEpsg,
         return map;
     }
     if (ds->GetLayerCount() < 1) throw IoError(f, "holds neither a raster band nor a vector layer", fix);
-    OGRLayer* layer = ds->GetLayer(0);
-    const OGRSpatialReference* srs = layer->GetSpatialRef();
-    if (!srs || srs->IsEmpty()) throw IoError(f, crsFailure(), fix);
-    OGRSpatialReference source(*srs);
-    source.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
-    std::unique_ptr<OGRCoordinateTransformation> ct(OGRCreateCoordinateTransformation(&source, &target));
-    if (!ct) throw IoError(f, "its CRS cannot be transformed to EPSG:" + std::to_string(targetEpsg), fix);
-    const int field = layer->GetLayerDefn()->GetFieldIndex(attribute.c_str());
-    if (field < 0) throw IoError(f, "has no attribute '" + attribute + "'", fix);
-    layer->ResetReading();
-    for (auto& feature : *layer) {
-        OGRGeometry* g = feature->GetGeometryRef();
-        if (!g) continue;
-        if (!feature->IsFieldSetAndNotNull(field))
-            throw IoError(f, fmt::format("feature {} has no '{}' value", feature->GetFID(), attribute), fix);
-        const double mu = feature->GetFieldAsDouble(field);
-        if (!(mu >= 0.0 && mu <= 10.0))
-            throw IoError(f, fmt::format("feature {} has the friction {} (outside [0, 10])", feature->GetFID(), mu), fix);
-        std::unique_ptr<OGRGeometry> copy(g->clone());
-        if (copy->transform(ct.get()) != OGRERR_NONE)
-            throw IoError(f, fmt::format("feature {} cannot be transformed to EPSG:{}", feature->GetFID(), targetEpsg),
-                          fix);
-        const OGRwkbGeometryType type = wkbFlatten(copy->getGeometryType());
-        std::vector<const OGRPolygon*> polygons;
-        if (type == wkbPolygon) {
-            polygons.push_back(copy->toPolygon());
-        } else if (type == wkbMultiPolygon) {
-            for (const OGRPolygon* p : *copy->toMultiPolygon()) polygons.push_back(p);
+    ds.reset();
+    char* targetWkt = nullptr;
+    target.exportToWkt(&targetWkt);
+    const std::string wkt = targetWkt ? targetWkt : "";
+    CPLFree(targetWkt);
+    const VectorLayer layer = readVectorLayer(path, wkt, fix);
+    if (!layer.hasField(attribute)) throw IoError(f, "has no attribute '" + attribute + "'", fix);
+    for (const VectorFeature& vf : layer.features) {
+        const nlohmann::json& v = vf.properties[attribute];
+        if (v.is_null()) throw IoError(f, fmt::format("feature {} has no '{}' value", vf.fid, attribute), fix);
+        if (vf.polygons.empty()) throw IoError(f, fmt::format("feature {} is not a polygon", vf.fid), fix);
+        double mu = std::nan("");
+        if (v.is_number()) {
+            mu = v.get<double>();
         } else {
-            throw IoError(f, fmt::format("feature {} is not a polygon", feature->GetFID()), fix);
+            try {
+                mu = std::stod(v.get<std::string>());
+            } catch (const std::exception&) {
+            }
         }
+        if (!(mu >= 0.0 && mu <= 10.0))
+            throw IoError(f, fmt::format("feature {} has the friction {} (outside [0, 10])", vf.fid, v.dump()), fix);
         Zone z;
         z.mu = mu;
-        OGREnvelope env;
-        copy->getEnvelope(&env);
-        z.minX = env.MinX, z.minY = env.MinY, z.maxX = env.MaxX, z.maxY = env.MaxY;
-        for (const OGRPolygon* p : polygons) {
+        z.minX = vf.minX, z.minY = vf.minY, z.maxX = vf.maxX, z.maxY = vf.maxY;
+        for (const auto& polygon : vf.polygons) {
             z.partStart.push_back(static_cast<int>(z.rings.size()));
-            for (const OGRLinearRing* ring : *p) {
-                std::vector<Pt> r;
-                for (const OGRPoint& pt : *ring) r.push_back({pt.getX(), pt.getY()});
-                if (r.size() > 1 && r.front() == r.back()) r.pop_back();
-                z.rings.push_back(std::move(r));
-            }
+            for (const auto& ring : polygon) z.rings.push_back(ring);
         }
         z.partStart.push_back(static_cast<int>(z.rings.size()));
         map.m_zones.push_back(std::move(z));
