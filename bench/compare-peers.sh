@@ -3,12 +3,12 @@
 # 2 threads, and prints particle-steps/s with the ratios ours/peer for each thread count.
 # The scenario, and what the peer folder must hold: docs/bench-scenario.md.
 # usage: bench/compare-peers.sh [BUILD_DIR] ; PEER_BENCH (the peer benchmark folder, with
-#        run_lammps.sh and run_liggghts.sh; default ../shared/bench), STEPS (20000),
+#        run_lammps.sh and run_liggghts.sh; default bench/peers), STEPS (20000),
 #        THREADS ("1 2"), REPEAT (1), RUNS (1)
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
 build="${1:-$here/build}"
-peer="${PEER_BENCH:-$here/../shared/bench}"
+peer="${PEER_BENCH:-$here/bench/peers}"
 for code in lammps liggghts; do
   if [ ! -x "$peer/run_$code.sh" ]; then
     echo "compare-peers.sh: $peer/run_$code.sh not found: set PEER_BENCH to the peer benchmark folder (docs/bench-scenario.md)" >&2
