@@ -24,7 +24,7 @@ struct AnalysisInputs {
     int epsg = 0;
     double porosity = 0;  // of the source packing (source.h5)
     std::vector<double> radii;
-    std::vector<std::int32_t> part;        // N, 1..3
+    std::vector<std::int32_t> part;        // N, 1..P
     std::vector<double> snapshotTime;      // S
     std::vector<double> snapshotPosition;  // S x N x 3, local frame
     std::vector<double> snapshotVelocity;  // S x N x 3

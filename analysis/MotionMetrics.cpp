@@ -1,6 +1,6 @@
 #include "analysis/MotionMetrics.hpp"
 
-#include "terrain/SiteData.hpp"
+#include "terrain/SiteRelease.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -75,14 +75,15 @@ MotionMetrics computeMotion(const SimulationSeries& s, double durationSpeed) {
         p.stopTime = std::numeric_limits<double>::quiet_NaN();
         m.parts[part] = p;
     }
+    m.partNames = s.partNames;
     if (!s.partSpeedP95.empty() && !s.partReleaseTime.empty()) {
-        if (s.partSpeedP95.size() != T * kRunParts)
-            throw Error("simulation.h5: /series/part_speed_p95 must be T x 3 (T = " +
-                        std::to_string(T) + ")");
-        if (s.partReleaseTime.size() != kRunParts)
-            throw Error("simulation.h5: /parts/release_time must hold 3 release times");
-        for (int part = 1; part <= kRunParts; ++part)
-            m.parts[part].stopTime = partStopTime(s.time, s.partSpeedP95, part, s.partReleaseTime[part - 1], s.stopSpeed);
+        const std::size_t P = s.partReleaseTime.size();
+        if (s.partSpeedP95.size() != T * P)
+            throw Error("simulation.h5: /series/part_speed_p95 must be T x P (T = " + std::to_string(T) +
+                        ", P = " + std::to_string(P) + " release times in /parts/release_time)");
+        for (int part = 1; part <= static_cast<int>(P); ++part)
+            m.parts[part].stopTime =
+                partStopTime(s.time, s.partSpeedP95, part, s.partReleaseTime[static_cast<std::size_t>(part) - 1], s.stopSpeed);
     }
     return m;
 }
@@ -90,7 +91,7 @@ MotionMetrics computeMotion(const SimulationSeries& s, double durationSpeed) {
 nlohmann::json MotionMetrics::toJson() const {
     nlohmann::json parts = nlohmann::json::object();
     for (const auto& [id, p] : this->parts)
-        parts[sourcePartName(id)] = {{"monitors", p.monitors},
+        parts[sitePartName(partNames, id)] = {{"monitors", p.monitors},
                                {"stop_time_s", num(p.stopTime)},
                                {"peak_monitor_speed_m_s", p.peakSpeed},
                                {"peak_monitor_speed_time_s", p.peakTime},

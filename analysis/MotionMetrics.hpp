@@ -12,6 +12,7 @@
 //                    |vx|, |vy|, +vz and -vz of its monitors (the paper's Fig. 14 quantities).
 #include <cstdint>
 #include <map>
+#include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -22,8 +23,9 @@ struct SimulationSeries {
     std::vector<double> time, maxSpeed, meanSpeed, frontPosition;  // T each (front may be empty)
     std::vector<double> monitorVelocity;                           // T x M x 3
     std::vector<std::int32_t> monitorPart;                         // M
-    std::vector<double> partSpeedP95;  // T x 3: 95th-percentile speed of parts I-III (may be empty)
-    std::vector<double> partReleaseTime;  // 3, s (empty: part stop times are NaN)
+    std::vector<double> partSpeedP95;  // T x P: 95th-percentile speed of the parts 1..P (may be empty)
+    std::vector<double> partReleaseTime;  // P, s (empty: part stop times are NaN)
+    std::vector<std::string> partNames;   // names of the parts 1..P (site.json); empty: their numbers
     double stopSpeed = 0;                 // m/s, simulate's stop_speed_m_s
 };
 
@@ -38,7 +40,8 @@ struct MotionMetrics {
     double peakSpeed = 0, peakSpeedTime = 0, duration = 0, endTime = 0;
     double maxFrontPosition = 0, maxFrontPositionTime = 0;  // NaN without a front series
     double stopSpeed = 0;                                   // m/s, of the parts' stop times
-    std::map<int, PartMotion> parts;                        // by part id 1..3
+    std::map<int, PartMotion> parts;                        // by part id 1..P
+    std::vector<std::string> partNames;                     // of ids 1..P (terrain/SiteRelease.hpp's sitePartName)
     nlohmann::json toJson() const;
 };
 

@@ -17,9 +17,7 @@ source:
 simulate:
   end_time_s: 160
   release_times_s: [0, 5, 10]
-  initial_velocity_1: [-0.15, 0.18, -0.18]
-  initial_velocity_2: [-0.26, 0.22, -0.26]
-  initial_velocity_3: [-0.36, 0.21, -0.31]
+  initial_velocities: [[-0.15, 0.18, -0.18], [-0.26, 0.22, -0.26], [-0.36, 0.21, -0.31]]  # parts I, II, III
   frame_y_azimuth_deg: 320
   contact_normal_stiffness_n_per_m: 2.0e11
   contact_shear_stiffness_n_per_m: 2.0e11

@@ -25,12 +25,10 @@ simulate:
   # then, so the run goes on until it has stopped (kinetic energy < 1e-4 of its peak, the
   # stage's stop_kinetic_fraction) or 160 s; the figures still show 115 s.
   end_time_s: 160
-  release_times_s: [0, 5, 10]          # parts I, II, III start 5 s apart
+  release_times_s: [0, 5, 10]          # parts I, II, III start 5 s apart (null: the site's, the same)
   # Table 3 (Shi 2014), the paper's X/Y/Z; +Y points along frame_y_azimuth_deg, +X 90 deg
-  # clockwise from it, Z up.
-  initial_velocity_1: [-0.15, 0.18, -0.18]
-  initial_velocity_2: [-0.26, 0.22, -0.26]
-  initial_velocity_3: [-0.36, 0.21, -0.31]
+  # clockwise from it, Z up (the site's own, null, are the same values east/north/up).
+  initial_velocities: [[-0.15, 0.18, -0.18], [-0.26, 0.22, -0.26], [-0.36, 0.21, -0.31]]  # parts I, II, III
   frame_y_azimuth_deg: 320             # the dip direction of the slip plane
   contact_normal_stiffness_n_per_m: 2.0e11   # 2e8 kN/m (best fit)
   contact_shear_stiffness_n_per_m: 2.0e11

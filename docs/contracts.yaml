@@ -18,7 +18,9 @@
 description: >-
   What each stage of a run writes to its folder (`outputs/<run>/<stage>/`, a link to
   `outputs/.stages/<stage>-<key>/`). Inside the code all quantities are SI; so are the files.
-  Indices are 0-based. Source parts are numbered 1, 2, 3 for the paper's I, II, III.
+  Indices are 0-based. Source parts are numbered 1..P, any P >= 1, without gaps (P, the largest
+  id in source.h5's /particles/part; names in terrain.site's site.json, release.parts):
+  Wenjiagou's 1, 2, 3 are the paper's I, II, III.
 
 frames:
   local: >-
@@ -190,18 +192,19 @@ stages:
             keys:
               parts:
                 type: array
-                description: one entry per part, I to III
+                description: "one entry per source part, ids 1..P without gaps (any P >= 1; Wenjiagou: I, II, III)"
                 items:
                   type: object
                   keys:
-                    part: {type: integer, description: "1, 2, 3"}
-                    name: {type: string, description: "I, II, III"}
+                    part: {type: integer, description: "the part's id, 1..P"}
+                    name: {type: string, description: "the part's name in figures and metrics (Wenjiagou I, II, III; the chute the same)"}
                     area_m2: {type: number, units: m^2, description: plan area of the part's raster cells}
                     polygon_area_m2: {type: number, units: m^2, description: plan area of its polygon}
                     volume_m3: {type: number, units: m^3, description: its volume (thickness raster)}
                     mean_vertical_thickness_m: {type: number, units: m, description: volume / area}
-                    release_time_s: {type: number, units: s, description: when it is released}
-                    initial_velocity_m_s: {type: array, length: 3, units: m/s, description: "its velocity at release in the paper's X, Y, Z (Table 3)"}
+                    release_time_s: {type: number, units: s, description: "when it is released (simulate.release_times_s null uses it)"}
+                    initial_velocity_m_s: {type: array, length: 3, units: m/s, description: "its velocity at release, east, north, up (simulate.initial_velocities null uses it; Wenjiagou: Table 3's paper X/Y/Z turned to east/north/up with +Y at 320 deg)"}
+                    monitors: {type: integer, description: "its monitoring particles (source.monitors null uses it; Wenjiagou 15, 16, 25)"}
                     polygon: {type: array, units: m, description: "its outline as [easting, northing] vertices (crs)"}
           surface_ids: {type: object, open: true, description: "surface class name -> id, as in surface_ids.tif and mesh.h5"}
           parameters: {type: object, open: true, description: "the generator's parameters (kind-specific)"}
@@ -346,7 +349,7 @@ stages:
         datasets:
           /particles/position: {type: float64, shape: [n, 3], units: m, frame: local, description: "packed particle centres (x, y, z), local frame"}
           /particles/radius: {type: float64, shape: [n], units: m, frame: "-", description: particle radii}
-          /particles/part: {type: int32, shape: [n], units: "1", frame: "-", description: "source part of each particle (1 = I, 2 = II, 3 = III)"}
+          /particles/part: {type: int32, shape: [n], units: "1", frame: "-", description: "source part of each particle, 1..P (site.json's release.parts; Wenjiagou 1 = I, 2 = II, 3 = III)"}
           /particles/monitor: {type: int32, shape: [n], units: "1", frame: "-", description: "0, or the monitoring point's number within its part (1-based)"}
           /bonds/pairs: {type: int32, shape: [b, 2], units: "1", frame: "-", description: "the two particle indices (0-based) of each parallel bond"}
       source.json:
@@ -363,7 +366,7 @@ stages:
           solid_volume_m3: {type: number, units: m^3, description: the spheres' volume}
           radius_min_m: {type: number, units: m, description: smallest radius}
           radius_max_m: {type: number, units: m, description: largest radius}
-          particles_per_part: {type: array, length: 3, description: "particles in parts I, II, III"}
+          particles_per_part: {type: array, description: "particles in each source part 1..P"}
           growth_steps: {type: integer, description: radius growth steps of the packing}
           relaxation_sweeps: {type: integer, description: overlap relaxation sweeps of the packing}
           origin_x: {type: number, units: m, description: "easting of the local frame's origin (crs)"}
@@ -387,7 +390,7 @@ stages:
           timestep_s: {units: s, description: "the integration timestep at the end (it follows the state, simulate.timestep_update_interval_steps)"}
         datasets:
           /particles/radius: {type: float64, shape: [n], units: m, frame: "-", description: particle radii}
-          /particles/part: {type: int32, shape: [n], units: "1", frame: "-", description: "source part of each particle (1 = I, 2 = II, 3 = III)"}
+          /particles/part: {type: int32, shape: [n], units: "1", frame: "-", description: "source part of each particle, 1..P (site.json's release.parts; Wenjiagou 1 = I, 2 = II, 3 = III)"}
           /particles/density: {type: float64, shape: [n], units: kg/m^3, frame: "-", description: particle densities}
           /monitors/ids: {type: int32, shape: [M], units: "1", frame: "-", description: "the particle index (0-based) of each monitoring point, by part, then by number"}
           /monitors/part: {type: int32, shape: [M], units: "1", frame: "-", description: "the source part of each monitoring point"}
@@ -401,7 +404,7 @@ stages:
           /series/monitor_velocity: {type: float64, shape: [T, M, 3], units: m/s, frame: local, description: "each monitoring point's velocity (east, north, up)"}
           /series/monitor_velocity_paper: {type: float64, shape: [T, M, 3], units: m/s, frame: paper, description: "each monitoring point's velocity in the paper's X, Y, Z"}
           /series/broken_bonds: {type: float64, shape: [T], units: "1", frame: "-", description: number of bonds broken so far}
-          /series/broken_bonds_by_part: {type: float64, shape: [T, 3], units: "1", frame: "-", description: "number of bonds broken so far in parts I, II, III"}
+          /series/broken_bonds_by_part: {type: float64, shape: [T, P], units: "1", frame: "-", description: "number of bonds broken so far in each source part"}
           /series/kinetic_energy: {type: float64, shape: [T], units: J, frame: "-", description: "kinetic energy, translational plus rotational"}
           /series/potential_energy: {type: float64, shape: [T], units: J, frame: local, description: "gravitational potential energy, -m g . x summed (zero at the local origin)"}
           /series/elastic_energy: {type: float64, shape: [T], units: J, frame: "-", description: energy stored in contact and bond springs}
@@ -410,18 +413,18 @@ stages:
           /series/max_speed: {type: float64, shape: [T], units: m/s, frame: "-", description: the fastest particle's speed}
           /series/mean_speed: {type: float64, shape: [T], units: m/s, frame: "-", description: mean particle speed}
           /series/front_position: {type: float64, shape: [T], units: m, frame: path, description: "the front: 99th percentile of the particles' chainage along the path; NaN without a path"}
-          /series/part_speed_p95: {type: float64, shape: [T, 3], units: m/s, frame: "-", description: "95th percentile of the particle speeds in parts I, II, III"}
-          /parts/release_time: {type: float64, shape: [3], units: s, frame: "-", description: "release time of parts I, II, III"}
+          /series/part_speed_p95: {type: float64, shape: [T, P], units: m/s, frame: "-", description: "95th percentile of the particle speeds in each source part"}
+          /parts/release_time: {type: float64, shape: [P], units: s, frame: "-", description: "release time of each source part (1..P)"}
           /series/entrained_volume: {type: float64, shape: [T], units: m^3, frame: "-", description: "bulk volume entrained from the bed so far (basal entrainment)", when: simulate.entrainment_growth_rate_per_m is above 0}
           /series/dissipated_entrainment: {type: float64, shape: [T], units: J, frame: "-", description: "energy dissipated so far bringing entrained bed material up to the flow's velocity", when: simulate.entrainment_growth_rate_per_m is above 0}
           /series/supplied_entrainment: {type: float64, shape: [T], units: J, frame: "-", description: "potential energy brought in so far by entrained mass, -dm g . x at the eroding particle (the budget subtracts it)", when: simulate.entrainment_growth_rate_per_m is above 0}
           /snapshots/volume_factor: {type: float64, shape: [S, n], units: "1", frame: "-", description: "each particle's carried volume over its sphere's volume (1 at the start; grows with entrainment)", when: simulate.entrainment_growth_rate_per_m is above 0}
           /parts/stop_time:
             type: float64
-            shape: [3]
+            shape: [P]
             units: s
             frame: "-"
-            description: "stop time of parts I, II, III (see the definition attribute); NaN: still moving at the end, or never moved"
+            description: "stop time of each source part (see the definition attribute); NaN: still moving at the end, or never moved"
             attributes: {stop_speed_m_s: "m/s, the speed threshold of the definition", definition: "the stop time's definition in words"}
       friction_applied.tif: {format: geotiff, units: "1", frame: crs, description: "the ball-wall friction coefficient applied: each cell the friction of the wall triangle under its centre (the map's area-weighted average over the triangle, the surface's friction where the map has none)", when: simulate.wall_friction_map is given}
       erosion_depth.tif: {format: geotiff, units: m, frame: crs, description: "depth eroded from the bed per DEM cell by basal entrainment (the wall mesh itself is not lowered)", when: simulate.entrainment_growth_rate_per_m is above 0}
@@ -433,11 +436,9 @@ stages:
           peak_speed_time_s: {type: number, units: s, description: when it occurred}
           part_stop_time_s:
             type: object
-            description: "when each part stopped: the first sample after its release from which its 95th-percentile speed stays below simulate.stop_speed_m_s; null if still moving at the end"
-            keys:
-              I: {type: number|null, units: s, description: part I}
-              II: {type: number|null, units: s, description: part II}
-              III: {type: number|null, units: s, description: part III}
+            open: true
+            description: "when each part stopped, by its name (site.json's release.parts[].name: I, II, III for Wenjiagou): the first sample after its release from which its 95th-percentile speed stays below simulate.stop_speed_m_s; null if still moving at the end, or never released"
+            values: {type: number|null, units: s, description: the part's stop time}
           bonds: {type: integer, description: number of parallel bonds}
           bonds_broken: {type: integer, description: bonds broken by the end}
           bonds_broken_tension: {type: integer, description: of which in tension}
@@ -631,7 +632,7 @@ stages:
               parts:
                 type: object
                 open: true
-                description: "per source part, by its name (I, II, III)"
+                description: "per source part, by its name (site.json's release.parts[].name: I, II, III for Wenjiagou)"
                 values:
                   type: object
                   keys:
@@ -706,7 +707,7 @@ stages:
           /time: {type: float64, shape: [S], units: s, frame: "-", description: simulated time of each snapshot}
           /grid/speed: {type: float32, shape: [S, R, C], units: m/s, frame: grid, description: "volume-weighted mean particle speed per DEM cell at each snapshot (row 0 north); 0 where none"}
           /particles/speed: {type: float32, shape: [S, n], units: m/s, frame: "-", description: "every particle's speed at each snapshot", when: "analyse.particle_speeds is true (the default)"}
-          /particles/part: {type: int32, shape: [n], units: "1", frame: "-", description: "source part of each particle (1 = I, 2 = II, 3 = III)", when: "analyse.particle_speeds is true (the default)"}
+          /particles/part: {type: int32, shape: [n], units: "1", frame: "-", description: "source part of each particle, 1..P (site.json's release.parts; Wenjiagou 1 = I, 2 = II, 3 = III)", when: "analyse.particle_speeds is true (the default)"}
       table4.md: {format: md, description: "this run's line in the form of the paper's Table 4, beside the paper's row for the same wall friction and the field values (Wenjiagou only)"}
       table4.csv:
         format: csv

@@ -204,18 +204,20 @@ RgbImage renderMonitorVelocity(const MonitorSeries& s, const FigureOptions& opt)
                     hi[c] = std::max(hi[c], v);
                 }
             }
-    ChartFigure fig(opt, 3, 3, opt.title.empty() ? "Velocity of the monitoring points" : opt.title,
+    // One row per part 1..P (P the largest part id of a monitor).
+    const int partCount = std::max(1, *std::max_element(s.part.begin(), s.part.end()));
+    ChartFigure fig(opt, 3, partCount, opt.title.empty() ? "Velocity of the monitoring points" : opt.title,
                     s.frameNote);
     const char* comp[3] = {"X", "Y", "Z"};
     const int fs = fontPx(opt.height, 18);
-    for (int part = 1; part <= 3; ++part) {
+    for (int part = 1; part <= partCount; ++part) {
         std::vector<std::size_t> mons;
         for (std::size_t m = 0; m < M; ++m)
             if (s.part[m] == part) mons.push_back(m);
         for (int c = 0; c < 3; ++c) {
             auto* chart = fig.chart((part - 1) * 3 + c);
             styleChart(chart,
-                       "Part " + partName(part) + ": v" + std::string(1, char('x' + c)) + " (" +
+                       "Part " + partName(opt, part) + ": v" + std::string(1, char('x' + c)) + " (" +
                            std::to_string(mons.size()) + " points)",
                        fontPx(opt.height, 20));
             std::vector<double> mean(T, 0.0);
@@ -230,7 +232,7 @@ RgbImage renderMonitorVelocity(const MonitorSeries& s, const FigureOptions& opt)
             }
             if (!mons.empty())
                 addLine(chart, s.time, mean, "mean", {{0, 0, 0}, 2.2 * opt.height / 1200.0 + 0.4});
-            styleAxis(chart->GetAxis(vtkAxis::BOTTOM), part == 3 ? "Time (s)" : "", fs);
+            styleAxis(chart->GetAxis(vtkAxis::BOTTOM), part == partCount ? "Time (s)" : "", fs);
             styleAxis(chart->GetAxis(vtkAxis::LEFT), std::string(comp[c]) + " velocity (m/s)", fs);
             fixRange(chart->GetAxis(vtkAxis::BOTTOM), s.time.front(), s.time.back());
             const double pad = 0.05 * (hi[c] - lo[c]);
@@ -247,8 +249,9 @@ RgbImage renderBrokenBonds(const BondSeries& s, const FigureOptions& opt) {
     const std::size_t T = s.time.size();
     if (T < 2 || s.broken.size() != T)
         throw Error(what + ": needs matching time and broken-bond series (>= 2 samples)");
-    if (!s.brokenByPart.empty() && s.brokenByPart.size() != T * 3)
-        throw Error(what + ": broken bonds by part must hold T x 3 values");
+    const std::size_t P = s.brokenByPart.size() / T;
+    if (!s.brokenByPart.empty() && (P == 0 || s.brokenByPart.size() != T * P))
+        throw Error(what + ": broken bonds by part must hold T x P values (P parts)");
     std::string title = opt.title.empty() ? "Broken parallel bonds" : opt.title;
     if (s.totalBonds > 0 && opt.title.empty())
         title += " (of " + formatNumber(s.totalBonds, 0) + " bonds)";
@@ -256,11 +259,12 @@ RgbImage renderBrokenBonds(const BondSeries& s, const FigureOptions& opt) {
     auto* chart = fig.chart(0);
     const int fs = fontPx(opt.height, 24);
     if (!s.brokenByPart.empty())
-        for (int p = 0; p < 3; ++p) {
+        for (std::size_t p = 0; p < P; ++p) {
             std::vector<double> y(T);
-            for (std::size_t t = 0; t < T; ++t) y[t] = s.brokenByPart[t * 3 + p];
-            addLine(chart, s.time, y, "Part " + partName(p + 1),
-                    {partColour(p + 1), 2.5 * opt.height / 1200.0 + 0.5});
+            for (std::size_t t = 0; t < T; ++t) y[t] = s.brokenByPart[t * P + p];
+            const int id = static_cast<int>(p) + 1;
+            addLine(chart, s.time, y, "Part " + partName(opt, id),
+                    {partColour(id), 2.5 * opt.height / 1200.0 + 0.5});
         }
     // Dashed, so a part whose line coincides with the total (the only part moving) stays visible.
     addLine(chart, s.time, s.broken, "Total", {{0, 0, 0}, 3.0 * opt.height / 1200.0 + 0.5, vtkPen::DASH_LINE});

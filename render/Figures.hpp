@@ -20,6 +20,9 @@ struct FigureOptions {
     int width = 1600;  // pixels
     int height = 1200;
     std::string title;  // empty: the figure's default title
+    // Names of the source parts 1..P in legends and titles (site.json's release.parts); empty:
+    // I, II, III for 1..3, else the number.
+    std::vector<std::string> partNames;
 };
 
 struct ProfileTrack {
@@ -49,7 +52,7 @@ struct ParticleFrame {
     std::vector<Eigen::Vector3d> velocity;
 };
 
-// Monitor velocities: time (T), part of each monitor (M, 1..3), velocity T x M x 3 (m/s).
+// Monitor velocities: time (T), part of each monitor (M, 1..P), velocity T x M x 3 (m/s).
 struct MonitorSeries {
     std::vector<double> time;
     std::vector<int> part;
@@ -57,7 +60,7 @@ struct MonitorSeries {
     std::string frameNote;  // what X, Y, Z mean, shown under the title (empty: nothing)
 };
 
-// Broken parallel bonds against time: total (T) and, optionally, by part (T x 3).
+// Broken parallel bonds against time: total (T) and, optionally, by part (T x P).
 struct BondSeries {
     std::vector<double> time;
     std::vector<double> broken;
@@ -65,7 +68,7 @@ struct BondSeries {
     double totalBonds = 0;  // for the percentage axis note; 0 = unknown
 };
 
-// Fig. 5: source parts I/II/III (red/green/purple), the profile lines and the travel path
+// Fig. 5: source parts 1..P (I/II/III red/green/purple, then detail/VtkFigure's palette), the profile lines and the travel path
 // (crown -> deposit; may be empty) over a hillshade. `parts` holds the part id per cell
 // (0 = none) on any grid covering the DEM.
 RgbImage renderSourcePartsMap(const Raster& dem, const Raster& parts,
@@ -97,7 +100,7 @@ RgbImage renderDeposit3d(const TriMesh& terrain, const std::vector<DepositVarian
 RgbImage renderProfiles(const std::vector<ProfilePanel>& panels,
                         const std::vector<std::string>& variantLabels, const FigureOptions& opt);
 
-// Fig. 12: positions of parts I/II/III (red/green/purple) at each frame's time, one panel each.
+// Fig. 12: positions of the parts 1..P (I/II/III red/green/purple) at each frame's time, one panel each.
 RgbImage renderPartPositions(const Raster& dem, const std::vector<int>& part,
                              const std::vector<ParticleFrame>& frames, const FigureOptions& opt);
 

@@ -291,15 +291,20 @@ RgbImage renderSourcePartsMap(const Raster& dem, const Raster& parts,
 
     // Part colours blended over the relief; the area of each part from its cell count.
     auto colours = hillshadeColours(illumination(dem).data());
-    double area[4] = {0, 0, 0, 0};
+    // Parts 1..P, P the largest id in the raster.
+    int partCount = 0;
     for (int r = 0; r < parts.rows(); ++r)
         for (int c = 0; c < parts.cols(); ++c) {
             const double v = parts.at(c, r);
-            if (std::isfinite(v) && v >= 1 && v <= 3)
-                area[int(std::lround(v))] += parts.cellSize() * parts.cellSize();
+            if (std::isfinite(v) && v >= 0.5) partCount = std::max(partCount, int(std::lround(v)));
         }
-    if (area[1] + area[2] + area[3] <= 0)
-        throw Error(what + ": the source-parts raster holds no cell of part 1, 2 or 3");
+    if (partCount == 0) throw Error(what + ": the source-parts raster holds no cell of a part (ids 1..P)");
+    std::vector<double> area(static_cast<std::size_t>(partCount) + 1, 0.0);
+    for (int r = 0; r < parts.rows(); ++r)
+        for (int c = 0; c < parts.cols(); ++c) {
+            const double v = parts.at(c, r);
+            if (std::isfinite(v) && v >= 0.5) area[static_cast<std::size_t>(std::lround(v))] += parts.cellSize() * parts.cellSize();
+        }
     for (int r = 0; r < dem.rows(); ++r)
         for (int c = 0; c < dem.cols(); ++c) {
             const double x = dem.cellCenterX(c), y = dem.cellCenterY(r);
@@ -309,7 +314,7 @@ RgbImage renderSourcePartsMap(const Raster& dem, const Raster& parts,
             const int pr =
                 std::clamp(int((parts.originY() - y) / parts.cellSize()), 0, parts.rows() - 1);
             const double v = parts.at(pc, pr);
-            if (!std::isfinite(v) || v < 1 || v > 3) continue;
+            if (!std::isfinite(v) || v < 0.5) continue;
             auto& px = colours[static_cast<std::size_t>(r) * dem.cols() + c];
             px = blendOverRelief(px, partColour(int(std::lround(v))), 0.75);
         }
@@ -377,10 +382,10 @@ RgbImage renderSourcePartsMap(const Raster& dem, const Raster& parts,
 
     const int lfs = fontPx(opt.height, 22);
     std::vector<std::pair<std::string, Rgb>> legend;
-    for (int k = 1; k <= 3; ++k)
-        legend.push_back(
-            {"Part " + partName(k) + "  (" + formatNumber(area[k] / 1e6, 3) + " km\xc2\xb2)",
-             partColour(k)});
+    for (int k = 1; k <= partCount; ++k)
+        legend.push_back({"Part " + partName(opt, k) + "  (" +
+                              formatNumber(area[static_cast<std::size_t>(k)] / 1e6, 3) + " km\xc2\xb2)",
+                          partColour(k)});
     addText(frame, "Source", kSideStrip + 0.01, 0.86, lfs, true, 0);
     addLegend(frame, legend, kSideStrip + 0.01, 0.84, lfs, opt.height);
     addText(frame, "\xe2\x80\x94  profile line", kSideStrip + 0.01, 0.62, lfs, false, 0);
@@ -529,12 +534,13 @@ RgbImage renderPartPositions(const Raster& dem, const std::vector<int>& part,
                         timeLabel(f.time) + " has " + std::to_string(f.position.size()) +
                         " particles");
     const int height = opt.height;
+    const int partCount = part.empty() ? 0 : std::max(0, *std::max_element(part.begin(), part.end()));
     return particlePanels(
         dem, frames, opt, "Positions of the sliding mass",
         [&](const ParticleFrame&, std::size_t k) { return partColour(part[k]); },
         [&](vtkRenderer* frame) {
             std::vector<std::pair<std::string, Rgb>> legend;
-            for (int k = 1; k <= 3; ++k) legend.push_back({"Part " + partName(k), partColour(k)});
+            for (int k = 1; k <= partCount; ++k) legend.push_back({"Part " + partName(opt, k), partColour(k)});
             addLegend(frame, legend, kSideStrip + 0.02, 0.85, fontPx(height, 22), height);
         },
         what);

@@ -14,7 +14,7 @@ namespace rockslide {
 
 struct ParticleAttributes {
     std::vector<double> radius;  // m
-    std::vector<int> part;       // 1..3
+    std::vector<int> part;       // 1..P
 };
 
 // Bonds between particle pairs; breakTime NaN = never broke (s).

@@ -10,7 +10,7 @@
 
 #include "dem/MeshSurface.hpp"
 #include "pipeline/Log.hpp"
-#include "run/PaperFrame.hpp"
+#include "terrain/PaperFrame.hpp"
 #include "terrain/TriMesh.hpp"
 
 namespace rockslide {
@@ -28,8 +28,12 @@ const char* const kSeriesCheckpoint = "recorder.bin";
 
 AvalancheRun::AvalancheRun(SourceParticles source, dem::WallMesh mesh, Polyline path, AvalancheSettings settings)
     : m_source(std::move(source)), m_mesh(std::move(mesh)), m_path(std::move(path)), m_settings(std::move(settings)) {
-    for (int g = 0; g < kRunParts; ++g)
-        m_releaseVelocity[g] = paperToLocal(m_settings.releaseVelocityPaper[g], m_settings.frameYAzimuthDeg);
+    m_parts = sourcePartCount(m_source.part);
+    if (m_settings.releaseTime.size() != static_cast<std::size_t>(m_parts) ||
+        m_settings.releaseVelocity.size() != static_cast<std::size_t>(m_parts))
+        throw Error(fmt::format("the source has {} part(s) but the run has {} release time(s) and {} release "
+                                "velocit(ies): one of each per part",
+                                m_parts, m_settings.releaseTime.size(), m_settings.releaseVelocity.size()));
     std::vector<std::pair<int, std::int32_t>> monitors;
     for (std::size_t i = 0; i < m_source.size(); ++i)
         if (m_source.monitor[i] > 0) monitors.emplace_back(m_source.monitor[i], static_cast<std::int32_t>(i));
@@ -170,14 +174,15 @@ bool AvalancheRun::start(const std::filesystem::path& checkpointDir) {
         m_entrainment = mod.get();
         m_sim->addModule(std::move(mod));
     }
-    for (int g = 1; g <= kRunParts; ++g) m_sim->setGroupFixed(g, true);
+    for (int g = 1; g <= m_parts; ++g) m_sim->setGroupFixed(g, true);
     m_series = RunSeries{};
+    m_series.released.assign(static_cast<std::size_t>(m_parts), false);
     m_stoppedEarly = false;
     if (hasCheckpoint(checkpointDir)) {
         m_sim->loadCheckpoint(checkpointDir / kEngineCheckpoint);
         m_series.load(checkpointDir / kSeriesCheckpoint);
-        for (int g = 0; g < kRunParts; ++g)
-            if (m_series.released[g]) m_sim->setGroupFixed(g + 1, false);
+        for (int g = 0; g < m_parts; ++g)
+            if (m_series.released[static_cast<std::size_t>(g)]) m_sim->setGroupFixed(g + 1, false);
         log::info("simulate: resumed at t = {:.2f} s", m_sim->time());
         return true;
     }
@@ -205,15 +210,17 @@ void AvalancheRun::checkLost() const {
 
 void AvalancheRun::releaseDue() {
     dem::Simulation& sim = *m_sim;
-    for (int g = 0; g < kRunParts; ++g)
-        if (!m_series.released[g] && sim.time() >= m_settings.releaseTime[g] - 1e-9) {
+    for (int g = 0; g < m_parts; ++g) {
+        const auto k = static_cast<std::size_t>(g);
+        if (!m_series.released[k] && sim.time() >= m_settings.releaseTime[k] - 1e-9) {
             sim.setGroupFixed(g + 1, false);
             auto vel = sim.velocities();
             for (std::size_t i = 0; i < m_source.size(); ++i)
-                if (m_source.part[i] == g + 1) vel[i] = m_releaseVelocity[g];
-            m_series.released[g] = true;
+                if (m_source.part[i] == g + 1) vel[i] = m_settings.releaseVelocity[k];
+            m_series.released[k] = true;
             log::info("simulate: part {} released at t = {:.2f} s", g + 1, sim.time());
         }
+    }
 }
 
 void AvalancheRun::record() {
@@ -232,9 +239,9 @@ void AvalancheRun::record() {
         }
     }
     const auto& bs = m_bonds->bonds();
-    std::array<double, kRunParts> byPart{0, 0, 0};
+    std::vector<double> byPart(static_cast<std::size_t>(m_parts), 0.0);
     for (const auto& b : bs.bonds())
-        if (b.mode != dem::BondMode::Intact) byPart[std::clamp(m_source.part[b.a], 1, kRunParts) - 1] += 1;
+        if (b.mode != dem::BondMode::Intact) byPart[static_cast<std::size_t>(std::clamp(m_source.part[b.a], 1, m_parts) - 1)] += 1;
     s.broken.push_back(static_cast<double>(bs.brokenCount()));
     for (double c : byPart) s.brokenByPart.push_back(c);
     const dem::EnergyReport en = sim.energy();
@@ -261,7 +268,7 @@ void AvalancheRun::record() {
     s.maxSpeed.push_back(vmax);
     s.meanSpeed.push_back(vsum / static_cast<double>(n));
     s.front.push_back(frontPosition(sim.positions(), m_path));
-    for (double q : partSpeedP95(speeds, m_source.part)) s.partP95.push_back(q);
+    for (double q : partSpeedP95(speeds, m_source.part, m_parts)) s.partP95.push_back(q);
     const double lastRelease = *std::max_element(m_settings.releaseTime.begin(), m_settings.releaseTime.end());
     if (t > lastRelease) s.peakKinetic = std::max(s.peakKinetic, en.kinetic());
 }
@@ -328,9 +335,10 @@ void AvalancheRun::run(const std::function<void(double)>& progress) {
 
 bool AvalancheRun::partsStoppedFor(double hold) const {
     const RunSeries& s = m_series;
-    for (int g = 0; g < kRunParts; ++g) {
+    for (int g = 0; g < m_parts; ++g) {
         // NaN (still moving, or never moved) compares false: no stop.
-        const double t = partStopTime(s.time, s.partP95, g + 1, m_settings.releaseTime[g], m_settings.stopSpeed);
+        const double t = partStopTime(s.time, s.partP95, g + 1, m_settings.releaseTime[static_cast<std::size_t>(g)],
+                                      m_settings.stopSpeed);
         if (!(t <= m_sim->time() - hold + 1e-9)) return false;
     }
     return true;
@@ -343,8 +351,9 @@ RunSummary AvalancheRun::summary() const {
     const auto peak = std::max_element(s.maxSpeed.begin(), s.maxSpeed.end());
     r.peakSpeed = *peak;
     r.peakSpeedTime = s.time[static_cast<std::size_t>(peak - s.maxSpeed.begin())];
-    for (int g = 0; g < kRunParts; ++g)
-        r.partStopTime[g] = partStopTime(s.time, s.partP95, g + 1, m_settings.releaseTime[g], m_settings.stopSpeed);
+    for (int g = 0; g < m_parts; ++g)
+        r.partStopTime.push_back(
+            partStopTime(s.time, s.partP95, g + 1, m_settings.releaseTime[static_cast<std::size_t>(g)], m_settings.stopSpeed));
     r.bonds = bs.size();
     r.bondsBroken = bs.brokenCount();
     std::size_t by20 = 0;
@@ -404,7 +413,7 @@ SimulationFile AvalancheRun::toFile() const {
     f.partSpeedP95 = s.partP95;
     f.partReleaseTime.assign(m_settings.releaseTime.begin(), m_settings.releaseTime.end());
     const RunSummary r = summary();
-    f.partStopTime.assign(r.partStopTime.begin(), r.partStopTime.end());
+    f.partStopTime = r.partStopTime;
     f.stopSpeed = m_settings.stopSpeed;
     return f;
 }

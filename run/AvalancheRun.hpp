@@ -59,10 +59,10 @@ struct AvalancheSettings {
     std::int64_t timestepUpdateInterval = 0;
     int threads = 0;                    // 0: the OpenMP default
     double maxSpeed = 400.0;            // m/s, a faster particle is an error
-    // Staged release of parts I, II, III.
-    std::array<double, kRunParts> releaseTime{0.0, 5.0, 10.0};  // s
-    std::array<dem::Vec3, kRunParts> releaseVelocityPaper{};    // m/s, the paper's X/Y/Z
-    double frameYAzimuthDeg = 320.0;    // of the paper frame's +Y
+    // Staged release of the source parts 1..P: one entry per part (index part - 1).
+    std::vector<double> releaseTime{0.0, 5.0, 10.0};  // s
+    std::vector<dem::Vec3> releaseVelocity = std::vector<dem::Vec3>(3, dem::Vec3::Zero());  // m/s at release, east/north/up
+    double frameYAzimuthDeg = 320.0;    // of the paper frame's +Y (the recorded paper-frame monitor velocities)
     // Schedule.
     double endTime = 115.0;             // s
     double seriesInterval = 0.1;        // s
@@ -101,7 +101,7 @@ struct SettleReport {
 // The headline numbers of a finished run.
 struct RunSummary {
     double peakSpeed = 0, peakSpeedTime = 0;            // m/s, s (of /series/max_speed)
-    std::array<double, kRunParts> partStopTime{};       // s; NaN while still moving
+    std::vector<double> partStopTime;                   // s, per part; NaN while still moving
     std::size_t bonds = 0, bondsBroken = 0, bondsBrokenTension = 0;
     double bondsBrokenFraction20s = 0;                  // broken by t = 20 s / all bonds
     std::size_t particlesLost = 0;
@@ -113,6 +113,8 @@ struct RunSummary {
 class AvalancheRun {
 public:
     // `path` is the travel path in the local frame (the front is measured along it; may be empty).
+    // Throws Error when the source's part ids are not 1..P without gaps, or the settings' release
+    // times or velocities are not P long.
     AvalancheRun(SourceParticles source, dem::WallMesh mesh, Polyline path, AvalancheSettings settings);
     ~AvalancheRun();
 
@@ -147,6 +149,7 @@ public:
     const dem::ParallelBonds& bonds() const { return m_bonds->bonds(); }
     const dem::EntrainmentModule* entrainment() const { return m_entrainment; }  // null when off
     const AvalancheSettings& settings() const { return m_settings; }
+    int parts() const { return m_parts; }  // P, the source's parts
     RunSummary summary() const;
     // Everything simulation.h5 holds, for writeSimulationFile.
     SimulationFile toFile() const;
@@ -166,7 +169,7 @@ private:
     dem::WallMesh m_mesh;
     Polyline m_path;
     AvalancheSettings m_settings;
-    std::array<dem::Vec3, kRunParts> m_releaseVelocity{};  // local frame
+    int m_parts = 0;
     std::vector<std::int32_t> m_monitorIds, m_monitorPart;  // in monitor order
     std::unique_ptr<dem::Simulation> m_sim;
     dem::ParallelBondModule* m_bonds = nullptr;  // owned by m_sim

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <string>
 
 #include "pipeline/Errors.hpp"
 
@@ -22,21 +23,41 @@ double frontPosition(std::span<const dem::Vec3> positions, const Polyline& path)
     return rankQuantile(chainage, kFrontQuantile);
 }
 
-std::array<double, kRunParts> partSpeedP95(std::span<const double> speeds, std::span<const std::int32_t> part) {
+int sourcePartCount(std::span<const std::int32_t> part) {
+    std::int32_t n = 0;
+    for (const std::int32_t p : part) {
+        if (p < 1) throw Error("part id " + std::to_string(p) + ": the source's part ids are 1..N");
+        n = std::max(n, p);
+    }
+    std::vector<char> seen(static_cast<std::size_t>(n) + 1, 0);
+    for (const std::int32_t p : part) seen[static_cast<std::size_t>(p)] = 1;
+    for (std::int32_t p = 1; p <= n; ++p)
+        if (!seen[static_cast<std::size_t>(p)])
+            throw Error("the part ids run to " + std::to_string(n) + " but part " + std::to_string(p) +
+                        " has no particle (the parts must be 1..N without gaps)");
+    return n;
+}
+
+std::vector<double> partSpeedP95(std::span<const double> speeds, std::span<const std::int32_t> part, int parts) {
     if (speeds.size() != part.size()) throw Error("partSpeedP95: speeds and parts differ in length");
-    std::array<std::vector<double>, kRunParts> byPart;
-    for (std::size_t i = 0; i < speeds.size(); ++i) byPart[std::clamp(part[i], 1, kRunParts) - 1].push_back(speeds[i]);
-    std::array<double, kRunParts> q{};
-    for (int g = 0; g < kRunParts; ++g) q[g] = byPart[g].empty() ? 0.0 : rankQuantile(byPart[g], kPartSpeedQuantile);
+    if (parts < 1) throw Error("partSpeedP95: a source has at least one part");
+    std::vector<std::vector<double>> byPart(static_cast<std::size_t>(parts));
+    for (std::size_t i = 0; i < speeds.size(); ++i)
+        byPart[static_cast<std::size_t>(std::clamp(part[i], 1, parts) - 1)].push_back(speeds[i]);
+    std::vector<double> q(static_cast<std::size_t>(parts), 0.0);
+    for (std::size_t g = 0; g < q.size(); ++g) q[g] = byPart[g].empty() ? 0.0 : rankQuantile(byPart[g], kPartSpeedQuantile);
     return q;
 }
 
 double partStopTime(const std::vector<double>& time, const std::vector<double>& p95, int part, double releaseTime,
                     double stopSpeed) {
     const std::size_t T = time.size();
-    if (p95.size() != T * kRunParts) throw Error("partStopTime: the part speed series is not T x 3");
-    if (part < 1 || part > kRunParts) throw Error("partStopTime: part ids are 1..3");
-    const auto speed = [&](std::size_t k) { return p95[k * kRunParts + static_cast<std::size_t>(part - 1)]; };
+    if (T == 0) return std::numeric_limits<double>::quiet_NaN();
+    const std::size_t parts = p95.size() / T;
+    if (parts == 0 || p95.size() != T * parts) throw Error("partStopTime: the part speed series is not T x P");
+    if (part < 1 || static_cast<std::size_t>(part) > parts)
+        throw Error("partStopTime: part " + std::to_string(part) + " is not in 1.." + std::to_string(parts));
+    const auto speed = [&](std::size_t k) { return p95[k * parts + static_cast<std::size_t>(part - 1)]; };
     std::size_t moving = T;  // the last sample after the release with p95 >= stopSpeed
     for (std::size_t k = 0; k < T; ++k)
         if (time[k] > releaseTime && !(speed(k) < stopSpeed)) moving = k;

@@ -32,6 +32,7 @@ void RunSeries::save(const std::filesystem::path& file) const {
         pod(static_cast<std::uint64_t>(v->size()));
         out.write(reinterpret_cast<const char*>(v->data()), static_cast<std::streamsize>(v->size() * sizeof(double)));
     }
+    pod(static_cast<std::uint64_t>(released.size()));
     for (bool r : released) pod(r);
     pod(peakKinetic);
     writeFileAtomic(file, out.str());
@@ -54,7 +55,20 @@ void RunSeries::load(const std::filesystem::path& file) {
         if (!in.read(reinterpret_cast<char*>(v->data()), static_cast<std::streamsize>(n * sizeof(double))))
             fail("truncated");
     }
-    for (bool& r : released) pod(r);
+    std::uint64_t parts = 0;
+    pod(parts);
+    if (parts > 100000) fail("corrupt (absurd part count)");
+    if (!released.empty() && parts != released.size())
+        throw IoError(file.string(),
+                      "run series checkpoint holds " + std::to_string(parts) + " source part(s), the run " +
+                          std::to_string(released.size()),
+                      "delete the scratch folder (the source changed since the checkpoint)");
+    released.assign(parts, false);
+    for (std::size_t k = 0; k < parts; ++k) {
+        bool r = false;
+        pod(r);
+        released[k] = r;
+    }
     pod(peakKinetic);
 }
 

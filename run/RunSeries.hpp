@@ -17,11 +17,11 @@ struct RunSeries {
     std::vector<double> monitorVelocity;       // T x M x 3, east/north/up, m/s
     std::vector<double> monitorVelocityPaper;  // T x M x 3, the paper's X/Y/Z, m/s
     std::vector<double> broken;                // T, bonds broken so far
-    std::vector<double> brokenByPart;          // T x 3
+    std::vector<double> brokenByPart;          // T x P (P source parts)
     std::vector<double> kinetic, potential, elastic, friction, damping;  // T, J
     std::vector<double> maxSpeed, meanSpeed;   // T, m/s
     std::vector<double> front;                 // T, m along the path (RunMetrics)
-    std::vector<double> partP95;               // T x 3, m/s (RunMetrics)
+    std::vector<double> partP95;               // T x P, m/s (RunMetrics)
     std::vector<double> snapshotTime;          // S, s
     std::vector<double> snapshotPosition;      // S x N x 3, m
     std::vector<double> snapshotVelocity;      // S x N x 3, m/s
@@ -30,7 +30,9 @@ struct RunSeries {
     std::vector<double> entrained;             // T, m^3
     std::vector<double> entrainmentWork, entrainmentSupplied;  // T, J
     std::vector<double> snapshotVolumeFactor;  // S x N, the volume a particle carries over its sphere's
-    std::array<bool, kRunParts> released{false, false, false};
+    // Per part, P long. load() sets it from the checkpoint, and refuses one of another P when
+    // it was sized before.
+    std::vector<bool> released;
     double peakKinetic = 0.0;  // J, the largest kinetic energy sampled after the last release
 
     std::size_t samples() const { return time.size(); }

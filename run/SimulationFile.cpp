@@ -1,5 +1,6 @@
 #include "run/SimulationFile.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -7,6 +8,7 @@
 #include "pipeline/Errors.hpp"
 #include "pipeline/Hdf5File.hpp"
 #include "pipeline/Provenance.hpp"
+#include "run/RunMetrics.hpp"
 
 namespace rockslide {
 
@@ -67,6 +69,12 @@ SimulationFile readSimulationFile(const std::filesystem::path& file) {
     s.part = needInts(h, "/particles/part");
     const std::size_t n = s.radius.size();
     requireSize(s, "/particles/part", s.part.size(), n, "N");
+    try {
+        s.parts = sourcePartCount(s.part);
+    } catch (const Error& e) {
+        throw IoError(file.string(), std::string("/particles/part: ") + e.what(), kFix);
+    }
+    const std::size_t P = static_cast<std::size_t>(s.parts);
     s.snapshotTime = need(h, "/snapshots/time");
     s.snapshotPosition = need(h, "/snapshots/position");
     s.snapshotVelocity = need(h, "/snapshots/velocity");
@@ -86,7 +94,7 @@ SimulationFile readSimulationFile(const std::filesystem::path& file) {
     s.frontPosition = optional(h, "/series/front_position");
     if (!s.frontPosition.empty()) requireSize(s, "/series/front_position", s.frontPosition.size(), t, "T");
     s.partSpeedP95 = optional(h, "/series/part_speed_p95");
-    if (!s.partSpeedP95.empty()) requireSize(s, "/series/part_speed_p95", s.partSpeedP95.size(), t * 3, "T x 3");
+    if (!s.partSpeedP95.empty()) requireSize(s, "/series/part_speed_p95", s.partSpeedP95.size(), t * P, "T x P");
     s.density = optional(h, "/particles/density");
     if (!s.density.empty()) requireSize(s, "/particles/density", s.density.size(), n, "N");
     const auto series = [&](std::vector<double>& v, const std::string& path) {
@@ -103,8 +111,8 @@ SimulationFile readSimulationFile(const std::filesystem::path& file) {
     series(s.entrainmentSupplied, "/series/supplied_entrainment");
     s.partReleaseTime = optional(h, "/parts/release_time");
     s.partStopTime = optional(h, "/parts/stop_time");
-    if (!s.partReleaseTime.empty()) requireSize(s, "/parts/release_time", s.partReleaseTime.size(), 3, "3");
-    if (!s.partStopTime.empty()) requireSize(s, "/parts/stop_time", s.partStopTime.size(), 3, "3");
+    if (!s.partReleaseTime.empty()) requireSize(s, "/parts/release_time", s.partReleaseTime.size(), P, "P");
+    if (!s.partStopTime.empty()) requireSize(s, "/parts/stop_time", s.partStopTime.size(), P, "P");
     s.stopSpeed = h.exists("/parts/stop_time") && h.hasAttribute("/parts/stop_time", "stop_speed_m_s")
                       ? h.numberAttribute("/parts/stop_time", "stop_speed_m_s")
                       : std::nan("");
@@ -124,7 +132,7 @@ SimulationFile readSimulationFile(const std::filesystem::path& file) {
     requireSize(s, "/series/broken_bonds", s.brokenBonds.size(), t, "T");
     s.brokenBondsByPart = optional(h, "/series/broken_bonds_by_part");
     if (!s.brokenBondsByPart.empty())
-        requireSize(s, "/series/broken_bonds_by_part", s.brokenBondsByPart.size(), t * 3, "T x 3");
+        requireSize(s, "/series/broken_bonds_by_part", s.brokenBondsByPart.size(), t * P, "T x P");
     if (h.exists("/bonds/pairs")) {
         s.bondPairs = h.readInts("/bonds/pairs");
         if (s.bondPairs.size() % 2) throw IoError(file.string(), "/bonds/pairs is not B x 2", kFix);
@@ -143,6 +151,7 @@ SimulationFile readSimulationFile(const std::filesystem::path& file) {
 void writeSimulationFile(const std::filesystem::path& file, const SimulationFile& s, const Provenance& provenance) {
     const std::size_t n = s.particles(), T = s.seriesTime.size(), S = s.snapshots(), M = s.monitorPart.size();
     const std::size_t B = s.bondPairs.size() / 2;
+    const std::size_t P = s.part.empty() ? 0 : static_cast<std::size_t>(std::max(0, *std::max_element(s.part.begin(), s.part.end())));
     Hdf5File h5(file, Hdf5File::Mode::Create);
     h5.setAttribute("/", "origin_x", s.originX);
     h5.setAttribute("/", "origin_y", s.originY);
@@ -152,7 +161,8 @@ void writeSimulationFile(const std::filesystem::path& file, const SimulationFile
     h5.setAttribute("/", "timestep_s", s.timestep);
     h5.stampProvenance(provenance);
     h5.write("particles/radius", s.radius, "m", "particle radii");
-    h5.write("particles/part", s.part, "1", "source part of each particle (1 = I, 2 = II, 3 = III)");
+    h5.write("particles/part", s.part, "1",
+             "source part of each particle, 1..P (site.json's release.parts; Wenjiagou 1 = I, 2 = II, 3 = III)");
     h5.write("particles/density", s.density, "kg/m^3", "particle densities");
     h5.write("monitors/ids", s.monitorIds, "1",
              "the particle index (0-based) of each monitoring point, by part, then by number");
@@ -174,7 +184,7 @@ void writeSimulationFile(const std::filesystem::path& file, const SimulationFile
              "each monitoring point's velocity in the paper's X, Y, Z", {T, M, 3});
     h5.write("series/broken_bonds", s.brokenBonds, "1", "number of bonds broken so far");
     h5.write("series/broken_bonds_by_part", s.brokenBondsByPart, "1",
-             "number of bonds broken so far in parts I, II, III", {T, 3});
+             "number of bonds broken so far in each source part", {T, P});
     h5.write("series/kinetic_energy", s.kineticEnergy, "J", "kinetic energy, translational plus rotational");
     h5.write("series/potential_energy", s.potentialEnergy, "J",
              "gravitational potential energy, -m g . x summed (zero at the local origin)");
@@ -189,7 +199,7 @@ void writeSimulationFile(const std::filesystem::path& file, const SimulationFile
     h5.write("series/front_position", s.frontPosition, "m",
              "the front: 99th percentile of the particles' chainage along the path; NaN without a path");
     h5.write("series/part_speed_p95", s.partSpeedP95, "m/s",
-             "95th percentile of the particle speeds in parts I, II, III", {T, 3});
+             "95th percentile of the particle speeds in each source part", {T, P});
     if (!s.entrainedVolume.empty()) {  // written only when on: a run without it writes today's file
         h5.write("series/entrained_volume", s.entrainedVolume, "m^3",
                  "bulk volume entrained from the bed so far (basal entrainment)");
@@ -201,9 +211,9 @@ void writeSimulationFile(const std::filesystem::path& file, const SimulationFile
                  "each particle's carried volume over its sphere's volume (1 at the start; grows with entrainment)",
                  {S, n});
     }
-    h5.write("parts/release_time", s.partReleaseTime, "s", "release time of parts I, II, III");
+    h5.write("parts/release_time", s.partReleaseTime, "s", "release time of each source part (1..P)");
     h5.write("parts/stop_time", s.partStopTime, "s",
-             "stop time of parts I, II, III (see the definition attribute); NaN: still moving at the end, or never moved");
+             "stop time of each source part (see the definition attribute); NaN: still moving at the end, or never moved");
     h5.setAttribute("parts/stop_time", "stop_speed_m_s", s.stopSpeed);
     h5.setAttribute("parts/stop_time", "definition",
                     "the series sample after the last one, after the part's release, at which the 95th "

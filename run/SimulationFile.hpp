@@ -26,7 +26,7 @@ struct SimulationFile {
     double originX = 0, originY = 0;  // local frame origin, CRS (root attributes)
     int epsg = 0;                     // 0: the file has no "epsg" attribute
     std::vector<double> radius;              // N
-    std::vector<std::int32_t> part;          // N, 1..3
+    std::vector<std::int32_t> part;          // N, 1..P (the source's parts, no gaps)
     std::vector<double> snapshotTime;        // S
     std::vector<double> snapshotPosition;    // S x N x 3
     std::vector<double> snapshotVelocity;    // S x N x 3
@@ -34,7 +34,7 @@ struct SimulationFile {
     std::vector<double> seriesTime;          // T (every 0.1 s)
     std::vector<double> maxSpeed, meanSpeed;  // T
     std::vector<double> frontPosition;       // T, m along the path (optional)
-    std::vector<double> partSpeedP95;        // T x 3 (optional)
+    std::vector<double> partSpeedP95;        // T x P (optional)
     std::vector<std::int32_t> monitorPart;   // M
     std::vector<double> monitorVelocity;     // T x M x 3, east/north/up
     std::vector<double> monitorVelocityPaper;  // T x M x 3, the paper's frame (optional)
@@ -49,13 +49,15 @@ struct SimulationFile {
     std::vector<double> entrainedVolume;                                // T, m^3
     std::vector<double> entrainmentWork, entrainmentSupplied;           // T, J
     std::vector<double> brokenBonds;         // T
-    std::vector<double> brokenBondsByPart;   // T x 3 (optional)
+    std::vector<double> brokenBondsByPart;   // T x P (optional)
     std::vector<std::int32_t> bondPairs;     // B x 2 (optional)
     std::vector<double> bondBreakTime;       // B, NaN = intact (optional)
     std::vector<std::int32_t> bondBreakMode; // B, dem::BondMode (optional)
-    std::vector<double> partReleaseTime;     // 3, s, parts I-III (optional)
-    std::vector<double> partStopTime;        // 3, s, RunMetrics' part stop time, NaN: moving (optional)
+    std::vector<double> partReleaseTime;     // P, s, per part (optional)
+    std::vector<double> partStopTime;        // P, s, RunMetrics' part stop time, NaN: moving (optional)
     double stopSpeed = 0;                    // m/s, the stop speed of partStopTime; NaN when absent
+
+    int parts = 0;                           // P: the largest part id (set by the reader)
 
     std::size_t particles() const { return radius.size(); }
     std::size_t snapshots() const { return snapshotTime.size(); }

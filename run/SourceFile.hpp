@@ -12,7 +12,7 @@ namespace rockslide {
 struct SourceParticles {
     std::vector<dem::Vec3> position;     // N, m, local frame
     std::vector<double> radius;          // N, m
-    std::vector<std::int32_t> part;      // N, 1..3
+    std::vector<std::int32_t> part;      // N, 1..P (the source parts, no gaps)
     std::vector<std::int32_t> monitor;   // N, 0 = not a monitor, else the monitor's 1-based number
     std::vector<std::int32_t> bondPairs; // B x 2
     double originX = 0, originY = 0;     // local frame origin in the CRS

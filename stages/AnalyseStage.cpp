@@ -22,6 +22,7 @@
 #include "run/SimulationFile.hpp"
 #include "terrain/RasterIo.hpp"
 #include "terrain/SiteData.hpp"
+#include "terrain/SiteRelease.hpp"
 
 namespace rockslide {
 
@@ -271,6 +272,7 @@ void AnalyseStage::run(StageContext& ctx) const {
     }
     ctx.progress().update(3);
     const nlohmann::json site = readJson(siteFile);
+    for (const auto& p : siteReleaseFromJson(site, siteFile.string())) in.series.partNames.push_back(p.name);
     if (site.contains("crown") && site["crown"].is_array() && site["crown"].size() >= 3) {
         in.hasCrown = true;
         std::tie(in.crownX, in.crownY) = xy(site["crown"], siteFile.string(), "crown");
@@ -462,7 +464,8 @@ void AnalyseStage::run(StageContext& ctx) const {
         if (opt.flag("particle_speeds")) {
             h.write("/particles/speed", asFloats(p.particleSpeed), "m/s", "every particle's speed at each snapshot",
                     {in.snapshotTime.size(), static_cast<std::uint64_t>(in.radii.size())});
-            h.write("/particles/part", in.part, "1", "source part of each particle (1 = I, 2 = II, 3 = III)");
+            h.write("/particles/part", in.part, "1",
+                    "source part of each particle, 1..P (site.json's release.parts; Wenjiagou 1 = I, 2 = II, 3 = III)");
         }
     }
 

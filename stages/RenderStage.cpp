@@ -24,6 +24,7 @@
 #include "terrain/MeshIo.hpp"
 #include "terrain/RasterIo.hpp"
 #include "terrain/SiteData.hpp"
+#include "terrain/SiteRelease.hpp"
 
 namespace rockslide {
 
@@ -60,6 +61,7 @@ struct FigureInputs {
     double originX = 0, originY = 0;
     std::vector<double> radius;
     std::vector<int> part;
+    int parts = 0;  // P, the source's parts
     std::vector<ParticleFrame> snapshots;
     MonitorSeries monitors;
     BondSeries bonds;
@@ -74,6 +76,7 @@ FigureInputs readFigureInputs(const fs::path& file, bool paperFrame) {
     s.originY = f.originY;
     s.radius = f.radius;
     s.part.assign(f.part.begin(), f.part.end());
+    s.parts = f.parts;
     const std::size_t n = f.particles();
     for (std::size_t k = 0; k < f.snapshots(); ++k) {
         ParticleFrame fr;
@@ -401,7 +404,22 @@ void RenderStage::run(StageContext& ctx) const {
     auto want = [&](const std::string& f) {
         return std::find(wanted.begin(), wanted.end(), f) != wanted.end();
     };
-    const FigureOptions fig{int(o.integer("width_px")), int(o.integer("height_px")), ""};
+    const fs::path siteJsonFile = ctx.inputDir("terrain.site") / "site.json";
+    // The parts' names in legends and titles (site.json's release.parts: Wenjiagou's I, II, III).
+    std::vector<std::string> partNames;
+    if (fs::exists(siteJsonFile))
+        for (const auto& p : siteReleaseFromJson(readJson(siteJsonFile), siteJsonFile.string())) partNames.push_back(p.name);
+    const FigureOptions fig{int(o.integer("width_px")), int(o.integer("height_px")), "", partNames};
+    // "I, II, III", or with the colours of Fig. 12: "I (red), II (green), III (purple)".
+    const auto partList = [&](int parts, bool colours) {
+        static const char* const colourNames[9] = {"red", "green", "purple", "orange", "blue",
+                                                   "brown", "pink", "olive", "cyan"};
+        std::string out;
+        for (int k = 1; k <= parts; ++k)
+            out += (k > 1 ? ", " : "") + sitePartName(partNames, k) +
+                   (colours ? std::string(" (") + colourNames[(k - 1) % 9] + ")" : std::string());
+        return out;
+    };
     const auto stamp = ctx.provenance().attributes();
     nlohmann::json report = {{"figures", nlohmann::json::object()},
                              {"notes", nlohmann::json::array()}};
@@ -435,7 +453,9 @@ void RenderStage::run(StageContext& ctx) const {
         timed("fig05", "fig05_source_parts.png", [&] {
             return renderSourcePartsMap(dem, parts, tracks, readPath(siteDir / "site.json", ox, oy),
                                         {fig.width, singleMapHeight(dem, fig.width, fig.height),
-                                         "Source parts I, II, III and profile lines"});
+                                         (sim.parts == 1 ? "Source part " : "Source parts ") +
+                                             partList(sim.parts, false) + " and profile lines",
+                                         partNames});
         });
         tick("fig05");
     }
@@ -523,7 +543,8 @@ void RenderStage::run(StageContext& ctx) const {
                 return renderPartPositions(
                     dem, sim.part, frames,
                     {fig.width, fig.height,
-                     "Positions of parts I (red), II (green), III (purple)"});
+                     (sim.parts == 1 ? "Positions of part " : "Positions of parts ") + partList(sim.parts, true),
+                     partNames});
             });
             tick("fig12");
         }
@@ -542,7 +563,7 @@ void RenderStage::run(StageContext& ctx) const {
     if (want("fig14")) {
         timed("fig14", "fig14_monitor_velocity.png", [&] {
             return renderMonitorVelocity(
-                sim.monitors, {fig.width, fig.height, "Velocity of the monitoring points"});
+                sim.monitors, {fig.width, fig.height, "Velocity of the monitoring points", partNames});
         });
         tick("fig14");
     }

@@ -26,15 +26,15 @@
 #include "terrain/ErodibleDepth.hpp"
 #include "terrain/FrictionMap.hpp"
 #include "terrain/MeshIo.hpp"
+#include "terrain/PaperFrame.hpp"
 #include "terrain/RasterIo.hpp"
 #include "terrain/SiteData.hpp"
+#include "terrain/SiteRelease.hpp"
 #include "terrain/TriMesh.hpp"
 
 namespace rockslide {
 
 namespace {
-
-dem::Vec3 vec3(const std::vector<double>& v) { return {v[0], v[1], v[2]}; }
 
 AvalancheSettings avalancheSettings(const Options& opt, int threads) {
     AvalancheSettings s;
@@ -56,11 +56,6 @@ AvalancheSettings avalancheSettings(const Options& opt, int threads) {
     s.timestepSafety = opt.number("timestep_safety");
     s.threads = threads;
     s.maxSpeed = opt.number("max_speed_m_s");
-    const auto release = opt.numbers("release_times_s");
-    for (int g = 0; g < kRunParts; ++g) {
-        s.releaseTime[g] = release[g];
-        s.releaseVelocityPaper[g] = vec3(opt.numbers("initial_velocity_" + std::to_string(g + 1)));
-    }
     s.frameYAzimuthDeg = opt.number("frame_y_azimuth_deg");
     s.endTime = opt.number("end_time_s");
     s.seriesInterval = opt.number("series_interval_s");
@@ -78,6 +73,49 @@ AvalancheSettings avalancheSettings(const Options& opt, int threads) {
     s.entrainment.minSpeed = opt.number("entrainment_min_speed_m_s");
     s.entrainment.intervalSteps = opt.integer("entrainment_interval_steps");
     return s;
+}
+
+// Each part's release time and velocity (east/north/up): simulate.release_times_s and
+// simulate.initial_velocities (the paper's X/Y/Z, frame_y_azimuth_deg) where given, else the
+// site's (site.json's release.parts); one per part of the source. Throws ConfigError naming the
+// key, the parts and the fix.
+void applyRelease(const Options& opt, const std::vector<SiteReleasePart>& site, int parts, AvalancheSettings& s) {
+    const auto count = static_cast<std::size_t>(parts);
+    const std::string source = site.empty() ? fmt::format("the source (source.h5) has {} part(s)", parts)
+                                            : fmt::format("the site has {} part(s) (terrain.site's site.json, release.parts)", parts);
+    s.releaseTime.clear();
+    s.releaseVelocity.clear();
+    if (!opt.isNull("release_times_s")) {
+        s.releaseTime = opt.numbers("release_times_s");
+        if (s.releaseTime.size() != count)
+            throw ConfigError("", "simulate.release_times_s",
+                              fmt::format("{} release time(s), but {}", s.releaseTime.size(), source),
+                              fmt::format("give {} release times, one per part, or null for the site's", parts));
+    } else {
+        if (site.empty())
+            throw ConfigError("", "simulate.release_times_s", "is null (the site's), but site.json has no release.parts",
+                              fmt::format("give {} release times, one per part", parts));
+        for (const auto& p : site) s.releaseTime.push_back(p.releaseTimeS);
+    }
+    if (!opt.isNull("initial_velocities")) {
+        const auto& list = opt.raw("initial_velocities");
+        if (list.size() != count)
+            throw ConfigError("", "simulate.initial_velocities", fmt::format("{} velocities, but {}", list.size(), source),
+                              fmt::format("give {} [X, Y, Z] velocities, one per part, or null for the site's", parts));
+        for (const auto& v : list)
+            s.releaseVelocity.push_back(
+                paperToLocal(dem::Vec3(v[0].get<double>(), v[1].get<double>(), v[2].get<double>()), s.frameYAzimuthDeg));
+    } else {
+        if (site.empty())
+            throw ConfigError("", "simulate.initial_velocities", "is null (the site's), but site.json has no release.parts",
+                              fmt::format("give {} [X, Y, Z] velocities, one per part", parts));
+        for (const auto& p : site)
+            s.releaseVelocity.emplace_back(p.initialVelocity[0], p.initialVelocity[1], p.initialVelocity[2]);
+    }
+    if (*std::min_element(s.releaseTime.begin(), s.releaseTime.end()) >= s.endTime)
+        throw ConfigError("", "simulate.release_times_s",
+                          fmt::format("no part is released before end_time_s ({:g} s)", s.endTime),
+                          "lower a release time or raise simulate.end_time_s");
 }
 
 // The options that set the timestep (the critical timestep of the stiffest contact or bond on
@@ -100,14 +138,29 @@ nlohmann::json finiteOrNull(double v) { return std::isfinite(v) ? nlohmann::json
 
 void SimulateStage::declareOptions(OptionSet& o) const {
     o.add("end_time_s", OptionType::Number, "simulated duration").unit("s").defaultValue(115.0).min(0.0, true);
-    o.add("release_times_s", OptionType::NumberList, "release time of parts I, II, III").unit("s")
-        .defaultValue(nlohmann::json::array({0.0, 5.0, 10.0})).listSize(3, 3);
-    o.add("initial_velocity_1", OptionType::NumberList, "part I velocity at release, paper frame X/Y/Z (Table 3)")
-        .unit("m/s").defaultValue(nlohmann::json::array({-0.15, 0.18, -0.18})).listSize(3, 3);
-    o.add("initial_velocity_2", OptionType::NumberList, "part II velocity at release, paper X/Y/Z").unit("m/s")
-        .defaultValue(nlohmann::json::array({-0.26, 0.22, -0.26})).listSize(3, 3);
-    o.add("initial_velocity_3", OptionType::NumberList, "part III velocity at release, paper X/Y/Z").unit("m/s")
-        .defaultValue(nlohmann::json::array({-0.36, 0.21, -0.31})).listSize(3, 3);
+    o.add("release_times_s", OptionType::NumberList,
+          "release time of each source part, one per part in part order (Wenjiagou: [0, 5, 10]); each part is "
+          "held fixed until then; null: the site's (site.json's release.parts[].release_time_s)")
+        .unit("s").nullable().defaultValue(nullptr).listSize(1, 1000).min(0.0);
+    o.add("initial_velocities", OptionType::Json,
+          "velocity of each source part at its release, one [X, Y, Z] per part in the paper's frame "
+          "(frame_y_azimuth_deg; Wenjiagou's Table 3: [[-0.15, 0.18, -0.18], [-0.26, 0.22, -0.26], "
+          "[-0.36, 0.21, -0.31]]), m/s; null: the site's (site.json's release.parts[].initial_velocity_m_s, "
+          "east/north/up)")
+        .nullable().defaultValue(nullptr)
+        .check([](const nlohmann::json& j) -> std::string {
+            if (j.is_null()) return "";
+            if (!j.is_array() || j.empty()) return "must be a list of [X, Y, Z] velocities (m/s), one per part";
+            for (std::size_t k = 0; k < j.size(); ++k) {
+                const auto& v = j[k];
+                if (!v.is_array() || v.size() != 3)
+                    return "item " + std::to_string(k) + " must be [X, Y, Z] (m/s, the paper's frame)";
+                for (const auto& c : v)
+                    if (!c.is_number() || !std::isfinite(c.get<double>()))
+                        return "item " + std::to_string(k) + " must hold three finite numbers (m/s)";
+            }
+            return "";
+        });
     o.add("frame_y_azimuth_deg", OptionType::Number,
           "azimuth (clockwise from north) of the paper's +Y axis; +X is 90 deg clockwise from it, Z up "
           "(default: the 320 deg dip direction of the sliding plane)")
@@ -270,13 +323,14 @@ std::vector<std::filesystem::path> SimulateStage::externalFiles(const Options& o
 }
 
 void SimulateStage::validate(const Options& options, Validator& v) const {
-    const auto rel = options.numbers("release_times_s");
     // A release after end_time_s is allowed (a short run of the first part); the part then
-    // stays fixed. All three after the end would simulate nothing.
-    if (*std::min_element(rel.begin(), rel.end()) < 0)
-        v.fail("release_times_s", "release times must be >= 0");
-    if (*std::min_element(rel.begin(), rel.end()) >= options.number("end_time_s"))
-        v.fail("release_times_s", "no part is released before end_time_s", "lower a release time or raise end_time_s");
+    // stays fixed. All of them after the end would simulate nothing. (With the site's release
+    // times, null, and for the count of the parts: checked when the run starts.)
+    if (!options.isNull("release_times_s")) {
+        const auto rel = options.numbers("release_times_s");
+        if (*std::min_element(rel.begin(), rel.end()) >= options.number("end_time_s"))
+            v.fail("release_times_s", "no part is released before end_time_s", "lower a release time or raise end_time_s");
+    }
     if (options.number("snapshot_interval_s") < options.number("series_interval_s"))
         v.fail("snapshot_interval_s", "must not be shorter than series_interval_s");
     // Velocity weakening lowers friction with speed: mu_w above a surface's mu_s would raise it.
@@ -347,10 +401,24 @@ void SimulateStage::runAvalanche(StageContext& ctx) const {
         throw IoError(meshFile.string(), "its local origin differs from source.h5's", "rerun source after terrain.mesh");
     // The front is a chainage along the whole path (past the field toe, and on past the
     // polyline's last vertex: never capped at its end).
-    std::vector<Point2> path = sitePathFromJson(readJsonFile(siteFile), siteFile.string()).points;
+    const nlohmann::json siteJson = readJsonFile(siteFile);
+    std::vector<Point2> path = sitePathFromJson(siteJson, siteFile.string()).points;
     for (auto& q : path) q = {q[0] - source.originX, q[1] - source.originY};
 
     AvalancheSettings settings = avalancheSettings(ctx.options(), ctx.threads());
+    // The parts 1..P of the packed source, each with its release (before any work starts).
+    int parts = 0;
+    try {
+        parts = sourcePartCount(source.part);
+    } catch (const Error& e) {
+        throw IoError(sourceFile.string(), std::string("/particles/part: ") + e.what(), "rerun the source stage");
+    }
+    const std::vector<SiteReleasePart> release = siteReleaseFromJson(siteJson, siteFile.string());
+    if (!release.empty() && static_cast<int>(release.size()) != parts)
+        throw IoError(sourceFile.string(),
+                      fmt::format("holds {} part(s), site.json's release.parts {}", parts, release.size()),
+                      "rerun source after terrain.site");
+    applyRelease(ctx.options(), release, parts, settings);
     // terrain.site's DEM grid: the erodible layer's (run/EntrainmentLayer.hpp) and the grid the
     // friction applied is written on; read once, when either needs it.
     Raster siteGrid;
@@ -425,7 +493,8 @@ void SimulateStage::runAvalanche(StageContext& ctx) const {
     writeSimulationFile(ctx.output("simulation.h5"), run.toFile(), ctx.provenance());
     const RunSummary r = run.summary();
     nlohmann::json stopTimes = nlohmann::json::object();
-    for (int g = 0; g < kRunParts; ++g) stopTimes[sourcePartName(g + 1)] = finiteOrNull(r.partStopTime[g]);
+    for (int g = 0; g < run.parts(); ++g)
+        stopTimes[sitePartName(release, g + 1)] = finiteOrNull(r.partStopTime[static_cast<std::size_t>(g)]);
     nlohmann::json summary = {
         {"peak_speed_m_s", r.peakSpeed},
         {"peak_speed_time_s", r.peakSpeedTime},

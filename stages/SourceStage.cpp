@@ -14,7 +14,9 @@
 #include "pipeline/Hdf5File.hpp"
 #include "pipeline/Log.hpp"
 #include "pipeline/StageContext.hpp"
+#include "run/SimulationFile.hpp"
 #include "terrain/RasterIo.hpp"
+#include "terrain/SiteRelease.hpp"
 
 namespace rockslide {
 
@@ -29,15 +31,18 @@ void SourceStage::declareOptions(OptionSet& o) const {
     o.add("bond_gap_ratio", OptionType::Number,
           "pairs with a surface gap <= this x min(Ri, Rj) are neighbours; bonded within a part")
         .unit("1").defaultValue(0.05).min(0.0).max(1.0);
-    o.add("monitors", OptionType::NumberList, "monitoring particles in parts I, II, III (paper: 15, 16, 25)")
-        .defaultValue(nlohmann::json::array({15, 16, 25})).listSize(3, 3);
+    o.add("monitors", OptionType::NumberList,
+          "monitoring particles per source part, one count per part (Wenjiagou: 15, 16, 25); null: the site's "
+          "(site.json's release.parts[].monitors)")
+        .nullable().defaultValue(nullptr).listSize(1, 1000).min(0.0);
     o.add("overlap_tolerance", OptionType::Number, "mean overlap / radius accepted after each growth step")
         .unit("1").defaultValue(5e-2).min(1e-4).max(0.2);
 }
 
 void SourceStage::validate(const Options& o, Validator& v) const {
-    const auto monitors = o.numbers("monitors");
-    const double wanted = monitors[0] + monitors[1] + monitors[2];
+    if (o.isNull("monitors")) return;  // the site's: checked once the parts are known
+    double wanted = 0;
+    for (double m : o.numbers("monitors")) wanted += m;
     if (static_cast<double>(o.integer("particle_count")) < wanted)
         v.fail("particle_count",
                fmt::format("{} particles cannot hold the {:g} monitoring particles of source.monitors",
@@ -52,9 +57,9 @@ namespace {
 // thickness). Its monitors must fit three standard deviations below the mean, or the packing
 // fails on the split by chance. Returns the smallest count that meets that for every part
 // (the given count when it does).
-long particlesForMonitors(long count, const std::array<double, 3>& share, const std::vector<double>& monitors) {
+long particlesForMonitors(long count, const std::vector<double>& share, const std::vector<double>& monitors) {
     auto fits = [&](long n) {
-        for (int p = 0; p < 3; ++p) {
+        for (std::size_t p = 0; p < share.size(); ++p) {
             if (monitors[p] <= 0) continue;
             const double mean = n * share[p], sd = std::sqrt(n * share[p] * (1 - share[p]));
             if (mean - 3 * sd < monitors[p]) return false;
@@ -66,14 +71,13 @@ long particlesForMonitors(long count, const std::array<double, 3>& share, const 
     return n;
 }
 
-dem::PackingOptions packingOptions(const Options& opt, int threads) {
+dem::PackingOptions packingOptions(const Options& opt, const std::vector<double>& monitors, int threads) {
     dem::PackingOptions po;
     po.count = static_cast<int>(opt.integer("particle_count"));
     po.radiusRatio = opt.number("radius_ratio");
     po.seed = static_cast<std::uint64_t>(opt.integer("seed"));
     po.bondGapRatio = opt.number("bond_gap_ratio");
-    const auto monitors = opt.numbers("monitors");
-    for (int k = 0; k < 3; ++k) po.monitors[k] = static_cast<int>(monitors[k]);
+    for (double m : monitors) po.monitors.push_back(static_cast<int>(m));
     po.overlapTolerance = opt.number("overlap_tolerance");
     po.threads = threads;
     return po;
@@ -134,37 +138,80 @@ void SourceStage::run(StageContext& ctx) const {
             grid.part.push_back(in ? static_cast<std::int32_t>(std::lround(p)) : 0);
         }
 
+    // The parts 1..N (no gaps), their names and monitors: source.monitors, else the site's.
+    try {
+        grid.check();
+    } catch (const dem::ParameterError& e) {
+        throw IoError((siteDir / "source_parts.tif").string(), e.message(), e.fix());
+    }
+    const int partCount = grid.partCount();
+    const auto siteFile = siteDir / "site.json";
+    const std::vector<SiteReleasePart> release =
+        std::filesystem::exists(siteFile) ? siteReleaseFromJson(readJsonFile(siteFile), siteFile.string())
+                                          : std::vector<SiteReleasePart>{};
+    if (!release.empty() && static_cast<int>(release.size()) != partCount)
+        throw IoError(siteFile.string(),
+                      fmt::format("release.parts lists {} part(s), source_parts.tif holds {}", release.size(), partCount),
+                      "rerun terrain.site");
+    std::vector<double> monitors;
+    if (!opt.isNull("monitors")) {
+        monitors = opt.numbers("monitors");
+        if (static_cast<int>(monitors.size()) != partCount)
+            throw ConfigError("", "source.monitors",
+                              fmt::format("{} monitor counts for a source of {} part(s) (terrain.site's source_parts.tif)",
+                                          monitors.size(), partCount),
+                              fmt::format("give one count per part ({} numbers), or null for the site's", partCount));
+    } else {
+        for (const auto& r : release) {
+            if (r.monitors < 0)
+                throw IoError(siteFile.string(), fmt::format("release.parts' part {} has no monitors", r.id),
+                              "set source.monitors, one count per part");
+            monitors.push_back(r.monitors);
+        }
+        if (release.empty()) monitors.assign(static_cast<std::size_t>(partCount), 0.0);
+    }
     {
-        std::array<double, 3> share{};
+        std::vector<double> share(static_cast<std::size_t>(partCount), 0.0);
         double total = 0;
         for (std::size_t k = 0; k < grid.part.size(); ++k)
-            if (grid.part[k] >= 1 && grid.part[k] <= 3) {
-                share[grid.part[k] - 1] += grid.thickness[k];
+            if (grid.part[k] >= 1 && grid.part[k] <= partCount && grid.thickness[k] > 0) {
+                share[static_cast<std::size_t>(grid.part[k]) - 1] += grid.thickness[k];
                 total += grid.thickness[k];
             }
         for (double& s : share) s /= total;
         const long count = opt.integer("particle_count");
-        long needed = particlesForMonitors(count, share, opt.numbers("monitors"));
+        double wanted = 0;
+        for (double m : monitors) wanted += m;
+        if (static_cast<double>(count) < wanted)
+            throw Error(fmt::format("source.particle_count = {}: cannot hold the {:g} monitoring particles of the "
+                                    "parts (raise source.particle_count to well above {:g}, or lower source.monitors)",
+                                    count, wanted, wanted));
+        long needed = particlesForMonitors(count, share, monitors);
         // The count asked for must also fill the source (SourcePacker::fillCheck).
         for (int pass = 0; pass < 4 && needed > count; ++pass) {
-            dem::PackingOptions probe = packingOptions(opt, ctx.threads());
+            dem::PackingOptions probe = packingOptions(opt, monitors, ctx.threads());
             probe.count = static_cast<int>(needed);
             const long fill = dem::SourcePacker(probe).fillCheck(grid).suggestedCount;
             if (fill <= needed) break;
-            needed = particlesForMonitors(fill, share, opt.numbers("monitors"));
+            needed = particlesForMonitors(fill, share, monitors);
         }
-        if (needed > count)
+        if (needed > count) {
+            std::string shares;
+            for (int p = 1; p <= partCount; ++p)
+                shares += fmt::format("{}{} {:.0f} %", p > 1 ? ", " : "", sitePartName(release, p),
+                                      100 * share[static_cast<std::size_t>(p) - 1]);
             throw Error(fmt::format(
-                "source.particle_count = {}: too few for the monitors of source.monitors: parts I, II, III hold "
-                "{:.0f} %, {:.0f} %, {:.0f} % of the source, so a part would get fewer particles than its monitors "
-                "(raise source.particle_count to at least {}, or lower source.monitors)",
-                count, 100 * share[0], 100 * share[1], 100 * share[2], needed));
+                "source.particle_count = {}: too few for the monitors of source.monitors: the parts hold {} of the "
+                "source, so a part would get fewer particles than its monitors (raise source.particle_count to at "
+                "least {}, or lower source.monitors)",
+                count, shares, needed));
+        }
     }
 
     ctx.progress().begin("packing", 1.0, "packs");
     dem::SourcePacking pack;
     try {
-        pack = dem::SourcePacker(packingOptions(opt, ctx.threads())).pack(grid);
+        pack = dem::SourcePacker(packingOptions(opt, monitors, ctx.threads())).pack(grid);
     } catch (const dem::ParameterError& e) {
         if (e.field() != "particle_count") throw;
         throw Error(fmt::format("source.particle_count = {}: {} ({})", opt.integer("particle_count"), e.message(),
@@ -180,7 +227,8 @@ void SourceStage::run(StageContext& ctx) const {
             for (int d = 0; d < 3; ++d) pos[3 * i + d] = pack.position[i][d];
         h5.write("particles/position", pos, "m", "packed particle centres (x, y, z), local frame", {n, 3});
         h5.write("particles/radius", pack.radius, "m", "particle radii");
-        h5.write("particles/part", pack.part, "1", "source part of each particle (1 = I, 2 = II, 3 = III)");
+        h5.write("particles/part", pack.part, "1",
+                 "source part of each particle, 1..P (site.json's release.parts; Wenjiagou 1 = I, 2 = II, 3 = III)");
         h5.write("particles/monitor", pack.monitor, "1",
                  "0, or the monitoring point's number within its part (1-based)");
         std::vector<std::int32_t> pairs;

@@ -9,7 +9,7 @@ class SourceStage : public Stage {
 public:
     std::string name() const override { return "source"; }
     std::string summary() const override {
-        return "pack the source mass with spheres (radius expansion), parts I-III, bonds, monitors";
+        return "pack the source mass with spheres (radius expansion), its parts 1..P, bonds, monitors";
     }
     void declareOptions(OptionSet& options) const override;
     std::vector<std::string> inputs(const Options& options) const override {

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "pipeline/Errors.hpp"
+#include "terrain/PaperFrame.hpp"
 #include "terrain/RasterIo.hpp"
 #include "terrain/TerrainAnalysis.hpp"
 #include "terrain/TriMesh.hpp"
@@ -77,7 +78,10 @@ SiteData ChuteSite::generate() const {
         sp.polygon = {toCrs(a, y0), toCrs(b, y0), toCrs(b, y1), toCrs(a, y1)};
         sp.polygonAreaM2 = polygonArea(sp.polygon);
         sp.releaseTimeS = p.releaseTimesS[part - 1];
-        // Initial velocity: none (released from rest).
+        const auto& v = p.initialVelocities[part - 1];
+        const dem::Vec3 enu = paperToLocal(dem::Vec3(v[0], v[1], v[2]), p.velocityFrameYAzimuthDeg);
+        sp.initialVelocity = {enu.x(), enu.y(), enu.z()};
+        sp.monitors = p.monitors[part - 1];
         for (std::size_t i = 0; i < site.parts.data().size(); ++i)
             if (static_cast<int>(site.parts.data()[i]) == part) {
                 sp.rasterAreaM2 += cellArea;

@@ -22,6 +22,12 @@ struct ChuteParams {
     double sourceThicknessM = 12.0;  // normal to the chute
     double pathEndX = 100.0;
     std::array<double, 3> releaseTimesS{0.0, 5.0, 10.0};
+    // The chute's parts start with the paper's Table 3 velocities (as Wenjiagou's) in a frame
+    // whose +Y points down the chute (270 deg, the frame_y_azimuth_deg of its configs);
+    // site.json stores them east/north/up.
+    std::array<std::array<double, 3>, 3> initialVelocities{{{-0.15, 0.18, -0.18}, {-0.26, 0.22, -0.26}, {-0.36, 0.21, -0.31}}};
+    double velocityFrameYAzimuthDeg = 270.0;
+    std::array<int, 3> monitors{2, 2, 3};
     nlohmann::json toJson() const;
 };
 

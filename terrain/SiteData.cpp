@@ -185,6 +185,7 @@ void writeSite(const SiteData& site, const std::filesystem::path& folder, const 
                          {"mean_vertical_thickness_m", p.rasterAreaM2 > 0 ? p.volumeM3 / p.rasterAreaM2 : 0.0},
                          {"release_time_s", p.releaseTimeS},
                          {"initial_velocity_m_s", {p.initialVelocity[0], p.initialVelocity[1], p.initialVelocity[2]}},
+                         {"monitors", p.monitors},
                          {"polygon", poly}});
     }
     j["release"] = {{"parts", parts}};

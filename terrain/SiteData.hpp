@@ -25,7 +25,8 @@ struct SourcePart {
     double rasterAreaM2 = 0.0;     // of the cells whose centre lies in it
     double volumeM3 = 0.0;         // sum of source thickness over its cells
     double releaseTimeS = 0.0;
-    std::array<double, 3> initialVelocity{};  // m/s (x east, y north, z up)
+    std::array<double, 3> initialVelocity{};  // m/s at release: east, north, up
+    int monitors = 0;                         // monitoring particles of the part
 };
 
 struct ProfileLine {
@@ -38,7 +39,7 @@ struct SiteData {
     int epsg = 0;
     Raster dem;             // sliding surface (source removed, no deposit), m
     Raster thickness;       // vertical thickness of the source (m), 0 outside
-    Raster parts;           // 0 outside, 1..3 part id
+    Raster parts;           // 0 outside, else the part id 1..P
     Raster surfaceClass;    // a SurfaceId value per cell
     // Thalweg polyline crown -> deposit, CRS. It runs on past the field toe (vertex
     // fieldToeVertex, where the field reconstruction ends) as far as debris could go, so that

@@ -22,6 +22,9 @@ namespace rockslide {
 
 namespace {
 
+// Monitoring particles per part when the release has no monitors attribute.
+constexpr double kDefaultMonitors = 5;
+
 std::string extentText(double x0, double y0, double x1, double y1) {
     return fmt::format("x {:.1f}..{:.1f}, y {:.1f}..{:.1f}", x0, x1, y0, y1);
 }
@@ -339,6 +342,13 @@ SiteData buildUserSite(const UserSiteSpec& spec, nlohmann::json* reportOut) {
                                         ? numberAttribute(rp, field[d], 0.0, rf, spec.keyPrefix + ".initial_velocities_m_s")
                                         : spec.initialVelocities[k][d];
         }
+        // Monitoring particles (their trajectories are the motion figures'): the attribute, else
+        // kDefaultMonitors; source.monitors overrides them all.
+        const double monitors = numberAttribute(rp, "monitors", kDefaultMonitors, rf, "source.monitors");
+        if (!(monitors >= 0.0) || monitors != std::floor(monitors) || monitors > 1000)
+            throw IoError(rf, fmt::format("part '{}' has the monitors attribute {}", rp.value, monitors),
+                          "give a whole number of monitoring particles, 0 to 1000 (or set source.monitors)");
+        sp.monitors = static_cast<int>(monitors);
         site.sourceParts.push_back(sp);
     }
     for (int r = 0; r < dem.rows(); ++r)
@@ -391,7 +401,8 @@ SiteData buildUserSite(const UserSiteSpec& spec, nlohmann::json* reportOut) {
     report["parts"] = nlohmann::json::array();
     for (const SourcePart& sp : site.sourceParts)
         report["parts"].push_back({{"part", sp.id}, {"name", sp.name}, {"cells", std::lround(sp.rasterAreaM2 / cellArea)},
-                                   {"volume_m3", sp.volumeM3}, {"release_time_s", sp.releaseTimeS}});
+                                   {"volume_m3", sp.volumeM3}, {"release_time_s", sp.releaseTimeS},
+                                   {"monitors", sp.monitors}});
     report["volume_m3"] = total;
     if (reportOut) *reportOut = std::move(report);
     return site;
@@ -407,7 +418,8 @@ void writeSiteInputs(const SiteData& site, const std::filesystem::path& folder,
                             {"release_time_s", p.releaseTimeS},
                             {"vx_m_s", p.initialVelocity[0]},
                             {"vy_m_s", p.initialVelocity[1]},
-                            {"vz_m_s", p.initialVelocity[2]}}});
+                            {"vz_m_s", p.initialVelocity[2]},
+                            {"monitors", p.monitors}}});
     writeFileAtomic(folder / "release.geojson", polygonFeatureCollection(release, site.epsg, "release").dump(1));
     GeoTiffOptions tif;
     tif.metadata = metadata;

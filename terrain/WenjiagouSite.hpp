@@ -51,7 +51,12 @@ struct WenjiagouParams {
     double thicknessMinM = 25.0, thicknessMaxM = 35.0;  // normal to the slip plane
     double thicknessTaperM = 40.0;                      // min at the outline -> max this far inside
     std::array<double, 3> releaseTimesS{0.0, 5.0, 10.0};
+    // Table 3's initial velocities, in the paper's X/Y/Z (+Y at velocityFrameYAzimuthDeg, the
+    // slip plane's dip direction, +X 90 deg clockwise from it, Z up); site.json stores them
+    // east/north/up (terrain/PaperFrame.hpp).
     std::array<std::array<double, 3>, 3> initialVelocities{{{-0.15, 0.18, -0.18}, {-0.26, 0.22, -0.26}, {-0.36, 0.21, -0.31}}};
+    double velocityFrameYAzimuthDeg = 320.0;
+    std::array<int, 3> monitors{15, 16, 25};  // monitoring points per part (the paper's)
     // Slip plane, Hanjia bench, opposite mountainside, cliff.
     double slideToHanjiaM = 690.0;      // toe -> Hanjia plane, along the dip direction
     double slipPlaneBeyondToeM = 250.0;  // the exposed slip plane below the toe, then the bench

@@ -62,7 +62,7 @@ UcsResult UcsTest::run() const {
     po.count = u.particles;
     po.radiusRatio = u.radiusRatio;
     po.seed = u.seed;
-    po.monitors = {0, 0, 0};
+    po.monitors = {};  // none
     po.threads = u.threads;
     const SourcePacking pack = SourcePacker(po).pack(g);
 

@@ -65,6 +65,13 @@ double SourceGrid::bulkVolume() const {
     return v * cellSize * cellSize;
 }
 
+int SourceGrid::partCount() const {
+    std::int32_t n = 0;
+    for (std::size_t i = 0; i < part.size() && i < thickness.size(); ++i)
+        if (part[i] > 0 && thickness[i] > 0) n = std::max(n, part[i]);
+    return n;
+}
+
 void SourceGrid::check() const {
     const std::size_t n = static_cast<std::size_t>(cols) * rows;
     if (cols < 2 || rows < 2 || !(cellSize > 0) || bottom.size() != n || thickness.size() != n ||
@@ -79,15 +86,21 @@ void SourceGrid::check() const {
             throw ParameterError("source_grid",
                                  "slip-surface elevation is not finite at cell " +
                                       std::to_string(i) + " (fill DEM nodata first)");
-        if (part[i] > 0 && thickness[i] > 0) {
-            if (part[i] > 3)
-                throw ParameterError("source_grid", "part id " + std::to_string(part[i]) +
-                                                      " at cell " + std::to_string(i) + " (expected 1..3)");
-            ++inside;
-        }
+        if (part[i] > 0 && thickness[i] > 0) ++inside;
     }
     if (inside == 0)
         throw ParameterError("source_grid", "no cell has both a part id and a thickness > 0");
+    // Parts 1..N, each with a cell: the run and its outputs index the parts 1..N.
+    const int parts = partCount();
+    std::vector<char> seen(static_cast<std::size_t>(parts) + 1, 0);
+    for (std::size_t i = 0; i < n; ++i)
+        if (part[i] > 0 && thickness[i] > 0) seen[static_cast<std::size_t>(part[i])] = 1;
+    for (int p = 1; p <= parts; ++p)
+        if (!seen[static_cast<std::size_t>(p)])
+            throw ParameterError("source_grid",
+                                 "the source's part ids run to " + std::to_string(parts) + " but part " +
+                                     std::to_string(p) + " has no cell with a thickness > 0",
+                                 "number the parts 1.." + std::to_string(parts - 1) + " without gaps");
 }
 
 }  // namespace rockslide::dem

@@ -18,7 +18,7 @@ struct SourceGrid {
     double cellSize = 1.0;                // m
     std::vector<double> bottom;           // slip-surface elevation at cell centres, m
     std::vector<double> thickness;        // m, 0 outside the source
-    std::vector<std::int32_t> part;       // 0 outside, 1..3 = part I..III
+    std::vector<std::int32_t> part;       // 0 outside, else the part id 1..N (N >= 1, no gaps)
 
     std::size_t index(int col, int row) const { return static_cast<std::size_t>(row) * cols + col; }
     // The cell holding (x, y), or false outside the grid.
@@ -32,7 +32,10 @@ struct SourceGrid {
     Vec3 bottomNormal(double x, double y) const;
     // Volume between the two surfaces over cells with part > 0, m^3.
     double bulkVolume() const;
-    // Throws ParameterError if sizes disagree or values are not finite inside the source.
+    // N: the largest part id of a cell inside the source (0 when there is none).
+    int partCount() const;
+    // Throws ParameterError if sizes disagree, values are not finite inside the source, or the
+    // part ids inside it are not 1..N without gaps.
     void check() const;
 
 private:

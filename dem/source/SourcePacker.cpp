@@ -254,6 +254,11 @@ SourcePacking SourcePacker::pack(const SourceGrid& g) const {
     out.bulkVolume = g.bulkVolume();
     const std::size_t n = static_cast<std::size_t>(o.count);
 
+    const int parts = g.partCount();
+    if (!o.monitors.empty() && static_cast<int>(o.monitors.size()) != parts)
+        throw ParameterError("monitors",
+                             fmt::format("{} monitor counts for a source of {} part(s)", o.monitors.size(), parts),
+                             fmt::format("give one count per part ({})", parts));
     const FillCheck fill = fillCheck(g);
     if (!fill.fits)
         throw ParameterError(
@@ -362,15 +367,23 @@ SourcePacking SourcePacker::pack(const SourceGrid& g) const {
     out.position = x;
     out.radius = r;
     out.part.resize(n);
+    out.partCount.assign(static_cast<std::size_t>(parts), 0);
     for (std::size_t i = 0; i < n; ++i) {
         out.part[i] = g.partAt(x[i].x(), x[i].y());
-        if (out.part[i] < 1 || out.part[i] > 3)
+        if (out.part[i] < 1 || out.part[i] > parts)
             throw SimulationError(0, 0.0, static_cast<std::int64_t>(i),
                                   "source packing: particle centre left the source parts");
         ++out.partCount[out.part[i] - 1];
         out.solidVolume += 4.0 / 3.0 * kPi * r[i] * r[i] * r[i];
     }
     out.porosity = 1.0 - out.solidVolume / out.bulkVolume;
+    for (int p = 1; p <= parts; ++p)
+        if (out.partCount[static_cast<std::size_t>(p) - 1] == 0)
+            throw ParameterError("particle_count",
+                                 fmt::format("part {} of {} received no particle ({} in all): the parts must all hold "
+                                             "particles",
+                                             p, parts, o.count),
+                                 "use more particles");
     if (out.porosity < o.minPorosity)
         throw ParameterError(
             "particle_count",
@@ -415,8 +428,8 @@ SourcePacking SourcePacker::pack(const SourceGrid& g) const {
     // nearest the part's centroid.
     out.monitor.assign(n, 0);
     int next = 1;
-    for (int p = 1; p <= 3; ++p) {
-        const int want = o.monitors[p - 1];
+    for (int p = 1; p <= parts && !o.monitors.empty(); ++p) {
+        const int want = o.monitors[static_cast<std::size_t>(p) - 1];
         if (want <= 0) continue;
         std::vector<std::int32_t> members;
         for (std::size_t i = 0; i < n; ++i)

@@ -1,6 +1,6 @@
 #pragma once
 // Fills a source volume (between the slip surface and the pre-event surface, over the cells of
-// parts I-III) with N spheres in a dense random packing, then installs parallel-bond pairs and
+// its parts 1..P, any P >= 1) with N spheres in a dense random packing, then installs parallel-bond pairs and
 // picks monitoring particles.
 //
 // Method: radius expansion with geometric overlap relaxation (in the spirit of PFC's radius
@@ -19,7 +19,6 @@
 // kMaxDiameterToThickness of the source's median thickness (fillCheck), and after packing when
 // the porosity is outside [minPorosity, maxPorosity]; both name "particle_count" and a count
 // that fills the source.
-#include <array>
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -36,7 +35,9 @@ struct PackingOptions {
     // Pairs whose surface gap is at most bondGapRatio * min(Ri, Rj) are neighbours: they count
     // towards the coordination number and, within one part, receive a bond.
     double bondGapRatio = 0.05;
-    std::array<int, 3> monitors{15, 16, 25};  // monitoring particles in parts I, II, III
+    // Monitoring particles per part (index part - 1): as many entries as the source has parts
+    // (Wenjiagou: 15, 16, 25), or empty for none.
+    std::vector<int> monitors;
     // Mean overlap / radius accepted after a growth step (the largest may be ten times it);
     // the final sweeps and a per-particle shrink remove what is left. Loose on purpose: the
     // relaxation is diffusive, so a strict tolerance spends the sweep budget on tiny growths
@@ -66,7 +67,7 @@ struct FillCheck {
 struct SourcePacking {
     std::vector<Vec3> position;                              // m, local frame
     std::vector<double> radius;                              // m
-    std::vector<std::int32_t> part;                          // 1..3
+    std::vector<std::int32_t> part;                          // 1..P
     std::vector<std::int32_t> monitor;                       // 0, or monitor index + 1
     std::vector<std::pair<std::int32_t, std::int32_t>> bonds;  // i < j, same part
     double bulkVolume = 0.0;          // m^3, of the source volume
@@ -76,7 +77,7 @@ struct SourcePacking {
     double bondCoordination = 0.0;    // 2 bonds / N
     std::size_t crossPartNeighbours = 0;  // neighbour pairs left unbonded across the scarps
     int growthSteps = 0, sweeps = 0;
-    std::array<int, 3> partCount{0, 0, 0};
+    std::vector<int> partCount;  // particles per part (index part - 1), P entries, each >= 1
 };
 
 class SourcePacker {

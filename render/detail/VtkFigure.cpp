@@ -1,6 +1,6 @@
 #include "render/detail/VtkFigure.hpp"
 
-#include "terrain/SiteData.hpp"
+#include "terrain/SiteRelease.hpp"
 
 #include <vtkActor.h>
 #include <vtkActor2D.h>
@@ -43,19 +43,22 @@ vtkGenericOpenGLRenderWindow* windowOf(OffscreenContext& ctx) {
 }
 
 Rgb partColour(int part) {
-    switch (part) {
-        case 1:
-            return {0.84, 0.15, 0.16};  // red
-        case 2:
-            return {0.17, 0.63, 0.17};  // green
-        case 3:
-            return {0.58, 0.40, 0.74};  // purple
-        default:
-            return {0.5, 0.5, 0.5};
-    }
+    static const Rgb palette[9] = {
+        {0.84, 0.15, 0.16},  // red
+        {0.17, 0.63, 0.17},  // green
+        {0.58, 0.40, 0.74},  // purple
+        {1.00, 0.50, 0.05},  // orange
+        {0.12, 0.47, 0.71},  // blue
+        {0.55, 0.34, 0.29},  // brown
+        {0.89, 0.47, 0.76},  // pink
+        {0.74, 0.74, 0.13},  // olive
+        {0.09, 0.75, 0.81},  // cyan
+    };
+    if (part < 1) return {0.5, 0.5, 0.5};
+    return palette[(part - 1) % 9];
 }
 
-std::string partName(int part) { return sourcePartName(part); }
+std::string partName(const FigureOptions& opt, int part) { return sitePartName(opt.partNames, part); }
 
 vtkSmartPointer<vtkImageActor> rasterImage(const Raster& grid,
                                            const std::vector<std::array<std::uint8_t, 3>>& rgb,

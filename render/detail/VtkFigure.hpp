@@ -9,6 +9,7 @@
 #include <vtkSmartPointer.h>
 
 #include "render/NiceNumbers.hpp"
+#include "render/Figures.hpp"
 #include "render/OffscreenContext.hpp"
 #include "terrain/Raster.hpp"
 
@@ -30,9 +31,11 @@ struct Rgb {
 
 vtkGenericOpenGLRenderWindow* windowOf(OffscreenContext& ctx);
 
-// Part colours of the paper's Fig. 12: I red, II green, III purple.
+// Part colours of the paper's Fig. 12: I red, II green, III purple; parts 4.. from a palette of
+// further distinct colours (repeating after nine parts).
 Rgb partColour(int part);
-std::string partName(int part);  // "I", "II", "III"
+// opt.partNames' name of the part (terrain/SiteRelease.hpp's sitePartName).
+std::string partName(const FigureOptions& opt, int part);
 
 // An RGB image actor covering the raster's cells in its own x/y frame, at height z.
 vtkSmartPointer<vtkImageActor> rasterImage(const Raster& grid,

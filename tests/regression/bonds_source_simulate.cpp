@@ -3,6 +3,8 @@
 // Checks the contract of source.h5 / simulation.h5 / summary.json, that the mass slides
 // downslope after its staged release, and that a run resumed from a checkpoint continues
 // bit-identically.
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <numbers>
@@ -44,8 +46,20 @@ struct Site {
     std::map<std::string, fs::path> dirs;
 };
 
-// Each test its own folder: ctest runs them side by side.
-Site makeSite(const std::string& name) {
+// A site part: its name, release and monitors as site.json's release.parts gives them.
+struct TestPart {
+    std::string name;
+    double releaseTime = 0.0;
+    std::array<double, 3> velocity{};  // east, north, up
+    int monitors = 0;
+};
+
+const std::vector<TestPart> kThreeParts = {{"I", 0.0, {}, 2}, {"II", 5.0, {}, 2}, {"III", 10.0, {}, 3}};
+
+// Each test its own folder: ctest runs them side by side. The source block is split into
+// bands across y, one per part (part 1 downslope).
+Site makeSite(const std::string& name, const std::vector<TestPart>& siteParts = kThreeParts) {
+    const int n = static_cast<int>(siteParts.size());
     Site s;
     s.root = fs::temp_directory_path() / ("rockslide_bonds_e2e_" + name);
     fs::remove_all(s.root);
@@ -67,7 +81,8 @@ Site makeSite(const std::string& name) {
             dem.at(c, r) = ground(x, y);
             if (x > 100 && x < 200 && y > 250 && y < 350) {
                 thick.at(c, r) = 20.0 / std::cos(32.0 * std::numbers::pi / 180.0);
-                parts.at(c, r) = y < 283 ? 1 : (y < 316 ? 2 : 3);
+                parts.at(c, r) = n == 3 ? (y < 283 ? 1 : (y < 316 ? 2 : 3))
+                                        : 1 + std::min(n - 1, static_cast<int>((y - 250.0) / (100.0 / n)));
             }
         }
     writeGeoTiff(dem, s.dirs["terrain.ingest"] / "dem.tif");
@@ -76,23 +91,33 @@ Site makeSite(const std::string& name) {
     byte.type = RasterType::Byte;
     byte.hasNodata = false;
     writeGeoTiff(parts, s.dirs["terrain.site"] / "source_parts.tif", byte);
+    nlohmann::json release = nlohmann::json::array();
+    for (int k = 0; k < n; ++k) {
+        const TestPart& p = siteParts[static_cast<std::size_t>(k)];
+        release.push_back({{"part", k + 1},
+                           {"name", p.name},
+                           {"release_time_s", p.releaseTime},
+                           {"initial_velocity_m_s", p.velocity},
+                           {"monitors", p.monitors}});
+    }
     nlohmann::json site = {{"kind", "test"},
                            {"epsg", 32648},
-                           {"path", {{kOriginX + 150, kOriginY + 350}, {kOriginX + 150, kOriginY + 0}}}};
+                           {"path", {{kOriginX + 150, kOriginY + 350}, {kOriginX + 150, kOriginY + 0}}},
+                           {"release", {{"parts", release}}}};
     writeFileAtomic(s.dirs["terrain.site"] / "site.json", site.dump());
     // Wall mesh: the same ground on a 20 m grid, local frame.
     std::vector<double> v;
     std::vector<std::int32_t> t, ids;
-    const int n = 16, m = 21;
+    const int nx = 16, m = 21;
     for (int j = 0; j < m; ++j)
-        for (int i = 0; i < n; ++i) {
+        for (int i = 0; i < nx; ++i) {
             v.push_back(i * 20.0);
             v.push_back(j * 20.0);
             v.push_back(ground(i * 20.0, j * 20.0));
         }
     for (int j = 0; j + 1 < m; ++j)
-        for (int i = 0; i + 1 < n; ++i) {
-            const int a = j * n + i, b = a + 1, c = a + n, d = c + 1;
+        for (int i = 0; i + 1 < nx; ++i) {
+            const int a = j * nx + i, b = a + 1, c = a + nx, d = c + 1;
             t.insert(t.end(), {a, b, d, a, d, c});
             ids.insert(ids.end(), {0, 0});
         }
@@ -239,7 +264,7 @@ TEST(BondsStages, GuardRailsRefuseAbsurdRuns) {
                                                       {"settle_steps", 0},
                                                       {"end_time_s", 4.0},
                                                       {"release_times_s", {0.0, 3.9, 3.9}},
-                                                      {"initial_velocity_1", {0.0, 0.0, -100.0}}});
+                                                      {"initial_velocities", {{0.0, 0.0, -100.0}, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}}}});
         EXPECT_NE(what.find("left the simulation box"), std::string::npos) << what;
         EXPECT_NE(what.find("simulate.max_lost_fraction"), std::string::npos) << what;
     }
@@ -265,4 +290,113 @@ TEST(BondsStages, EngineFieldsMapToConfigKeys) {
         for (const auto& spec : set.specs()) declared |= "simulate." + spec.key() == key;
         EXPECT_TRUE(declared) << f << " -> " << key << " is not an option of simulate";
     }
+}
+
+// Any number of parts (issue 19): four parts named and released by the site (the fourth after
+// the end, so held throughout), and one part with a velocity from the config. Per-part counts
+// and monitors, each part held until its release and given its velocity then, and the parts'
+// stop times under their names.
+TEST(PartsStages, FourPartsReleasedInTurnAsTheSiteSays) {
+    const std::vector<TestPart> four = {{"A", 0.0, {0.0, 0.0, 0.0}, 1},
+                                        {"B", 0.2, {0.0, -1.0, -2.0}, 2},
+                                        {"C", 0.4, {0.0, 0.0, 0.0}, 1},
+                                        {"D", 1.5, {0.0, 0.0, 0.0}, 2}};
+    Site site = makeSite(::testing::UnitTest::GetInstance()->current_test_info()->name(), four);
+    SourceStage source;
+    runStage(source, defaults(source, {{"particle_count", 250}}), site.root / "source", site.root / "scratch_source",
+             site.dirs);
+    const auto packed = nlohmann::json::parse(readFile(site.root / "source" / "source.json"));
+    const auto perPart = packed["particles_per_part"].get<std::vector<int>>();
+    ASSERT_EQ(perPart.size(), 4u);
+    Hdf5File src(site.root / "source" / "source.h5", Hdf5File::Mode::ReadOnly);
+    const auto part = src.readInts("particles/part");
+    const auto monitor = src.readInts("particles/monitor");
+    std::vector<int> counted(4, 0), monitors(4, 0);
+    for (std::size_t i = 0; i < part.size(); ++i) {
+        ASSERT_GE(part[i], 1);
+        ASSERT_LE(part[i], 4);
+        ++counted[static_cast<std::size_t>(part[i]) - 1];
+        if (monitor[i] > 0) ++monitors[static_cast<std::size_t>(part[i]) - 1];
+    }
+    EXPECT_EQ(counted, perPart);
+    for (int c : counted) EXPECT_GT(c, 20);
+    EXPECT_EQ(monitors, (std::vector<int>{1, 2, 1, 2}));  // the site's, source.monitors null
+
+    auto inputs = site.dirs;
+    inputs["source"] = site.root / "source";
+    SimulateStage sim;
+    runStage(sim,
+             defaults(sim, {{"end_time_s", 1.0}, {"snapshot_interval_s", 0.5}, {"stop_kinetic_fraction", 0.0}}),
+             site.root / "sim", site.root / "scratch_sim", inputs);
+    Hdf5File h(site.root / "sim" / "simulation.h5", Hdf5File::Mode::ReadOnly);
+    EXPECT_EQ(h.readDoubles("parts/release_time"), (std::vector<double>{0.0, 0.2, 0.4, 1.5}));
+    const auto time = h.readDoubles("series/time");
+    const std::size_t T = time.size();
+    ASSERT_EQ(T, 11u);
+    EXPECT_EQ(h.dims("series/part_speed_p95"), (std::vector<std::uint64_t>{T, 4}));
+    EXPECT_EQ(h.dims("series/broken_bonds_by_part"), (std::vector<std::uint64_t>{T, 4}));
+    EXPECT_EQ(h.dims("parts/stop_time"), (std::vector<std::uint64_t>{4}));
+    const auto p95 = h.readDoubles("series/part_speed_p95");
+    for (std::size_t k = 0; k < T; ++k)
+        for (std::size_t p = 0; p < 4; ++p)
+            if (time[k] < four[p].releaseTime - 1e-9)  // held fixed: not moving
+                EXPECT_EQ(p95[k * 4 + p], 0.0) << "part " << p + 1 << " at t = " << time[k];
+    // Released at the sample at 0.2 s (the first step at or after it) with the site's velocity (0, -1, -2) m/s: every particle
+    // of part B has its speed sqrt(5) there, before any step.
+    ASSERT_LT(time[1], 0.2);
+    ASSERT_GE(time[2], 0.2);
+    EXPECT_DOUBLE_EQ(p95[2 * 4 + 1], std::sqrt(5.0));
+    // A and C move after their release; D never is released.
+    EXPECT_GT(p95[(T - 1) * 4 + 0], 0.1);
+    EXPECT_GT(p95[(T - 1) * 4 + 2], 0.01);
+    const auto pos = h.readDoubles("snapshots/position");
+    const std::size_t n = part.size(), S = h.readDoubles("snapshots/time").size();
+    for (std::size_t i = 0; i < n; ++i)
+        if (part[i] == 4)
+            for (int d = 0; d < 3; ++d) ASSERT_EQ(pos[(S - 1) * n * 3 + i * 3 + d], pos[i * 3 + d]) << i;
+    const auto monitorPart = h.readInts("monitors/part");
+    EXPECT_EQ(std::count(monitorPart.begin(), monitorPart.end(), 2), 2);
+    EXPECT_EQ(std::count(monitorPart.begin(), monitorPart.end(), 4), 2);
+    // The stop times under the site's names; D never moved: null.
+    const auto summary = nlohmann::json::parse(readFile(site.root / "sim" / "summary.json"));
+    const auto& stops = summary["part_stop_time_s"];
+    ASSERT_EQ(stops.size(), 4u);
+    for (const char* name : {"A", "B", "C", "D"}) EXPECT_TRUE(stops.contains(name)) << stops.dump();
+    EXPECT_TRUE(stops["D"].is_null());
+
+    // A list for another count of parts is refused before the run, naming the key and the count.
+    const std::string what = simulateError(site, {{"release_times_s", {0.0, 0.3, 0.6}}});
+    EXPECT_NE(what.find("simulate.release_times_s"), std::string::npos) << what;
+    EXPECT_NE(what.find("the site has 4 part(s)"), std::string::npos) << what;
+    const std::string velocities = simulateError(site, {{"release_times_s", {0.0, 0.3, 0.6, 0.9}},
+                                                        {"initial_velocities", {{0.0, 0.0, 0.0}}}});
+    EXPECT_NE(velocities.find("simulate.initial_velocities"), std::string::npos) << velocities;
+    fs::remove_all(site.root);
+}
+
+TEST(PartsStages, OnePartWithTheConfigsVelocity) {
+    Site site = makeSite(::testing::UnitTest::GetInstance()->current_test_info()->name(), {{"1", 0.0, {}, 3}});
+    SourceStage source;
+    runStage(source, defaults(source, {{"particle_count", 250}}), site.root / "source", site.root / "scratch_source",
+             site.dirs);
+    const auto packed = nlohmann::json::parse(readFile(site.root / "source" / "source.json"));
+    EXPECT_EQ(packed["particles_per_part"].get<std::vector<int>>(), (std::vector<int>{250}));
+    auto inputs = site.dirs;
+    inputs["source"] = site.root / "source";
+    SimulateStage sim;
+    // Paper frame X/Y/Z with +Y at 320 deg: (0, 0, -1.5) is straight down whatever the azimuth.
+    runStage(sim,
+             defaults(sim, {{"end_time_s", 0.3}, {"snapshot_interval_s", 0.3}, {"stop_kinetic_fraction", 0.0},
+                            {"initial_velocities", {{0.0, 0.0, -1.5}}}}),
+             site.root / "sim", site.root / "scratch_sim", inputs);
+    Hdf5File h(site.root / "sim" / "simulation.h5", Hdf5File::Mode::ReadOnly);
+    EXPECT_EQ(h.readDoubles("parts/release_time"), (std::vector<double>{0.0}));
+    const auto p95 = h.readDoubles("series/part_speed_p95");
+    ASSERT_EQ(p95.size(), h.readDoubles("series/time").size());
+    EXPECT_DOUBLE_EQ(p95[0], 1.5);
+    EXPECT_EQ(h.readInts("monitors/part"), (std::vector<std::int32_t>{1, 1, 1}));
+    const auto summary = nlohmann::json::parse(readFile(site.root / "sim" / "summary.json"));
+    EXPECT_EQ(summary["part_stop_time_s"].size(), 1u);
+    EXPECT_TRUE(summary["part_stop_time_s"].contains("1")) << summary["part_stop_time_s"].dump();
+    fs::remove_all(site.root);
 }

@@ -1,4 +1,5 @@
 // Source packing on a synthetic inclined slab split into three parts.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <numbers>
@@ -141,7 +142,6 @@ TEST(SourcePacker, RefusesACountThatCannotFillTheSource) {
     const SourceGrid g = block();
     PackingOptions o;
     o.count = 20;
-    o.monitors = {0, 0, 0};
     const FillCheck f = SourcePacker(o).fillCheck(g);
     EXPECT_FALSE(f.fits);
     EXPECT_DOUBLE_EQ(f.medianThickness, 12.0);
@@ -170,7 +170,6 @@ TEST(SourcePacker, RefusesAPorosityOutsideTheRangeAfterPacking) {
     const SourceGrid g = block();
     PackingOptions o;
     o.count = 150;
-    o.monitors = {0, 0, 0};
     const SourcePacking p = SourcePacker(o).pack(g);
     ASSERT_GT(p.porosity, 0.3);
     o.minPorosity = p.porosity + 0.01;
@@ -193,7 +192,7 @@ TEST(SourcePacker, DeterministicForSeedAndThreads) {
     const SourceGrid g = block();
     PackingOptions o;
     o.count = 150;
-    o.monitors = {3, 0, 0};
+    o.monitors = {3};
     const SourcePacking a = SourcePacker(o).pack(g);
     o.threads = 2;
     const SourcePacking b = SourcePacker(o).pack(g);
@@ -205,3 +204,54 @@ TEST(SourcePacker, DeterministicForSeedAndThreads) {
     EXPECT_NE(a.position[0], c.position[0]);
 }
 
+
+// Any number of parts: the block as one part, and split into four bands across x. Counts,
+// monitors and bonds per part; a gap in the ids and a monitor list of the wrong length are
+// refused.
+TEST(SourcePacker, OnePartAndFourParts) {
+    SourceGrid g = block();
+    PackingOptions o;
+    o.count = 150;
+    o.monitors = {4};
+    const SourcePacking one = SourcePacker(o).pack(g);
+    ASSERT_EQ(one.partCount, (std::vector<int>{150}));
+    EXPECT_EQ(std::count_if(one.monitor.begin(), one.monitor.end(), [](int m) { return m > 0; }), 4);
+
+    for (std::size_t k = 0; k < g.part.size(); ++k)
+        if (g.part[k] > 0) g.part[k] = 1 + static_cast<int>(k % g.cols - 2) * 4 / 10;  // cols 2..11 -> 1..4
+    ASSERT_EQ(g.partCount(), 4);
+    o.monitors = {1, 2, 3, 4};
+    const SourcePacking four = SourcePacker(o).pack(g);
+    ASSERT_EQ(four.partCount.size(), 4u);
+    int total = 0;
+    std::vector<int> counted(4, 0), monitors(4, 0);
+    for (std::size_t i = 0; i < four.part.size(); ++i) {
+        ASSERT_GE(four.part[i], 1);
+        ASSERT_LE(four.part[i], 4);
+        EXPECT_EQ(four.part[i], g.partAt(four.position[i].x(), four.position[i].y()));
+        ++counted[four.part[i] - 1];
+        if (four.monitor[i] > 0) ++monitors[four.part[i] - 1];
+    }
+    for (int p = 0; p < 4; ++p) {
+        EXPECT_GT(four.partCount[p], 10) << p;
+        total += four.partCount[p];
+    }
+    EXPECT_EQ(total, 150);
+    EXPECT_EQ(counted, four.partCount);
+    EXPECT_EQ(monitors, (std::vector<int>{1, 2, 3, 4}));
+    for (const auto& [a, b] : four.bonds) EXPECT_EQ(four.part[a], four.part[b]);
+    EXPECT_GT(four.crossPartNeighbours, 0u);
+
+    o.monitors = {1, 2, 3};
+    EXPECT_THROW(SourcePacker(o).pack(g), ParameterError);
+    for (auto& p : g.part)
+        if (p == 2) p = 1;  // ids 1, 3, 4: part 2 missing
+    o.monitors = {};
+    try {
+        SourcePacker(o).pack(g);
+        ADD_FAILURE() << "part ids with a gap were packed";
+    } catch (const ParameterError& e) {
+        EXPECT_EQ(e.field(), "source_grid");
+        EXPECT_NE(e.message().find("part 2 has no cell"), std::string::npos) << e.message();
+    }
+}

@@ -3,6 +3,8 @@
 // (candidate, alternates, test + diff images, explicit update only), the GL context and fonts.
 #include <gtest/gtest.h>
 
+#include <array>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -87,6 +89,46 @@ TEST(RenderCheck, RealFigurePasses) {
     const auto s = imageStats(img);
     EXPECT_GT(s.meanLuminance, 200);  // white paper with black lines
     EXPECT_GT(s.distinctColours, 10);
+}
+
+namespace {
+// Pixels within `tol` of `rgb` (0..1 each channel).
+int pixelsNear(const RgbImage& img, std::array<double, 3> rgb, int tol) {
+    int n = 0;
+    for (std::size_t i = 0; i + 2 < img.rgb.size(); i += 3) {
+        bool near = true;
+        for (int c = 0; c < 3; ++c) near = near && std::abs(int(img.rgb[i + c]) - int(rgb[c] * 255)) <= tol;
+        n += near;
+    }
+    return n;
+}
+}  // namespace
+
+// Any number of source parts: Fig. 15 draws one line per part in the part's colour (the fourth
+// orange, after red, green, purple) and one part only in red.
+TEST(RenderCheck, BrokenBondsDrawOneLinePerPartForAnyCount) {
+    BondSeries three = synthetic::bonds();
+    const std::size_t T = three.time.size();
+    BondSeries four = three, one = three;
+    four.brokenByPart.clear();
+    one.brokenByPart.clear();
+    for (std::size_t t = 0; t < T; ++t) {
+        for (int k = 0; k < 3; ++k) four.brokenByPart.push_back(three.brokenByPart[t * 3 + k]);
+        four.brokenByPart.push_back(0.5 * three.broken[t]);
+        one.brokenByPart.push_back(three.broken[t]);
+    }
+    const std::array<double, 3> orange{1.00, 0.50, 0.05}, red{0.84, 0.15, 0.16}, green{0.17, 0.63, 0.17};
+    FigureOptions opt{800, 600, ""};
+    opt.partNames = {"A", "B", "C", "D"};
+    const RgbImage img4 = renderBrokenBonds(four, opt);
+    EXPECT_GT(pixelsNear(img4, orange, 40), 50);
+    EXPECT_EQ(pixelsNear(renderBrokenBonds(three, {800, 600, ""}), orange, 40), 0);
+    opt.partNames = {"1"};
+    const RgbImage img1 = renderBrokenBonds(one, opt);
+    EXPECT_GT(pixelsNear(img1, red, 40), 50);
+    EXPECT_EQ(pixelsNear(img1, green, 40), 0);
+    four.brokenByPart.pop_back();
+    EXPECT_THROW(renderBrokenBonds(four, opt), std::exception);
 }
 
 TEST(OffscreenContext, ReportsAGlVersion) {

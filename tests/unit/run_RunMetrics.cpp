@@ -41,12 +41,47 @@ TEST(RunMetrics, PartSpeedP95PerPart) {
         speed.push_back(100.0 + i);
         part.push_back(3);
     }
-    const auto q = partSpeedP95(speed, part);
+    const auto q = partSpeedP95(speed, part, 3);
+    ASSERT_EQ(q.size(), 3u);
     EXPECT_EQ(q[0], 19.0);   // floor(0.95 * 20) = 19
     EXPECT_EQ(q[1], 0.0);    // no particles in part II
     EXPECT_EQ(q[2], 119.0);
+    // Four parts: the fourth empty; one part: all particles together.
+    const auto four = partSpeedP95(speed, part, 4);
+    ASSERT_EQ(four.size(), 4u);
+    EXPECT_EQ(four[2], 119.0);
+    EXPECT_EQ(four[3], 0.0);
+    std::vector<std::int32_t> one(part.size(), 1);
+    const auto all = partSpeedP95(speed, one, 1);
+    ASSERT_EQ(all.size(), 1u);
+    EXPECT_EQ(all[0], 117.0);  // 42 values 0..20, 100..120: rank floor(0.95 * 41) = 38 -> 117
     part.pop_back();
-    EXPECT_THROW(partSpeedP95(speed, part), std::exception);
+    EXPECT_THROW(partSpeedP95(speed, part, 3), std::exception);
+}
+
+TEST(RunMetrics, SourcePartCountIsTheLargestIdWithoutGaps) {
+    EXPECT_EQ(sourcePartCount(std::vector<std::int32_t>{1, 1, 1}), 1);
+    EXPECT_EQ(sourcePartCount(std::vector<std::int32_t>{2, 4, 1, 3, 4}), 4);
+    EXPECT_THROW(sourcePartCount(std::vector<std::int32_t>{1, 3}), std::exception);  // no part 2
+    EXPECT_THROW(sourcePartCount(std::vector<std::int32_t>{0, 1}), std::exception);
+}
+
+TEST(RunMetrics, PartStopTimeOfOneAndOfFourParts) {
+    // One part moving until t = 4; four parts (T x 4), each stopping one sample later than the
+    // one before, the fourth never released.
+    std::vector<double> t, one, four;
+    for (int k = 0; k < 10; ++k) {
+        t.push_back(k);
+        one.push_back(k < 4 ? 3.0 : 0.0);
+        for (int p = 0; p < 4; ++p) four.push_back(p < 3 && k < 2 + p ? 1.0 : 0.0);
+    }
+    EXPECT_DOUBLE_EQ(partStopTime(t, one, 1, 0.0, 0.5), 4.0);
+    EXPECT_THROW(partStopTime(t, one, 2, 0.0, 0.5), std::exception);
+    EXPECT_DOUBLE_EQ(partStopTime(t, four, 1, 0.0, 0.5), 2.0);
+    EXPECT_DOUBLE_EQ(partStopTime(t, four, 2, 0.0, 0.5), 3.0);
+    EXPECT_DOUBLE_EQ(partStopTime(t, four, 3, 0.0, 0.5), 4.0);
+    EXPECT_TRUE(std::isnan(partStopTime(t, four, 4, 20.0, 0.5)));
+    EXPECT_THROW(partStopTime(t, four, 5, 0.0, 0.5), std::exception);
 }
 
 TEST(RunMetrics, PartStopTime) {

@@ -30,6 +30,16 @@ TEST(RunSeries, SaveLoadRoundTripAndTruncation) {
     EXPECT_EQ(back.released, s.released);
     EXPECT_EQ(back.peakKinetic, s.peakKinetic);
 
+    // A run of another part count (the source changed) does not take the checkpoint.
+    try {
+        RunSeries other;
+        other.released.assign(2, false);
+        other.load(file);
+        FAIL() << "a checkpoint of 3 parts was loaded into a run of 2";
+    } catch (const std::exception& e) {
+        EXPECT_NE(std::string(e.what()).find("holds 3 source part(s), the run 2"), std::string::npos) << e.what();
+    }
+
     const std::string bytes = readFile(file);
     writeFileAtomic(file, bytes.substr(0, bytes.size() - 3));
     try {

@@ -80,7 +80,7 @@ class AnalyseStageTest : public ::testing::Test {
         std::vector<double> t, maxS, meanS, front, mv, p95;
         for (int k = 0; k <= 100; ++k) {
             t.push_back(0.1 * k);
-            p95.insert(p95.end(), {k < 50 ? 45.0 : 0.0, 0.0, 0.0});
+            p95.push_back(k < 50 ? 45.0 : 0.0);  // one part (every particle's part is 1)
             maxS.push_back(k < 50 ? 50.0 : 0.0);
             meanS.push_back(k < 50 ? 40.0 : 0.0);
             front.push_back(9.0 * k);
@@ -94,9 +94,9 @@ class AnalyseStageTest : public ::testing::Test {
         h.write("/series/monitor_velocity", mv, {101, 1, 3});
         h.write("/monitors/ids", std::vector<std::int32_t>{0});
         h.write("/monitors/part", std::vector<std::int32_t>{1});
-        h.write("/series/part_speed_p95", p95, {101, 3});
-        h.write("/parts/release_time", std::vector<double>{0.0, 20.0, 20.0});
-        h.write("/parts/stop_time", std::vector<double>{5.0, std::nan(""), std::nan("")});
+        h.write("/series/part_speed_p95", p95, {101, 1});
+        h.write("/parts/release_time", std::vector<double>{0.0});
+        h.write("/parts/stop_time", std::vector<double>{5.0});
         h.setAttribute("/parts/stop_time", "stop_speed_m_s", 0.5);
     }
     void TearDown() override { fs::remove_all(m_root); }

@@ -1,4 +1,4 @@
-#include "run/PaperFrame.hpp"
+#include "terrain/PaperFrame.hpp"
 
 #include <cmath>
 #include <numbers>
