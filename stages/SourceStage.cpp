@@ -16,6 +16,7 @@
 #include "pipeline/StageContext.hpp"
 #include "run/SimulationFile.hpp"
 #include "terrain/RasterIo.hpp"
+#include "terrain/SiteData.hpp"
 #include "terrain/SiteRelease.hpp"
 
 namespace rockslide {
@@ -90,6 +91,7 @@ void SourceStage::run(StageContext& ctx) const {
     const auto siteDir = ctx.inputDir("terrain.site");
     const auto ingestDir = ctx.inputDir("terrain.ingest");
     const Raster dem = readRaster(ingestDir / "dem.tif");
+    checkSiteOnDem(siteDir, dem, ingestDir / "dem.tif");
     const Raster thick = readRaster(siteDir / "source_thickness.tif");
     const Raster parts = readRaster(siteDir / "source_parts.tif");
     // The local frame's origin: the DEM's south-west corner (CONTRACTS.md).

@@ -64,6 +64,7 @@ void TerrainMeshStage::run(StageContext& ctx) const {
     if (needSite) {
         auto f = ctx.inputDir("terrain.site") / "site.json";
         site = nlohmann::json::parse(readFile(f));
+        checkSiteOnDem(ctx.inputDir("terrain.site"), dem, ctx.inputDir("terrain.ingest") / "dem.tif");
     }
     if (o.number("corridor_buffer_m") > 0) {
         // The thalweg to the field toe (the extension across the river is for measuring along).

@@ -4,6 +4,7 @@
 #include "pipeline/StageContext.hpp"
 #include "terrain/GeoJson.hpp"
 #include "terrain/RasterIo.hpp"
+#include "terrain/SiteData.hpp"
 #include "terrain/TerrainAnalysis.hpp"
 
 namespace rockslide {
@@ -28,6 +29,7 @@ void TerrainProductsStage::run(StageContext& ctx) const {
     const auto ingest = ctx.inputDir("terrain.ingest");
     const auto site = ctx.inputDir("terrain.site");
     Raster dem = readRaster(ingest / "dem.tif");
+    checkSiteOnDem(site, dem, ingest / "dem.tif");
     GeoTiffOptions f32;
     f32.metadata = ctx.provenance().attributes();
     f32.unit = "m";

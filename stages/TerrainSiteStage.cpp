@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include "pipeline/AtomicFile.hpp"
-#include "pipeline/Config.hpp"
 #include "pipeline/Log.hpp"
 #include "pipeline/StageContext.hpp"
 #include "terrain/ChuteSite.hpp"
@@ -192,22 +191,6 @@ void TerrainSiteStage::validate(const Options& o, Validator& v) const {
     if (!o.isNull("release_times_s"))
         for (double t : o.numbers("release_times_s"))
             if (!(t >= 0)) v.fail("release_times_s", "release times must be >= 0");
-}
-
-void TerrainSiteStage::validateAcross(const ResolvedConfig& config, Validator& v) const {
-    // The site makes the DEM every later stage stands on: terrain.ingest must read it, not
-    // another file, or the source would be packed on one surface and run on another.
-    const auto ingest = config.options.find("terrain.ingest");
-    if (ingest == config.options.end() || ingest->second.string("dem") == "site") return;
-    const Options& o = config.options.at(name());
-    v.fail("kind",
-           fmt::format("terrain.ingest.dem is the file {} while terrain.site ({}) makes the site's own DEM: the source "
-                       "would stand on one DEM and run on another",
-                       ingest->second.string("dem"), o.string("kind")),
-           o.string("kind") == "files"
-               ? "give the DEM as terrain.site.dem and set terrain.ingest.dem: site"
-               : "for your own landslide set terrain.site.kind: files with dem, release and a thickness, and "
-                 "terrain.ingest.dem: site (docs/your-landslide.md)");
 }
 
 std::vector<std::filesystem::path> TerrainSiteStage::externalFiles(const Options& o) const {

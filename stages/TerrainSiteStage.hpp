@@ -18,7 +18,6 @@ public:
     void declareOptions(OptionSet& options) const override;
     std::vector<std::string> inputs(const Options& options) const override;
     void validate(const Options& options, Validator& v) const override;
-    void validateAcross(const ResolvedConfig& config, Validator& v) const override;
     std::vector<std::filesystem::path> externalFiles(const Options& options) const override;
     void run(StageContext& ctx) const override;
 };

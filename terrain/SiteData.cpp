@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <fmt/format.h>
+
 #include "pipeline/AtomicFile.hpp"
 #include "pipeline/Errors.hpp"
 #include "terrain/GeoJson.hpp"
@@ -96,6 +98,37 @@ nlohmann::json measureSiteBasics(const SiteData& site) {
         j["path_length_m"] = 0.0;
     }
     return j;
+}
+
+void checkSiteOnDem(const std::filesystem::path& siteDir, const Raster& dem, const std::filesystem::path& demFile) {
+    const auto siteFile = siteDir / "site.json";
+    const nlohmann::json site = nlohmann::json::parse(readFile(siteFile));
+    const int epsg = site.value("epsg", 0);
+    const std::string kind = site.value("kind", std::string("?"));
+    const std::string fix = kind == "files"
+                                ? "give the DEM once, as terrain.site.dem, and set terrain.ingest.dem: site"
+                                : "for your own landslide set terrain.site.kind: files with its dem, release and "
+                                  "thickness, and terrain.ingest.dem: site (docs/your-landslide.md)";
+    if (epsg != dem.epsg())
+        throw IoError(demFile.string(),
+                      fmt::format("terrain.ingest.dem is in EPSG:{} but terrain.site ({}) is in EPSG:{}: the source would "
+                                  "be packed on one DEM and run on another",
+                                  dem.epsg(), kind, epsg),
+                      fix);
+    // A site.json written by hand may leave out the release's polygons: nothing to check then.
+    const nlohmann::json parts = site.contains("release") ? site["release"].value("parts", nlohmann::json::array())
+                                                           : nlohmann::json::array();
+    for (const auto& part : parts)
+        for (const auto& q : part.value("polygon", nlohmann::json::array())) {
+            const double x = q.at(0).get<double>(), y = q.at(1).get<double>();
+            if (!dem.contains(x, y))
+                throw IoError(demFile.string(),
+                              fmt::format("terrain.site's ({}) release part {} reaches ({:.1f}, {:.1f}), outside this DEM "
+                                          "(x {:.1f}..{:.1f}, y {:.1f}..{:.1f}): terrain.ingest.dem is not the site's DEM",
+                                          kind, part.value("name", std::string("?")), x, y, dem.minX(), dem.maxX(),
+                                          dem.minY(), dem.maxY()),
+                              fix);
+        }
 }
 
 double SitePath::fieldToeChainage() const {

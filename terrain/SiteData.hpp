@@ -68,6 +68,13 @@ std::string sourcePartsGeoJson(const std::vector<SourcePart>& parts, int epsg, c
 // (crown -> field toe; "path_polyline_length_m" is the whole polyline's).
 nlohmann::json measureSiteBasics(const SiteData& site);
 
+// Checks that terrain.site's folder `siteDir` describes a site on `dem` (terrain.ingest's DEM,
+// read from `demFile`): the same EPSG code, and every release part inside the DEM's extent.
+// Otherwise an IoError naming demFile and terrain.ingest.dem: the source would be packed on one
+// surface and run on another (a user's DEM given to terrain.ingest beside a bundled site). A DEM
+// edited on the site's grid (a twin's berm) passes.
+void checkSiteOnDem(const std::filesystem::path& siteDir, const Raster& dem, const std::filesystem::path& demFile);
+
 // site.json's "path" and "field_toe" as read by every stage that uses them.
 struct SitePath {
     std::vector<Point2> points;    // the whole polyline, CRS (empty: site.json has no path)
