@@ -131,10 +131,13 @@ stages:
       The site, in one form for every kind (files: a user's landslide from GIS files, see
       docs/your-landslide.md; wenjiagou: the reconstruction of docs/wenjiagou-site.md; chute: the
       test chute): the bed the flow runs on, the source and its parts, the path and the profile
-      lines, and the same site as the GIS files a user gives (inputs/).
+      lines, and the same site as the GIS files a user gives (inputs/). The bundled kinds write
+      inputs/ first and read the site back from it with kind files' reader, so every kind goes
+      one way; their surface classes, crown and field toe come from the generator.
     files:
       dem.tif: {format: geotiff, units: m, frame: crs, description: "elevation of the bed the flow runs on (the sliding surface under the source), float32"}
-      inputs/release.geojson: {format: geojson, frame: crs, description: "the release parts as polygons with the attributes kind files reads: part, name, release_time_s, vx_m_s, vy_m_s, vz_m_s"}
+      inputs/dem.tif: {format: geotiff, units: m, frame: crs, description: "the same bed as dem.tif, as terrain.site.dem reads it, float32"}
+      inputs/release.geojson: {format: geojson, frame: crs, description: "the release parts as polygons with the attributes kind files reads: part, name, release_time_s, vx_m_s, vy_m_s, vz_m_s, monitors"}
       inputs/release_thickness.tif: {format: geotiff, units: m, frame: crs, description: "the release's vertical thickness on top of dem.tif, float32 (the same as source_thickness.tif)"}
       inputs/path.geojson: {format: geojson, frame: crs, description: "the path as one LineString, crown first (derived from the DEM when a user gave none: edit it and give it back as terrain.site.path)", when: the site has a path}
       inputs/profiles.geojson: {format: geojson, frame: crs, description: "the profile lines as LineStrings with a name", when: the site has profile lines}

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "pipeline/AtomicFile.hpp"
+#include "pipeline/Errors.hpp"
 #include "pipeline/Log.hpp"
 #include "pipeline/StageContext.hpp"
 #include "terrain/ChuteSite.hpp"
@@ -208,25 +209,51 @@ void TerrainSiteStage::run(StageContext& ctx) const {
     SiteData site;
     nlohmann::json report;
     const std::string kind = o.string("kind");
+    const std::filesystem::path inputs = ctx.outputDir() / "inputs";
+    std::filesystem::create_directories(inputs);
     if (kind == "files") {
         site = buildUserSite(userSiteSpec(o), &report);
         log::info("terrain.site: {} part(s), {:.4g} m3 on {} x {} cells of {:g} m (EPSG:{}); path {}", site.sourceParts.size(),
                   report.value("volume_m3", 0.0), site.dem.cols(), site.dem.rows(), site.dem.cellSize(), site.epsg,
                   report.value("path", std::string()));
-    } else if (kind == "chute") {
-        ChuteParams p;
-        if (!o.isNull("resolution_m")) p.resolutionM = o.number("resolution_m");
-        site = ChuteSite(p).generate();
     } else {
-        WenjiagouParams p;
-        if (!o.isNull("resolution_m")) p.resolutionM = o.number("resolution_m");
-        p.seed = static_cast<unsigned>(o.integer("seed"));
-        p.reliefAmplitudeM = o.number("relief_amplitude_m");
-        site = WenjiagouSite(p).generate();
+        // A bundled site goes the same way as a user's: its generator writes the GIS files a user
+        // would give (inputs/), and the site is read back from them by buildUserSite. What the
+        // files do not carry comes from the generator: the surface classes, the crown, the
+        // field toe and the generator's parameters and measured constraints.
+        SiteData generated;
+        if (kind == "chute") {
+            ChuteParams p;
+            if (!o.isNull("resolution_m")) p.resolutionM = o.number("resolution_m");
+            generated = ChuteSite(p).generate();
+        } else {
+            WenjiagouParams p;
+            if (!o.isNull("resolution_m")) p.resolutionM = o.number("resolution_m");
+            p.seed = static_cast<unsigned>(o.integer("seed"));
+            p.reliefAmplitudeM = o.number("relief_amplitude_m");
+            generated = WenjiagouSite(p).generate();
+        }
+        writeSiteInputs(generated, inputs, ctx.provenance().attributes());
+        UserSiteSpec spec;
+        spec.dem = inputs / "dem.tif";
+        spec.release = inputs / "release.geojson";
+        spec.thicknessRaster = inputs / "release_thickness.tif";
+        if (!generated.path.empty()) spec.path = inputs / "path.geojson";
+        if (!generated.profiles.empty()) spec.profiles = inputs / "profiles.geojson";
+        site = buildUserSite(spec, &report);
+        if (site.parts.data() != generated.parts.data() || site.sourceParts.size() != generated.sourceParts.size())
+            throw Error(fmt::format("terrain.site ({}): the site's GIS files read back to other source parts than "
+                                    "its generator made (a defect: please report it)",
+                                    kind));
+        site.kind = generated.kind;
+        site.surfaceClass = std::move(generated.surfaceClass);
+        site.crown = generated.crown;
+        site.fieldToeVertex = generated.fieldToeVertex;
+        site.parameters = std::move(generated.parameters);
+        site.constraints = std::move(generated.constraints);
     }
     writeSite(site, ctx.outputDir(), ctx.provenance().attributes(), ctx.provenance().toJson());
-    std::filesystem::create_directories(ctx.outputDir() / "inputs");
-    writeSiteInputs(site, ctx.outputDir() / "inputs", ctx.provenance().attributes());
+    if (kind == "files") writeSiteInputs(site, inputs, ctx.provenance().attributes());
     report["kind"] = kind;
     report["provenance"] = ctx.provenance().toJson();
     writeFileAtomic(ctx.output("site_inputs.json"), report.dump(1));

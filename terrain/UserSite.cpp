@@ -424,6 +424,8 @@ void writeSiteInputs(const SiteData& site, const std::filesystem::path& folder,
     GeoTiffOptions tif;
     tif.metadata = metadata;
     tif.unit = "m";
+    tif.bandDescription = "the surface the flow runs on (terrain.site.dem)";
+    writeGeoTiff(site.dem, folder / "dem.tif", tif);
     tif.bandDescription = "release thickness (vertical, on top of dem.tif)";
     writeGeoTiff(site.thickness, folder / "release_thickness.tif", tif);
     if (!site.path.empty())

@@ -42,10 +42,10 @@ struct UserSiteSpec {
 // path's origin (given or derived), the thickness input, the crop.
 SiteData buildUserSite(const UserSiteSpec& spec, nlohmann::json* report = nullptr);
 
-// The site's bundled form written as the GIS files a user gives (release.geojson with the part,
-// name, release_time_s and vx/vy/vz_m_s attributes, release_thickness.tif, path.geojson,
-// profiles.geojson) into `folder`: what terrain.site writes for every kind, so that a user can
-// start from a bundled site's files.
+// The site written as the GIS files a user gives (dem.tif, release.geojson with the part, name,
+// release_time_s, vx/vy/vz_m_s and monitors attributes, release_thickness.tif, path.geojson,
+// profiles.geojson) into `folder`: what terrain.site writes for every kind. A bundled site is
+// read back from these files by buildUserSite, and a user can start from them.
 void writeSiteInputs(const SiteData& site, const std::filesystem::path& folder,
                      const std::map<std::string, std::string>& metadata);
 

@@ -56,6 +56,17 @@ TEST(CliTinyChute, WholePipelineStalenessAndBadInput) {
                           "analyse/deposit_thickness.tif", "analyse/profiles.csv", "render/fig05_source_parts.png",
                           "render/fig12_positions.png", "render/fig15_broken_bonds.png", "run.json"})
         EXPECT_TRUE(fs::exists(run / f)) << f;
+    // The bundled chute went the user's way: written as GIS files (inputs/) and read back by
+    // kind files' reader, whose report names the thickness raster it read and the three parts.
+    {
+        const json si = json::parse(rockslide::readFile(run / "terrain.site" / "site_inputs.json"));
+        EXPECT_TRUE(fs::exists(run / "terrain.site" / "inputs" / "dem.tif"));
+        ASSERT_TRUE(si.contains("thickness")) << si.dump(1);
+        EXPECT_NE(si["thickness"].value("raster", std::string()).find("release_thickness.tif"), std::string::npos)
+            << si.dump(1);
+        ASSERT_TRUE(si.contains("parts")) << si.dump(1);
+        EXPECT_EQ(si["parts"].size(), 3u);
+    }
 
     // Same config and thread count -> the reference numbers (written by the run that made them).
     const fs::path refFile = fs::path(ROCKSLIDE_SOURCE_DIR) / "tests/regression/reference/tiny_chute.json";
