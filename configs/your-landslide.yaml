@@ -18,6 +18,7 @@ terrain:
                                                # or slip_surface: slip.tif under a pre-event DEM)
     # path: my-landslide/path.geojson          # null: derived from the DEM, written to terrain.site/inputs/path.geojson
     # profiles: my-landslide/profiles.geojson  # null: three sections across the path
+    # points: my-landslide/points.geojson      # monitoring points: arrival, peak speed, deposit, speed history
   ingest:
     dem: site                                  # the site's DEM (reprojected and cropped by terrain.site)
   mesh:

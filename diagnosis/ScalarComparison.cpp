@@ -3,6 +3,8 @@
 #include <cmath>
 #include <utility>
 
+#include "analysis/PointSamples.hpp"
+
 namespace rockslide {
 
 namespace {
@@ -90,19 +92,8 @@ nlohmann::json comparePoints(const Observation& observation, const Raster& maxSp
     };
     nlohmann::json out = nlohmann::json::array();
     for (const ObservedPoint& pt : observation.points()) {
-        double speed = std::nan(""), arrival = std::nan("");
-        const int c =
-            static_cast<int>(std::floor((pt.x - maxSpeed.originX()) / maxSpeed.cellSize()));
-        const int r =
-            static_cast<int>(std::floor((maxSpeed.originY() - pt.y) / maxSpeed.cellSize()));
-        if (c >= 0 && r >= 0 && c < maxSpeed.cols() && r < maxSpeed.rows()) {
-            speed = maxSpeed.at(c, r);
-            for (std::size_t k = 0; k < speedFields.size() && k < snapshotTime.size(); ++k)
-                if (speedFields[k].at(c, r) >= movingSpeed) {
-                    arrival = snapshotTime[k];
-                    break;
-                }
-        }
+        const PointSample at = samplePoint(pt.x, pt.y, maxSpeed, speedFields, snapshotTime, movingSpeed);
+        const double speed = at.maxSpeedMS, arrival = at.arrivalS;
         out.push_back({{"name", pt.name},
                        {"x", pt.x},
                        {"y", pt.y},

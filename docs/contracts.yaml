@@ -141,23 +141,25 @@ stages:
       inputs/release_thickness.tif: {format: geotiff, units: m, frame: crs, description: "the release's vertical thickness on top of dem.tif, float32 (the same as source_thickness.tif)"}
       inputs/path.geojson: {format: geojson, frame: crs, description: "the path as one LineString, crown first (derived from the DEM when a user gave none: edit it and give it back as terrain.site.path)", when: the site has a path}
       inputs/profiles.geojson: {format: geojson, frame: crs, description: "the profile lines as LineStrings with a name", when: the site has profile lines}
+      inputs/points.geojson: {format: geojson, frame: crs, description: "the monitoring points as Points with a name", when: the site has monitoring points}
       site_inputs.json:
         format: json
         description: what terrain.site read and derived
         keys:
           kind: {type: string, description: "files, wenjiagou or chute"}
-          dem: {type: object, open: true, description: "the DEM's ingest (as terrain.ingest's ingest.json: CRS, reprojection, crop, holes filled)", when: kind is files}
-          parts: {type: array, description: "per part: part, name, cells, volume_m3, release_time_s", when: kind is files}
-          thickness: {type: object, open: true, description: "the thickness input: uniform_m, raster or slip_surface", when: kind is files}
-          volume_m3: {type: number, units: m^3, description: the release's volume, when: kind is files}
-          path: {type: string, description: "given or derived", when: kind is files}
+          dem: {type: object, open: true, description: "the DEM's ingest (as terrain.ingest's ingest.json: CRS, reprojection, crop, holes filled)"}
+          parts: {type: array, description: "per part: part, name, cells, volume_m3, release_time_s, monitors"}
+          points: {type: integer, description: "monitoring points read (terrain.site.points)"}
+          thickness: {type: object, open: true, description: "the thickness input: uniform_m, raster or slip_surface"}
+          volume_m3: {type: number, units: m^3, description: the release's volume}
+          path: {type: string, description: "given or derived"}
           path_reversed: {type: boolean, description: the given path was reversed to start at the release, when: the given path ran towards the release}
           path_d8_cells: {type: integer, description: cells of the steepest-descent walk before smoothing, when: the path was derived}
           provenance: {type: object, like: provenance, description: the stage's provenance}
       source_thickness.tif: {format: geotiff, units: m, frame: crs, description: "source thickness, vertical; nodata outside the source"}
-      source_parts.tif: {format: geotiff, units: "1", frame: crs, description: "source part of each cell (0 none, 1 I, 2 II, 3 III), uint8"}
+      source_parts.tif: {format: geotiff, units: "1", frame: crs, description: "source part of each cell (0 none, else the part's id 1..P), uint8"}
       surface_ids.tif: {format: geotiff, units: "1", frame: crs, description: "surface class of each cell (site.json surface_ids), uint8; the metadata names each id"}
-      source_parts.geojson: {format: geojson, frame: crs, description: the three source parts as polygons (FeatureCollection; a crs member names the EPSG code)}
+      source_parts.geojson: {format: geojson, frame: crs, description: the source parts as polygons (FeatureCollection; a crs member names the EPSG code)}
       site.json:
         format: json
         description: the site's geometry and the numbers measured on it
@@ -188,6 +190,14 @@ stages:
                 name: {type: string, description: "the line's name"}
                 from: {type: array, length: 2, units: m, description: "its start (crs)"}
                 to: {type: array, length: 2, units: m, description: "its end (crs)"}
+          points:
+            type: array
+            description: "the monitoring points (terrain.site.points; empty for the bundled sites)"
+            items:
+              type: object
+              keys:
+                name: {type: string, description: "the point's name"}
+                point: {type: array, length: 2, units: m, description: "where it lies (crs)"}
           crown: {type: array, length: 3, units: m, description: "the source's crown: easting, northing (crs) and elevation"}
           release:
             type: object
@@ -663,7 +673,25 @@ stages:
               earth_movers_distance_m: {type: number|null, units: m, description: "comparison.json's along_path.earth_movers_distance_m", when: the observation is a folder with deposit_thickness.tif and site.json has a path}
               mass_beyond: {type: array, description: "comparison.json's mass_beyond", when: "observation.yaml has mass_beyond and site.json a path"}
               points: {type: array, description: "comparison.json's points", when: observation.yaml has points}
+          points:
+            type: array
+            description: "the flow at each of the site's monitoring points (site.json's points), in their order"
+            when: the site has monitoring points
+            items:
+              type: object
+              keys:
+                name: {type: string, description: "the point's name"}
+                x: {type: number, units: m, description: easting (crs)}
+                y: {type: number, units: m, description: northing (crs)}
+                arrival_s: {type: number|null, units: s, description: "the first snapshot at which the cell's volume-weighted mean speed reaches points_arrival_speed_m_s (to one snapshot interval); null if never or off the grid"}
+                max_speed_m_s: {type: number|null, units: m/s, description: "the run's peak speed in the point's cell (max_velocity.tif); null off the grid"}
+                deposit_thickness_m: {type: number|null, units: m, description: "the deposit's bulk thickness in the point's cell (deposit_thickness.tif); null off the grid"}
+          points_arrival_speed_m_s: {type: number, units: m/s, description: "the speed from which debris counts as arrived in a point's cell (analyse.duration_speed_m_s)", when: the site has monitoring points}
           provenance: {type: object, like: provenance, description: the stage's provenance}
+      point_series.csv:
+        format: csv
+        when: the site has monitoring points
+        description: "the speed history at the site's monitoring points, one row per snapshot: the column time_s (s), then one column \"<name> speed_m_s\" per point (m/s, the volume-weighted mean speed in its DEM cell; 0 where no debris)"
       profiles.csv:
         format: csv
         description: the cross-section profiles, one row per sample

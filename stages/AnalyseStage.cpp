@@ -13,6 +13,7 @@
 #include "pipeline/Log.hpp"
 #include "pipeline/StageContext.hpp"
 #include "analysis/DepositAnalysis.hpp"
+#include "analysis/PointSamples.hpp"
 #include "analysis/ObservationComparison.hpp"
 #include "diagnosis/MassAlongPath.hpp"
 #include "diagnosis/Observation.hpp"
@@ -322,6 +323,37 @@ void AnalyseStage::run(StageContext& ctx) const {
     // path_runout_m may exceed it): 4170 m on the Wenjiagou reconstruction.
     if (!sitePath.points.empty()) metrics["path_field_toe_chainage_m"] = sitePath.fieldToeChainage();
     metrics["provenance"] = ctx.provenance().toJson();
+
+    // The site's monitoring points (terrain.site.points): the flow at each, and its speed history.
+    const std::vector<SitePoint> sitePoints = sitePointsFromJson(site, siteFile.string());
+    if (!sitePoints.empty()) {
+        const auto orNull = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+        std::vector<PointSample> samples;
+        metrics["points"] = nlohmann::json::array();
+        for (const SitePoint& pt : sitePoints) {
+            samples.push_back(samplePoint(pt.at[0], pt.at[1], p.maxVelocity, p.speedFields, in.snapshotTime,
+                                          ao.durationSpeed, &p.depositThickness));
+            const PointSample& s = samples.back();
+            metrics["points"].push_back({{"name", pt.name},
+                                         {"x", pt.at[0]},
+                                         {"y", pt.at[1]},
+                                         {"arrival_s", orNull(s.arrivalS)},
+                                         {"max_speed_m_s", orNull(s.maxSpeedMS)},
+                                         {"deposit_thickness_m", orNull(s.depositThicknessM)}});
+        }
+        metrics["points_arrival_speed_m_s"] = ao.durationSpeed;
+        // One column per point: the speed (m/s) in its DEM cell at each snapshot.
+        std::string csv = "time_s";
+        for (const SitePoint& pt : sitePoints) csv += ",\"" + pt.name + " speed_m_s\"";
+        csv += "\n";
+        for (std::size_t k = 0; k < in.snapshotTime.size(); ++k) {
+            csv += fmt::format("{:.6g}", in.snapshotTime[k]);
+            for (const PointSample& s : samples)
+                csv += k < s.speedMS.size() ? fmt::format(",{:.6g}", s.speedMS[k]) : std::string(",");
+            csv += "\n";
+        }
+        writeFileAtomic(ctx.output("point_series.csv"), csv);
+    }
 
     // Comparison with an observation.
     if (!opt.isNull("observation")) {

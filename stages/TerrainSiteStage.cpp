@@ -47,6 +47,7 @@ UserSiteSpec userSiteSpec(const Options& o) {
     if (!o.isNull("slip_surface")) s.slipSurface = o.path("slip_surface");
     if (!o.isNull("path")) s.path = o.path("path");
     if (!o.isNull("profiles")) s.profiles = o.path("profiles");
+    if (!o.isNull("points")) s.points = o.path("points");
     if (!o.isNull("release_times_s")) s.releaseTimesS = o.numbers("release_times_s");
     if (!o.isNull("initial_velocities_m_s"))
         for (const auto& v : o.raw("initial_velocities_m_s"))
@@ -145,6 +146,12 @@ void TerrainSiteStage::declareOptions(OptionSet& o) const {
         .nullable()
         .defaultValue(nullptr)
         .mustExist();
+    o.add("points", OptionType::Path,
+          "files: monitoring points (Point features, attribute name; any CRS): analyse reports the flow's arrival, "
+          "peak speed, deposit thickness and speed history at each; null = none")
+        .nullable()
+        .defaultValue(nullptr)
+        .mustExist();
     o.add("release_times_s", OptionType::NumberList,
           "files: release time per part (null = the release_time_s attribute, else 0)")
         .unit("s")
@@ -161,7 +168,7 @@ std::vector<std::string> TerrainSiteStage::inputs(const Options&) const { return
 void TerrainSiteStage::validate(const Options& o, Validator& v) const {
     const bool files = o.string("kind") == "files";
     const char* fileKeys[] = {"dem", "release", "thickness", "thickness_m", "slip_surface", "path", "profiles",
-                              "release_times_s", "initial_velocities_m_s", "domain"};
+                              "points", "release_times_s", "initial_velocities_m_s", "domain"};
     if (!files) {
         for (const char* k : fileKeys)
             if (!o.isNull(k))
@@ -199,7 +206,7 @@ std::vector<std::filesystem::path> TerrainSiteStage::externalFiles(const Options
     if (o.string("kind") != "files") return out;
     for (const char* k : {"dem", "thickness", "slip_surface"})
         if (!o.isNull(k)) out.push_back(o.path(k));
-    for (const char* k : {"release", "path", "profiles"})
+    for (const char* k : {"release", "path", "profiles", "points"})
         if (!o.isNull(k)) addVectorFiles(out, o.path(k));
     return out;
 }
@@ -240,6 +247,7 @@ void TerrainSiteStage::run(StageContext& ctx) const {
         spec.thicknessRaster = inputs / "release_thickness.tif";
         if (!generated.path.empty()) spec.path = inputs / "path.geojson";
         if (!generated.profiles.empty()) spec.profiles = inputs / "profiles.geojson";
+        if (!generated.points.empty()) spec.points = inputs / "points.geojson";
         site = buildUserSite(spec, &report);
         if (site.parts.data() != generated.parts.data() || site.sourceParts.size() != generated.sourceParts.size())
             throw Error(fmt::format("terrain.site ({}): the site's GIS files read back to other source parts than "

@@ -13,7 +13,7 @@ public:
     std::string name() const override;
     // 2: the path runs on across the river (field_toe marks the old end); profile lines re-placed.
     // 3: kind files; every kind also writes its GIS input form (inputs/), site_inputs.json.
-    int version() const override { return 4; }
+    int version() const override { return 5; }
     std::string summary() const override;
     void declareOptions(OptionSet& options) const override;
     std::vector<std::string> inputs(const Options& options) const override;

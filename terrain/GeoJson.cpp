@@ -27,6 +27,15 @@ nlohmann::json lineFeatureCollection(const std::vector<GeoJsonLine>& features, i
     return fc;
 }
 
+nlohmann::json pointFeatureCollection(const std::vector<GeoJsonPoint>& features, int epsg, const std::string& name) {
+    nlohmann::json fc = emptyCollection(epsg, name);
+    for (const GeoJsonPoint& f : features)
+        fc["features"].push_back({{"type", "Feature"},
+                                  {"properties", f.properties.is_null() ? nlohmann::json::object() : f.properties},
+                                  {"geometry", {{"type", "Point"}, {"coordinates", {f.point[0], f.point[1]}}}}});
+    return fc;
+}
+
 nlohmann::json polygonFeatureCollection(const std::vector<GeoJsonPolygon>& features, int epsg,
                                         const std::string& name) {
     nlohmann::json fc = emptyCollection(epsg, name);

@@ -27,6 +27,13 @@ struct GeoJsonLine {
 // epsg > 0 adds the "crs" member; a non-empty name adds "name" (the layer name GDAL reads).
 nlohmann::json polygonFeatureCollection(const std::vector<GeoJsonPolygon>& features, int epsg,
                                         const std::string& name = "");
+struct GeoJsonPoint {
+    Point2 point{};  // CRS coordinates
+    nlohmann::json properties = nlohmann::json::object();
+};
+
+// The same for Point features (monitoring points).
+nlohmann::json pointFeatureCollection(const std::vector<GeoJsonPoint>& features, int epsg, const std::string& name = "");
 // The same for LineString features (a path, profile lines).
 nlohmann::json lineFeatureCollection(const std::vector<GeoJsonLine>& features, int epsg, const std::string& name = "");
 

@@ -166,6 +166,24 @@ SitePath sitePathFromJson(const nlohmann::json& site, const std::string& file) {
     return out;
 }
 
+std::vector<SitePoint> sitePointsFromJson(const nlohmann::json& site, const std::string& file) {
+    std::vector<SitePoint> out;
+    if (!site.contains("points")) return out;
+    const auto& points = site["points"];
+    if (!points.is_array()) throw IoError(file, "points must be a list of {name, point: [x, y]}", "rerun terrain.site");
+    for (std::size_t k = 0; k < points.size(); ++k) {
+        const auto& p = points[k];
+        const bool ok = p.is_object() && p.contains("name") && p["name"].is_string() && p.contains("point") &&
+                        p["point"].is_array() && p["point"].size() == 2 && p["point"][0].is_number() &&
+                        p["point"][1].is_number();
+        if (!ok)
+            throw IoError(file, "points[" + std::to_string(k) + "] must be {name, point: [x, y]} (CRS coordinates)",
+                          "rerun terrain.site");
+        out.push_back({p["name"].get<std::string>(), {p["point"][0].get<double>(), p["point"][1].get<double>()}});
+    }
+    return out;
+}
+
 void writeSite(const SiteData& site, const std::filesystem::path& folder, const std::map<std::string, std::string>& metadata,
                const nlohmann::json& provenanceJson) {
     std::filesystem::create_directories(folder);
@@ -205,6 +223,8 @@ void writeSite(const SiteData& site, const std::filesystem::path& folder, const 
     }
     j["profiles"] = nlohmann::json::array();
     for (const auto& pr : site.profiles) j["profiles"].push_back({{"name", pr.name}, {"from", pointJson(pr.from)}, {"to", pointJson(pr.to)}});
+    j["points"] = nlohmann::json::array();
+    for (const auto& pt : site.points) j["points"].push_back({{"name", pt.name}, {"point", pointJson(pt.at)}});
     j["crown"] = {site.crown[0], site.crown[1], site.crown[2]};
     nlohmann::json parts = nlohmann::json::array();
     for (const auto& p : site.sourceParts) {

@@ -34,6 +34,13 @@ struct ProfileLine {
     Point2 from, to;   // CRS coordinates
 };
 
+// A monitoring point: where a user wants the flow's arrival time, peak speed, deposit thickness
+// and speed history (a hydrograph point in r.avaflow's terms).
+struct SitePoint {
+    std::string name;
+    Point2 at{};  // CRS
+};
+
 struct SiteData {
     std::string kind;
     int epsg = 0;
@@ -47,6 +54,7 @@ struct SiteData {
     std::vector<Point2> path;
     int fieldToeVertex = -1;  // index into path; -1: the last vertex
     std::vector<ProfileLine> profiles;
+    std::vector<SitePoint> points;  // monitoring points (the flow's arrival and speed there)
     std::array<double, 3> crown{};  // CRS x, y and DEM elevation at the crown
     std::vector<SourcePart> sourceParts;
     nlohmann::json parameters;   // the generator's parameters, as used
@@ -85,5 +93,8 @@ struct SitePath {
 // Throws IoError naming `file` and the key when "path" or "field_toe" is malformed; a missing
 // "field_toe" means the last vertex (sites written before the path was extended).
 SitePath sitePathFromJson(const nlohmann::json& site, const std::string& file);
+
+// site.json's "points" (none when the key is absent). Throws IoError naming `file` when malformed.
+std::vector<SitePoint> sitePointsFromJson(const nlohmann::json& site, const std::string& file);
 
 }  // namespace rockslide

@@ -116,6 +116,36 @@ std::vector<ReleasePart> readRelease(const UserSiteSpec& spec, const Raster& dem
 
 // The profile lines: the user's, or three sections across the path at 1/4, 1/2 and 3/4 of its
 // length, each as wide as a quarter of the path on either side, clipped to the DEM.
+std::vector<SitePoint> readPoints(const UserSiteSpec& spec, const Raster& dem) {
+    std::vector<SitePoint> out;
+    if (!spec.points) return out;
+    const std::string key = spec.keyPrefix + ".points";
+    const std::string fix = "give monitoring points (Point or MultiPoint features, an optional 'name') in " + key;
+    const VectorLayer layer = readVectorLayer(*spec.points, dem.crsWkt(), fix);
+    for (const VectorFeature& vf : layer.features) {
+        if (vf.points.empty() || !vf.lines.empty() || !vf.polygons.empty())
+            throw IoError(layer.file, fmt::format("feature {} is not a point", vf.fid), fix);
+        const std::string base = vf.properties.contains("name") ? valueText(vf.properties["name"]) : "";
+        for (std::size_t k = 0; k < vf.points.size(); ++k) {
+            const Point2& q = vf.points[k];
+            std::string name = base.empty() ? fmt::format("M{}", out.size() + 1)
+                                            : vf.points.size() > 1 ? fmt::format("{}-{}", base, k + 1) : base;
+            if (!dem.contains(q[0], q[1]))
+                throw IoError(layer.file,
+                              fmt::format("point '{}' (feature {}) at ({:.1f}, {:.1f}) lies outside the DEM ({})", name,
+                                          vf.fid, q[0], q[1], demExtent(dem)),
+                              "put the monitoring points inside the DEM, in " + key);
+            for (const SitePoint& p : out)
+                if (p.name == name)
+                    throw IoError(layer.file, fmt::format("two monitoring points are named '{}'", name),
+                                  "give each point its own name (attribute 'name'), in " + key);
+            out.push_back({name, q});
+        }
+    }
+    if (out.empty()) throw IoError(layer.file, "holds no point", fix);
+    return out;
+}
+
 std::vector<ProfileLine> readProfiles(const UserSiteSpec& spec, const Raster& dem, const std::vector<Point2>& path) {
     std::vector<ProfileLine> out;
     const std::string key = spec.keyPrefix + ".profiles";
@@ -381,6 +411,8 @@ SiteData buildUserSite(const UserSiteSpec& spec, nlohmann::json* reportOut) {
     site.path = makePath(spec, site.dem, crown, centroid, report);
     site.fieldToeVertex = -1;  // no field toe known: the path's end
     site.profiles = readProfiles(spec, site.dem, site.path);
+    site.points = readPoints(spec, site.dem);
+    report["points"] = site.points.size();
 
     site.surfaceClass = dem.likeThis(static_cast<double>(SurfaceId::Other));
     for (std::size_t i = 0; i < site.parts.data().size(); ++i)
@@ -434,6 +466,10 @@ void writeSiteInputs(const SiteData& site, const std::filesystem::path& folder,
     for (const ProfileLine& pr : site.profiles) profiles.push_back({{pr.from, pr.to}, {{"name", pr.name}}});
     if (!profiles.empty())
         writeFileAtomic(folder / "profiles.geojson", lineFeatureCollection(profiles, site.epsg, "profiles").dump(1));
+    std::vector<GeoJsonPoint> points;
+    for (const SitePoint& pt : site.points) points.push_back({pt.at, {{"name", pt.name}}});
+    if (!points.empty())
+        writeFileAtomic(folder / "points.geojson", pointFeatureCollection(points, site.epsg, "points").dump(1));
 }
 
 }  // namespace rockslide

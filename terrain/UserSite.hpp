@@ -31,6 +31,7 @@ struct UserSiteSpec {
     std::optional<std::filesystem::path> slipSurface;      // elevation of the slip surface under a pre-event DEM, m
     std::optional<std::filesystem::path> path;             // a polyline; none: derived from the DEM
     std::optional<std::filesystem::path> profiles;         // lines with an optional 'name'; none: three sections across the path
+    std::optional<std::filesystem::path> points;           // monitoring points with an optional 'name'; none: no points
     // Per-part overrides (empty: the release file's attributes, else 0 s and at rest).
     std::vector<double> releaseTimesS;
     std::vector<std::array<double, 3>> initialVelocities;  // east, north, up, m/s
@@ -44,7 +45,7 @@ SiteData buildUserSite(const UserSiteSpec& spec, nlohmann::json* report = nullpt
 
 // The site written as the GIS files a user gives (dem.tif, release.geojson with the part, name,
 // release_time_s, vx/vy/vz_m_s and monitors attributes, release_thickness.tif, path.geojson,
-// profiles.geojson) into `folder`: what terrain.site writes for every kind. A bundled site is
+// profiles.geojson, points.geojson) into `folder`: what terrain.site writes for every kind. A bundled site is
 // read back from these files by buildUserSite, and a user can start from them.
 void writeSiteInputs(const SiteData& site, const std::filesystem::path& folder,
                      const std::map<std::string, std::string>& metadata);

@@ -5,6 +5,7 @@
 // as it stands, only the sizes made small.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -33,11 +34,13 @@ TEST(CliUserSite, ASecondSiteInGisFilesRunsThroughEveryStageToFigures) {
     fs::copy_file(site.dem, dir / "my-landslide" / "dem.tif");
     fs::copy_file(site.release, dir / "my-landslide" / "release.gpkg");
     fs::copy_file(site.thickness, dir / "my-landslide" / "release_thickness.tif");
+    fs::copy_file(site.points, dir / "my-landslide" / "points.geojson");
 
     const std::string small =
         " --set source.particle_count=400 --set simulate.end_time_s=6 --set simulate.snapshot_interval_s=1"
         " --set terrain.mesh.target_triangles=3000 --set render.width_px=640 --set render.height_px=480"
-        " --set render.animation_width_px=320 --set 'render.snapshot_times_s=[1,3,6]'";
+        " --set render.animation_width_px=320 --set 'render.snapshot_times_s=[1,3,6]'"
+        " --set terrain.site.points=my-landslide/points.geojson";
     // Run from the data's folder, as the config's header says (output_dir is relative to it).
     const fs::path cwd = fs::current_path();
     fs::current_path(dir);
@@ -78,6 +81,20 @@ TEST(CliUserSite, ASecondSiteInGisFilesRunsThroughEveryStageToFigures) {
         for (int c = 0; c < deposit.cols(); ++c)
             if (deposit.cellCenterX(c) > SecondSite::kWest + 300.0 && deposit.at(c, rr) > 0) beyond += deposit.at(c, rr);
     EXPECT_GT(beyond, 0.0);
+
+    // The monitoring points: debris moves in the release's cell from the first snapshots on; it
+    // does not reach the valley point 700 m further down in 6 s. One speed column per point.
+    const json metrics = json::parse(rockslide::readFile(run / "analyse" / "metrics.json"));
+    ASSERT_EQ(metrics["points"].size(), 2u) << metrics.dump(1);
+    const json& inRelease = metrics["points"][0];
+    EXPECT_EQ(inRelease["name"], "in-release");
+    ASSERT_TRUE(inRelease["arrival_s"].is_number()) << inRelease.dump();
+    EXPECT_LE(inRelease["arrival_s"].get<double>(), 2.0);
+    EXPECT_GT(inRelease["max_speed_m_s"].get<double>(), metrics["points_arrival_speed_m_s"].get<double>());
+    EXPECT_TRUE(metrics["points"][1]["arrival_s"].is_null()) << metrics["points"][1].dump();
+    const std::string series = rockslide::readFile(run / "analyse" / "point_series.csv");
+    EXPECT_EQ(series.substr(0, series.find('\n')), "time_s,\"in-release speed_m_s\",\"valley speed_m_s\"");
+    EXPECT_EQ(std::count(series.begin(), series.end(), '\n'), 1 + 7) << series;  // the header, snapshots 0..6 s
 
     // Figures, as for Wenjiagou.
     int pngs = 0;

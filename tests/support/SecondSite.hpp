@@ -6,8 +6,12 @@
 // release_time_s attributes; a thickness raster on a grid of its own in EPSG:4326 with a
 // thickness linear in the UTM coordinates (so its volume on the DEM's grid is known). The
 // tests that read it: tests/unit/terrain_UserSite.cpp, tests/regression/cli_user_site.cpp.
+#include <array>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <string>
 #include <vector>
 
 #include "terrain/Raster.hpp"
@@ -19,7 +23,15 @@ struct SecondSite {
     static constexpr int kEpsg = 32611;
     static constexpr double kWest = 500000.0, kSouth = 4000000.0, kCell = 10.0;
     static constexpr int kCols = 140, kRows = 70;  // 1400 m x 700 m
-    std::filesystem::path dem, release, thickness;
+    std::filesystem::path dem, release, thickness, points;
+
+    // Two monitoring points on the centre line, written as GeoJSON in longitude/latitude:
+    // "in-release" inside the lower part (u 215 m), "valley" far down the valley (u 900 m).
+    static constexpr const char* kPointNames[2] = {"in-release", "valley"};
+    static std::array<double, 2> pointUtm(int k) {
+        const double u = k == 0 ? 215.0 : 900.0;
+        return {kWest + u, kSouth + centreV(u)};
+    }
 
     static double centreV(double u) { return 350.0 + 80.0 * std::sin(M_PI * u / 1400.0); }
     static double elevation(double u, double v) {
@@ -35,6 +47,12 @@ struct SecondSite {
         const double a = part == 1 ? 170.0 : 60.0, b = part == 1 ? 260.0 : 170.0;
         auto at = [](double u, double dv) { return std::array<double, 2>{kWest + u, kSouth + centreV(u) + dv}; };
         return {at(a, -35), at(b, -35), at(b, 35), at(a, 35)};
+    }
+
+    static std::string fmtCoord(double v) {
+        char b[64];
+        std::snprintf(b, sizeof b, "%.12f", v);
+        return b;
     }
 
     static SecondSite write(const std::filesystem::path& folder) {
@@ -82,6 +100,16 @@ struct SecondSite {
                 t.at(c, r) = thicknessAt(q[0], q[1]);
             }
         writeGeoTiff(t, s.thickness, tif);
+
+        s.points = folder / "points.geojson";
+        std::string features;
+        for (int k = 0; k < 2; ++k) {
+            const auto ll = transformPoints({pointUtm(k)}, kEpsg, 4326).front();
+            features += std::string(k ? "," : "") + R"({"type":"Feature","properties":{"name":")" + kPointNames[k] +
+                        R"("},"geometry":{"type":"Point","coordinates":[)" + fmtCoord(ll[0]) + "," + fmtCoord(ll[1]) +
+                        "]}}";
+        }
+        std::ofstream(s.points) << R"({"type":"FeatureCollection","features":[)" << features << "]}";
         return s;
     }
 };

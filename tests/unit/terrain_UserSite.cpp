@@ -7,6 +7,7 @@
 #include <cmath>
 #include <fstream>
 
+#include "pipeline/AtomicFile.hpp"
 #include "pipeline/Errors.hpp"
 #include "tests/support/Scratch.hpp"
 #include "tests/support/SecondSite.hpp"
@@ -251,4 +252,53 @@ TEST_F(TerrainUserSite, EveryBadGeometryIsOneErrorNamingTheFile) {
     s = spec;
     s.uniformThicknessM = 3.0;
     EXPECT_NE(errorOf(s).find("exactly one of"), std::string::npos);
+}
+
+TEST_F(TerrainUserSite, MonitoringPointsAreReadInTheDemsCrsAndCheckedAgainstIt) {
+    // The points file is in longitude/latitude; they come back in UTM 11N where they were put.
+    spec.points = site.points;
+    const SiteData s = buildUserSite(spec);
+    ASSERT_EQ(s.points.size(), 2u);
+    for (int k = 0; k < 2; ++k) {
+        EXPECT_EQ(s.points[k].name, SecondSite::kPointNames[k]);
+        EXPECT_NEAR(s.points[k].at[0], SecondSite::pointUtm(k)[0], 1e-3);
+        EXPECT_NEAR(s.points[k].at[1], SecondSite::pointUtm(k)[1], 1e-3);
+    }
+    // Written back as GIS files and into site.json, they read back the same.
+    writeSite(s, dir / "out", {});
+    writeSiteInputs(s, dir / "out" / "inputs", {});
+    const auto back = sitePointsFromJson(nlohmann::json::parse(readFile(dir / "out" / "site.json")), "site.json");
+    ASSERT_EQ(back.size(), 2u);
+    EXPECT_EQ(back[1].name, "valley");
+    EXPECT_EQ(back[1].at, s.points[1].at);
+    UserSiteSpec again = spec;
+    again.points = dir / "out" / "inputs" / "points.geojson";
+    EXPECT_EQ(buildUserSite(again).points[0].at, s.points[0].at);
+
+    // Outside the DEM, two of one name, a line given as points: one error each naming the file.
+    const double W = SecondSite::kWest, S = SecondSite::kSouth;
+    const auto pointsFile = [&](const std::string& name, const std::string& features) {
+        writeText(dir / name,
+                  R"({"type":"FeatureCollection","crs":{"type":"name","properties":{"name":"urn:ogc:def:crs:EPSG::32611"}},)"
+                  R"("features":[)" + features + "]}");
+        UserSiteSpec bad = spec;
+        bad.points = dir / name;
+        return errorOf(bad);
+    };
+    const auto point = [](const std::string& name, double x, double y) {
+        return R"({"type":"Feature","properties":{"name":")" + name + R"("},"geometry":{"type":"Point","coordinates":[)" +
+               std::to_string(x) + "," + std::to_string(y) + "]}}";
+    };
+    std::string e = pointsFile("far_points.geojson", point("gauge", W + 2000, S + 300));
+    EXPECT_NE(e.find("far_points.geojson"), std::string::npos) << e;
+    EXPECT_NE(e.find("point 'gauge'"), std::string::npos) << e;
+    EXPECT_NE(e.find("outside the DEM"), std::string::npos) << e;
+    EXPECT_NE(e.find("terrain.site.points"), std::string::npos) << e;
+    e = pointsFile("twice.geojson", point("gauge", W + 500, S + 300) + "," + point("gauge", W + 600, S + 300));
+    EXPECT_NE(e.find("two monitoring points are named 'gauge'"), std::string::npos) << e;
+    e = pointsFile("line.geojson",
+                   R"({"type":"Feature","properties":{},"geometry":{"type":"LineString","coordinates":[[)" +
+                       std::to_string(W + 500) + "," + std::to_string(S + 300) + "],[" + std::to_string(W + 600) + "," +
+                       std::to_string(S + 300) + "]]}}");
+    EXPECT_NE(e.find("is not a point"), std::string::npos) << e;
 }
