@@ -476,13 +476,13 @@ void RenderStage::run(StageContext& ctx) const {
         }
         timed("fig06_map", "fig06_deposit_map.png", [&] {
             return renderDepositMaps(dem, deposits, o.number("contour_interval_m"),
-                                     {fig.width, fig.height, "Deposit thickness"});
+                                     {fig.width, fig.height, "Deposit thickness", partNames});
         });
         const TriMesh mesh = readMesh(ctx.inputDir("terrain.mesh") / "mesh.h5", ox, oy);
         timed("fig06_3d", "fig06_deposit_3d.png", [&] {
             return renderDeposit3d(mesh, deposits, o.number("view_azimuth_deg"),
                                    o.number("view_elevation_deg"),
-                                   {fig.width, fig.height, "Deposit on the terrain"});
+                                   {fig.width, fig.height, "Deposit on the terrain", partNames});
         });
         if (want("paraview")) {
             fs::create_directories(ctx.output("paraview"));
@@ -515,7 +515,7 @@ void RenderStage::run(StageContext& ctx) const {
             throw IoError((analyseDir / "profiles.h5").string(), "holds no profiles");
         timed("fig07", "fig07_profiles.png", [&] {
             return renderProfiles(panels, labels,
-                                  {fig.width, fig.height, "Profiles: pre- and post-event surface"});
+                                  {fig.width, fig.height, "Profiles: pre- and post-event surface", partNames});
         });
         tick("fig07");
     }
@@ -553,8 +553,8 @@ void RenderStage::run(StageContext& ctx) const {
             const auto fields = readSpeedFields(analyseDir / "velocity_fields.h5", frames, ox, oy);
             timed("fig13", "fig13_velocity.png", [&] {
                 return fields.empty()
-                           ? renderSpeedPanels(dem, frames, speedMax, {fig.width, fig.height, "Particle speed (m/s)"})
-                           : renderSpeedFields(dem, fields, speedMax, {fig.width, fig.height, "Flow speed (m/s)"});
+                           ? renderSpeedPanels(dem, frames, speedMax, {fig.width, fig.height, "Particle speed (m/s)", partNames})
+                           : renderSpeedFields(dem, fields, speedMax, {fig.width, fig.height, "Flow speed (m/s)", partNames});
             });
             report["figures"]["fig13"]["drawn_from"] = fields.empty() ? "particles" : "velocity_fields.h5";
             tick("fig13");
@@ -577,14 +577,14 @@ void RenderStage::run(StageContext& ctx) const {
             const Raster mu = readLocalRaster(simDir / "friction_applied.tif", ox, oy);
             timed("effect_friction_map", "effect_friction_map.png", [&] {
                 return renderFrictionMap(dem, mu, {fig.width, singleMapHeight(dem, fig.width, fig.height),
-                                                   "Basal friction applied (simulate.wall_friction_map)"});
+                                                   "Basal friction applied (simulate.wall_friction_map)", partNames});
             });
         }
         if (fs::exists(simDir / "erosion_depth.tif")) {
             const Raster eroded = readLocalRaster(simDir / "erosion_depth.tif", ox, oy);
             timed("effect_erosion_depth", "effect_erosion_depth.png", [&] {
                 return renderErosionDepth(dem, eroded, {fig.width, singleMapHeight(dem, fig.width, fig.height),
-                                                        "Depth eroded by basal entrainment"});
+                                                        "Depth eroded by basal entrainment", partNames});
             });
         }
         tick("effects");
@@ -602,7 +602,7 @@ void RenderStage::run(StageContext& ctx) const {
         const auto r = writeAnimation(ctx.output("frames"),
                                       o.flag("mp4") ? ctx.output("animation.mp4") : fs::path(), dem,
                                       frames, speedMax, o.number("animation_fps"),
-                                      {w, singleMapHeight(dem, w, w * 3 / 4), ""}, stamp);
+                                      {w, singleMapHeight(dem, w, w * 3 / 4), "", partNames}, stamp);
         const double s =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         report["figures"]["animation"] = {

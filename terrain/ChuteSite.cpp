@@ -3,7 +3,6 @@
 #include <cmath>
 
 #include "pipeline/Errors.hpp"
-#include "terrain/PaperFrame.hpp"
 #include "terrain/RasterIo.hpp"
 #include "terrain/TerrainAnalysis.hpp"
 #include "terrain/TriMesh.hpp"
@@ -68,7 +67,6 @@ SiteData ChuteSite::generate() const {
     site.path = {toCrs(p.sourceTopX, yc), toCrs(p.chuteFootX, yc), toCrs(p.pathEndX, yc)};
     site.crown = {site.path[0][0], site.path[0][1], site.dem.sample(site.path[0][0], site.path[0][1])};
     const char* names[3] = {"I", "II", "III"};
-    const double cellArea = p.resolutionM * p.resolutionM;
     for (int part = 1; part <= 3; ++part) {
         SourcePart sp;
         sp.id = part;
@@ -78,15 +76,8 @@ SiteData ChuteSite::generate() const {
         sp.polygon = {toCrs(a, y0), toCrs(b, y0), toCrs(b, y1), toCrs(a, y1)};
         sp.polygonAreaM2 = polygonArea(sp.polygon);
         sp.releaseTimeS = p.releaseTimesS[part - 1];
-        const auto& v = p.initialVelocities[part - 1];
-        const dem::Vec3 enu = paperToLocal(dem::Vec3(v[0], v[1], v[2]), p.velocityFrameYAzimuthDeg);
-        sp.initialVelocity = {enu.x(), enu.y(), enu.z()};
         sp.monitors = p.monitors[part - 1];
-        for (std::size_t i = 0; i < site.parts.data().size(); ++i)
-            if (static_cast<int>(site.parts.data()[i]) == part) {
-                sp.rasterAreaM2 += cellArea;
-                sp.volumeM3 += site.thickness.data()[i] * cellArea;
-            }
+        completeBundledPart(site, p.initialVelocities[part - 1], p.velocityFrameYAzimuthDeg, sp);
         site.sourceParts.push_back(sp);
     }
     const char* pnames[6] = {"I-I'", "II-II'", "III-III'", "IV-IV'", "V-V'", "VI-VI'"};

@@ -8,6 +8,7 @@
 #include "pipeline/AtomicFile.hpp"
 #include "pipeline/Errors.hpp"
 #include "terrain/GeoJson.hpp"
+#include "terrain/PaperFrame.hpp"
 #include "terrain/RasterIo.hpp"
 #include "terrain/TriMesh.hpp"
 
@@ -164,6 +165,19 @@ SitePath sitePathFromJson(const nlohmann::json& site, const std::string& file) {
         out.fieldToeVertex = t["vertex"].get<std::size_t>();
     }
     return out;
+}
+
+void completeBundledPart(const SiteData& site, const std::array<double, 3>& paperVelocity, double yAzimuthDeg,
+                         SourcePart& part) {
+    const dem::Vec3 enu = paperToLocal(dem::Vec3(paperVelocity[0], paperVelocity[1], paperVelocity[2]), yAzimuthDeg);
+    part.initialVelocity = {enu.x(), enu.y(), enu.z()};
+    const double cellArea = site.dem.cellSize() * site.dem.cellSize();
+    part.rasterAreaM2 = part.volumeM3 = 0.0;
+    for (std::size_t i = 0; i < site.parts.data().size(); ++i)
+        if (static_cast<int>(site.parts.data()[i]) == part.id) {
+            part.rasterAreaM2 += cellArea;
+            part.volumeM3 += site.thickness.data()[i] * cellArea;
+        }
 }
 
 std::vector<SitePoint> sitePointsFromJson(const nlohmann::json& site, const std::string& file) {

@@ -9,7 +9,6 @@
 #include <fmt/format.h>
 
 #include "pipeline/Errors.hpp"
-#include "terrain/PaperFrame.hpp"
 #include "terrain/RasterIo.hpp"
 #include "terrain/TerrainAnalysis.hpp"
 #include "terrain/TriMesh.hpp"
@@ -400,15 +399,8 @@ SiteData WenjiagouSite::generate() const {
         if (polygonArea(sp.polygon) < 0) std::reverse(sp.polygon.begin(), sp.polygon.end());
         sp.polygonAreaM2 = polygonArea(sp.polygon);
         sp.releaseTimeS = p.releaseTimesS[part - 1];
-        const auto& v = p.initialVelocities[part - 1];
-        const dem::Vec3 enu = paperToLocal(dem::Vec3(v[0], v[1], v[2]), p.velocityFrameYAzimuthDeg);
-        sp.initialVelocity = {enu.x(), enu.y(), enu.z()};
         sp.monitors = p.monitors[part - 1];
-        for (std::size_t i = 0; i < site.parts.data().size(); ++i)
-            if (static_cast<int>(site.parts.data()[i]) == part) {
-                sp.rasterAreaM2 += cellArea;
-                sp.volumeM3 += site.thickness.data()[i] * cellArea;
-            }
+        completeBundledPart(site, p.initialVelocities[part - 1], p.velocityFrameYAzimuthDeg, sp);
         site.sourceParts.push_back(sp);
     }
 
