@@ -16,7 +16,7 @@ std::vector<std::filesystem::path> writeDiagnosisFigures(const DiagnosisResult& 
         const bool hasAfter = !afterLabel.empty() && r.residualAfter.cols() > 0;
         const auto img = renderResidualMaps(dem, r.residualBefore, hasAfter ? r.residualAfter : Raster(),
                                             "Before: seed ensemble mean", afterLabel,
-                                            {1600, 1200, "Deposit thickness residual (diagnosis: " + r.effect + ")"});
+                                            {1600, 1200, "Deposit thickness residual (diagnosis: " + r.effect + ")", {}});
         files.push_back(dir / "residual_maps.png");
         writePng(files.back(), img, provenance);
     }
@@ -31,12 +31,12 @@ std::vector<std::filesystem::path> writeDiagnosisFigures(const DiagnosisResult& 
     }
     if (s.chainage.size() >= 2) {
         files.push_back(dir / "mass_along_path.png");
-        writePng(files.back(), renderMassAlongPath(s, {1600, 1200, "Deposit volume along the path"}), provenance);
+        writePng(files.back(), renderMassAlongPath(s, {1600, 1200, "Deposit volume along the path", {}}), provenance);
     }
     std::vector<CandidateBar> bars;
     for (const auto& c : r.candidates) bars.push_back({c.effect, c.weight, c.effect == "none" ? 0.0 : c.closedFraction});
     files.push_back(dir / "candidates.png");
-    writePng(files.back(), renderCandidateRanking(bars, {1600, 1200, "Candidates: weight and gap closed"}), provenance);
+    writePng(files.back(), renderCandidateRanking(bars, {1600, 1200, "Candidates: weight and gap closed", {}}), provenance);
     return files;
 }
 

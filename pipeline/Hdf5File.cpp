@@ -161,41 +161,35 @@ Hdf5File& Hdf5File::operator=(Hdf5File&&) noexcept = default;
 void Hdf5File::createGroup(const std::string& path) { m_impl->ensureGroup(path); }
 bool Hdf5File::exists(const std::string& path) const { return m_impl->linkExists(path); }
 
-namespace {
+// Every dataset gets its units and a description (docs/contracts.yaml); the shape check is
+// Impl::write's.
 template <typename T>
-void writeDocumented(Hdf5File& f, const std::string& p, const std::vector<T>& d, const std::string& units,
-                     const std::string& description, std::vector<std::uint64_t> dims) {
+void Hdf5File::writeDocumented(const std::string& p, const std::vector<T>& d, const std::string& units,
+                               const std::string& description, std::vector<std::uint64_t> dims) {
     if (units.empty() || description.empty())
-        throw IoError(f.path().string(), "dataset " + p + " has no units or no description",
+        throw IoError(path().string(), "dataset " + p + " has no units or no description",
                       "give both (units \"1\" for pure numbers); see docs/contracts.yaml");
-    f.write(p, d, std::move(dims));
-    f.setAttribute(p, "units", units);
-    f.setAttribute(p, "description", description);
+    m_impl->write(p, d, std::move(dims));
+    setAttribute(p, "units", units);
+    setAttribute(p, "description", description);
 }
-}  // namespace
 
 void Hdf5File::write(const std::string& p, const std::vector<double>& d, const std::string& u, const std::string& desc,
-                     std::vector<std::uint64_t> dims) { writeDocumented(*this, p, d, u, desc, std::move(dims)); }
+                     std::vector<std::uint64_t> dims) { writeDocumented(p, d, u, desc, std::move(dims)); }
 void Hdf5File::write(const std::string& p, const std::vector<float>& d, const std::string& u, const std::string& desc,
-                     std::vector<std::uint64_t> dims) { writeDocumented(*this, p, d, u, desc, std::move(dims)); }
+                     std::vector<std::uint64_t> dims) { writeDocumented(p, d, u, desc, std::move(dims)); }
 void Hdf5File::write(const std::string& p, const std::vector<std::int32_t>& d, const std::string& u,
                      const std::string& desc, std::vector<std::uint64_t> dims) {
-    writeDocumented(*this, p, d, u, desc, std::move(dims));
+    writeDocumented(p, d, u, desc, std::move(dims));
 }
 void Hdf5File::write(const std::string& p, const std::vector<std::int64_t>& d, const std::string& u,
                      const std::string& desc, std::vector<std::uint64_t> dims) {
-    writeDocumented(*this, p, d, u, desc, std::move(dims));
+    writeDocumented(p, d, u, desc, std::move(dims));
 }
 void Hdf5File::write(const std::string& p, const std::vector<std::uint8_t>& d, const std::string& u,
                      const std::string& desc, std::vector<std::uint64_t> dims) {
-    writeDocumented(*this, p, d, u, desc, std::move(dims));
+    writeDocumented(p, d, u, desc, std::move(dims));
 }
-
-void Hdf5File::write(const std::string& p, const std::vector<double>& d, std::vector<std::uint64_t> dims) { m_impl->write(p, d, std::move(dims)); }
-void Hdf5File::write(const std::string& p, const std::vector<float>& d, std::vector<std::uint64_t> dims) { m_impl->write(p, d, std::move(dims)); }
-void Hdf5File::write(const std::string& p, const std::vector<std::int32_t>& d, std::vector<std::uint64_t> dims) { m_impl->write(p, d, std::move(dims)); }
-void Hdf5File::write(const std::string& p, const std::vector<std::int64_t>& d, std::vector<std::uint64_t> dims) { m_impl->write(p, d, std::move(dims)); }
-void Hdf5File::write(const std::string& p, const std::vector<std::uint8_t>& d, std::vector<std::uint64_t> dims) { m_impl->write(p, d, std::move(dims)); }
 
 std::vector<double> Hdf5File::readDoubles(const std::string& p) const { return m_impl->read<double>(p); }
 std::vector<float> Hdf5File::readFloats(const std::string& p) const { return m_impl->read<float>(p); }

@@ -42,12 +42,6 @@ public:
                const std::string& description, std::vector<std::uint64_t> dims = {});
     void write(const std::string& path, const std::vector<std::uint8_t>& data, const std::string& units,
                const std::string& description, std::vector<std::uint64_t> dims = {});
-    // Without units and description: only while the writers move to the form above.
-    void write(const std::string& path, const std::vector<double>& data, std::vector<std::uint64_t> dims = {});
-    void write(const std::string& path, const std::vector<float>& data, std::vector<std::uint64_t> dims = {});
-    void write(const std::string& path, const std::vector<std::int32_t>& data, std::vector<std::uint64_t> dims = {});
-    void write(const std::string& path, const std::vector<std::int64_t>& data, std::vector<std::uint64_t> dims = {});
-    void write(const std::string& path, const std::vector<std::uint8_t>& data, std::vector<std::uint64_t> dims = {});
 
     std::vector<double> readDoubles(const std::string& path) const;
     std::vector<float> readFloats(const std::string& path) const;
@@ -75,6 +69,9 @@ public:
     const std::filesystem::path& path() const { return m_path; }
 
 private:
+    template <typename T>
+    void writeDocumented(const std::string& path, const std::vector<T>& data, const std::string& units,
+                         const std::string& description, std::vector<std::uint64_t> dims);
     struct Impl;
     std::unique_ptr<Impl> m_impl;
     std::filesystem::path m_path;

@@ -47,7 +47,8 @@ function(rockslide_add_tests label)
     target_link_libraries(${exe} PRIVATE ${lib} GTest::gtest GTest::gtest_main ${CMAKE_DL_LIBS})
     if(name MATCHES "^contracts_")
       # Reads docs/contracts.yaml (tests/support/Contract.hpp).
-      target_link_libraries(${exe} PRIVATE yaml-cpp)
+      # and edits an HDF5 file below Hdf5File (a dataset without units, which it cannot write).
+      target_link_libraries(${exe} PRIVATE yaml-cpp hdf5::hdf5)
     endif()
     # ROCKSLIDE_SOURCE_DIR, ROCKSLIDE_BINARY_DIR and ROCKSLIDE_CLI come from a generated header
     # (tests/support/TestPaths.hpp, below), not from compile definitions, so that the compile

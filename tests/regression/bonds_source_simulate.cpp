@@ -20,7 +20,9 @@
 #include "pipeline/StageContext.hpp"
 #include "stages/SimulateStage.hpp"
 #include "stages/SourceStage.hpp"
+#include "terrain/MeshIo.hpp"
 #include "terrain/RasterIo.hpp"
+#include "terrain/TinMesher.hpp"
 
 using namespace rockslide;
 namespace fs = std::filesystem;
@@ -105,28 +107,21 @@ Site makeSite(const std::string& name, const std::vector<TestPart>& siteParts = 
                            {"path", {{kOriginX + 150, kOriginY + 350}, {kOriginX + 150, kOriginY + 0}}},
                            {"release", {{"parts", release}}}};
     writeFileAtomic(s.dirs["terrain.site"] / "site.json", site.dump());
-    // Wall mesh: the same ground on a 20 m grid, local frame.
-    std::vector<double> v;
-    std::vector<std::int32_t> t, ids;
+    // Wall mesh: the same ground on a 20 m grid, local frame, through mesh.h5's writer.
+    TinResult tin;
+    tin.originX = kOriginX;
+    tin.originY = kOriginY;
     const int nx = 16, m = 21;
     for (int j = 0; j < m; ++j)
-        for (int i = 0; i < nx; ++i) {
-            v.push_back(i * 20.0);
-            v.push_back(j * 20.0);
-            v.push_back(ground(i * 20.0, j * 20.0));
-        }
+        for (int i = 0; i < nx; ++i) tin.mesh.vertices.emplace_back(i * 20.0, j * 20.0, ground(i * 20.0, j * 20.0));
     for (int j = 0; j + 1 < m; ++j)
         for (int i = 0; i + 1 < nx; ++i) {
             const int a = j * nx + i, b = a + 1, c = a + nx, d = c + 1;
-            t.insert(t.end(), {a, b, d, a, d, c});
-            ids.insert(ids.end(), {0, 0});
+            tin.mesh.triangles.push_back({a, b, d});
+            tin.mesh.triangles.push_back({a, d, c});
+            tin.mesh.surfaceIds.insert(tin.mesh.surfaceIds.end(), {0, 0});
         }
-    Hdf5File h5(s.dirs["terrain.mesh"] / "mesh.h5", Hdf5File::Mode::Create);
-    h5.write("mesh/vertices", v, {v.size() / 3, 3});
-    h5.write("mesh/triangles", t, {t.size() / 3, 3});
-    h5.write("mesh/surface_ids", ids);
-    h5.setAttribute("/", "origin_x", kOriginX);
-    h5.setAttribute("/", "origin_y", kOriginY);
+    writeMeshHdf5(tin, s.dirs["terrain.mesh"] / "mesh.h5", {32648, {}});
     return s;
 }
 

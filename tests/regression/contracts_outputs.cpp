@@ -7,6 +7,7 @@
 // ROCKSLIDE_CONTRACT_RUN=outputs/<run> checks an existing run folder instead of the tiny chute
 // (for example configs/quick.yaml's, which has the Wenjiagou-only files).
 #include <gtest/gtest.h>
+#include <hdf5.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -210,8 +211,14 @@ stages:
     {
         Hdf5File h(dir / "a.h5", Hdf5File::Mode::Create);
         h.setAttribute("/", "origin_x", 1.0);
-        h.write("p/position", std::vector<double>(6), {2, 3});  // without units and description
+        h.write("p/position", std::vector<double>(6), "m", "centres", {2, 3});
         h.write("p/radius", std::vector<double>(2), "m", "radii");
+    }
+    {  // a dataset without units (a file from elsewhere: Hdf5File writes none such)
+        const hid_t f = H5Fopen((dir / "a.h5").c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+        ASSERT_GE(f, 0);
+        ASSERT_GE(H5Adelete_by_name(f, "p/position", "units", H5P_DEFAULT), 0);
+        H5Fclose(f);
     }
     expectProblem("/p/position: attribute units is missing");
     rockslide::writeFileAtomic(dir / "b.json", R"({"count": 2.5, "nested": {"x": 1.5}})");

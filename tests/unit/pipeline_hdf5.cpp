@@ -15,9 +15,9 @@ TEST(Hdf5File, RoundTripsDatasetsShapesAndAttributes) {
     for (std::size_t i = 0; i < xyz.size(); ++i) xyz[i] = 0.5 * static_cast<double>(i) - 3.25;
     {
         Hdf5File f(path, Hdf5File::Mode::Create);
-        f.write("particles/position", xyz, {5000, 3});
-        f.write("particles/part", std::vector<std::int32_t>{1, 2, 3});
-        f.write("a/b/c/bytes", std::vector<std::uint8_t>{7, 8});
+        f.write("particles/position", xyz, "m", "centres", {5000, 3});
+        f.write("particles/part", std::vector<std::int32_t>{1, 2, 3}, "1", "parts");
+        f.write("a/b/c/bytes", std::vector<std::uint8_t>{7, 8}, "1", "bytes");
         f.setAttribute("/", "origin_x", 123456.5);
         f.setAttribute("/", "epsg", std::int64_t{32648});
         f.setAttribute("particles/position", "unit", std::string("m"));
@@ -44,7 +44,7 @@ TEST(Hdf5File, RoundTripsDatasetsShapesAndAttributes) {
 TEST(Hdf5File, ShapeMismatchAndBadFilesAreErrors) {
     const auto path = std::filesystem::temp_directory_path() / "rockslide_h5_test2.h5";
     Hdf5File f(path, Hdf5File::Mode::Create);
-    EXPECT_THROW(f.write("x", std::vector<double>{1, 2, 3}, {2, 2}), IoError);
+    EXPECT_THROW(f.write("x", std::vector<double>{1, 2, 3}, "m", "short", {2, 2}), IoError);
     const auto junk = std::filesystem::temp_directory_path() / "rockslide_not_h5.h5";
     std::ofstream(junk) << "not hdf5";
     EXPECT_THROW(Hdf5File(junk, Hdf5File::Mode::ReadOnly), IoError);

@@ -19,9 +19,12 @@
 #include "pipeline/StageContext.hpp"
 #include "render/ImageCompare.hpp"
 #include "render/PngFile.hpp"
+#include "run/SimulationFile.hpp"
 #include "stages/RenderStage.hpp"
 #include "stages/StageList.hpp"
+#include "terrain/MeshIo.hpp"
 #include "terrain/RasterIo.hpp"
+#include "terrain/TinMesher.hpp"
 #include "tests/support/TestPaths.hpp"
 
 namespace rockslide {
@@ -68,79 +71,63 @@ Upstream writeUpstream(const fs::path& root) {
     writeFileAtomic(u.dirs["terrain.site"] / "site.json", site.dump());
 
     const TriMesh mesh = synthetic::mesh();
-    {
-        Hdf5File h(u.dirs["terrain.mesh"] / "mesh.h5", Hdf5File::Mode::Create);
-        std::vector<double> v;
-        for (const auto& p : mesh.vertices) v.insert(v.end(), {p.x(), p.y(), p.z()});
-        std::vector<std::int32_t> t;
-        for (const auto& tri : mesh.triangles) t.insert(t.end(), tri.begin(), tri.end());
-        h.write("/mesh/vertices", v, {mesh.vertices.size(), 3});
-        h.write("/mesh/triangles", t, {mesh.triangles.size(), 3});
-        h.write("/mesh/surface_ids", mesh.surfaceIds);
-        h.setAttribute("/", "origin_x", kOx);
-        h.setAttribute("/", "origin_y", kOy);
+    {  // mesh.h5 and simulation.h5 through their writers (terrain/MeshIo.hpp, run/SimulationFile.hpp)
+        TinResult tin;
+        tin.mesh = mesh;
+        tin.originX = kOx;
+        tin.originY = kOy;
+        writeMeshHdf5(tin, u.dirs["terrain.mesh"] / "mesh.h5", {32648, {}});
     }
     {
         const auto p = synthetic::particles();
         const std::size_t n = p.part.size();
-        Hdf5File h(u.dirs["simulate"] / "simulation.h5", Hdf5File::Mode::Create);
-        h.setAttribute("/", "origin_x", kOx);
-        h.setAttribute("/", "origin_y", kOy);
-        h.setAttribute("/", "epsg", std::int64_t(32648));
-        h.write("/particles/radius", std::vector<double>(n, 3.0));
-        h.write("/particles/part", std::vector<std::int32_t>(p.part.begin(), p.part.end()));
-        std::vector<double> times, pos, vel;
+        SimulationFile sim;
+        sim.originX = kOx;
+        sim.originY = kOy;
+        sim.epsg = 32648;
+        sim.radius.assign(n, 3.0);
+        sim.part.assign(p.part.begin(), p.part.end());
         for (double t = 0; t <= 60 + 1e-9; t += 5) {
-            times.push_back(t);
+            sim.snapshotTime.push_back(t);
             const auto f = synthetic::frameAt(p, t);
             for (std::size_t i = 0; i < n; ++i) {
-                pos.insert(pos.end(), {f.position[i].x(), f.position[i].y(), f.position[i].z()});
-                vel.insert(vel.end(), {f.velocity[i].x(), f.velocity[i].y(), f.velocity[i].z()});
+                sim.snapshotPosition.insert(sim.snapshotPosition.end(), {f.position[i].x(), f.position[i].y(), f.position[i].z()});
+                sim.snapshotVelocity.insert(sim.snapshotVelocity.end(), {f.velocity[i].x(), f.velocity[i].y(), f.velocity[i].z()});
             }
         }
-        h.write("/snapshots/time", times);
-        h.write("/snapshots/position", pos, {times.size(), n, 3});
-        h.write("/snapshots/velocity", vel, {times.size(), n, 3});
         const auto m = synthetic::monitors();
         const auto b = synthetic::bonds();
-        h.write("/series/time", m.time);
-        h.write("/series/monitor_velocity", m.velocity, {m.time.size(), m.part.size(), 3});
-        {  // the speed series of the contract (figures do not draw them)
-            std::vector<double> maxS, meanS;
-            for (double t : m.time) {
-                double vmax = 0, vsum = 0;
-                const auto f = synthetic::frameAt(p, t);
-                for (const auto& v : f.velocity) {
-                    vmax = std::max(vmax, v.norm());
-                    vsum += v.norm();
-                }
-                maxS.push_back(vmax);
-                meanS.push_back(vsum / double(f.velocity.size()));
+        sim.seriesTime = m.time;
+        sim.monitorVelocity = m.velocity;
+        for (double t : m.time) {  // the speed series of the contract (figures do not draw them)
+            double vmax = 0, vsum = 0;
+            const auto f = synthetic::frameAt(p, t);
+            for (const auto& v : f.velocity) {
+                vmax = std::max(vmax, v.norm());
+                vsum += v.norm();
             }
-            h.write("/series/max_speed", maxS);
-            h.write("/series/mean_speed", meanS);
+            sim.maxSpeed.push_back(vmax);
+            sim.meanSpeed.push_back(vsum / double(f.velocity.size()));
         }
         // The paper's frame: +Y toward azimuth 320 deg, +X 90 deg clockwise from it.
         const double a = 320.0 * M_PI / 180.0;
-        std::vector<double> paper;
         for (std::size_t i = 0; i < m.velocity.size(); i += 3) {
             const double vx = m.velocity[i], vy = m.velocity[i + 1];
-            paper.insert(paper.end(), {vx * std::cos(a) - vy * std::sin(a),
-                                       vx * std::sin(a) + vy * std::cos(a), m.velocity[i + 2]});
+            sim.monitorVelocityPaper.insert(sim.monitorVelocityPaper.end(), {vx * std::cos(a) - vy * std::sin(a),
+                                                                             vx * std::sin(a) + vy * std::cos(a), m.velocity[i + 2]});
         }
-        h.write("/series/monitor_velocity_paper", paper, {m.time.size(), m.part.size(), 3});
-        h.setAttribute("/", "frame_y_azimuth_deg", 320.0);
-        h.write("/monitors/part", std::vector<std::int32_t>(m.part.begin(), m.part.end()));
-        h.write("/series/broken_bonds", b.broken);
-        h.write("/series/broken_bonds_by_part", b.brokenByPart, {b.time.size(), 3});
-        std::vector<std::int32_t> pairs;
-        std::vector<double> breaks;
+        sim.frameYAzimuthDeg = 320.0;
+        sim.monitorPart.assign(m.part.begin(), m.part.end());
+        for (std::size_t k = 0; k < m.part.size(); ++k) sim.monitorIds.push_back(static_cast<std::int32_t>(k));
+        sim.brokenBonds = b.broken;
+        sim.brokenBondsByPart = b.brokenByPart;
         for (std::int32_t i = 0; i + 1 < std::int32_t(n); i += 2) {
-            pairs.insert(pairs.end(), {i, i + 1});
-            breaks.push_back(i % 4 == 0 ? 12.0 : std::nan(""));
+            sim.bondPairs.insert(sim.bondPairs.end(), {i, i + 1});
+            sim.bondBreakTime.push_back(i % 4 == 0 ? 12.0 : std::nan(""));
+            sim.bondBreakMode.push_back(i % 4 == 0 ? 1 : 0);  // broken in tension, or intact
         }
-        h.write("/bonds/pairs", pairs, {pairs.size() / 2, 2});
-        h.write("/bonds/break_time", breaks);
+        sim.partSpeedP95.assign(m.time.size() * 3, 0.0);
+        writeSimulationFile(u.dirs["simulate"] / "simulation.h5", sim, Provenance{});
     }
     writeGeoTiff(inCrs(synthetic::thickness(1)), u.dirs["analyse"] / "deposit_thickness.tif");
     writeFileAtomic(u.dirs["analyse"] / "metrics.json",
@@ -152,9 +139,9 @@ Upstream writeUpstream(const fs::path& root) {
             const std::string g = "/profiles/0" + std::to_string(k + 1);
             h.createGroup(g);
             h.setAttribute(g, "name", panels[k].name);
-            h.write(g + "/distance", panels[k].distance);
-            h.write(g + "/pre_event", panels[k].pre);
-            h.write(g + "/post_event", panels[k].post[0]);
+            h.write(g + "/distance", panels[k].distance, "m", "distance of each sample from the line's start");
+            h.write(g + "/pre_event", panels[k].pre, "m", "pre-event surface elevation");
+            h.write(g + "/post_event", panels[k].post[0], "m", "post-event surface elevation");
         }
     }
     return u;
@@ -246,8 +233,9 @@ TEST(RenderStage, Fig13DrawsAnalysesGriddedSpeedWhenThere) {
             const auto f = synthetic::speedField(synthetic::frameAt(p, t));
             grid.insert(grid.end(), f.speed.data().begin(), f.speed.data().end());
         }
-        h.write("/time", times);
-        h.write("/grid/speed", grid, {times.size(), std::uint64_t(d.rows()), std::uint64_t(d.cols())});
+        h.write("/time", times, "s", "simulated time of each snapshot");
+        h.write("/grid/speed", grid, "m/s", "volume-weighted mean particle speed per DEM cell",
+                {times.size(), std::uint64_t(d.rows()), std::uint64_t(d.cols())});
     }
     fs::remove_all(root / "out");
     fs::create_directories(root / "out");

@@ -13,6 +13,7 @@
 #include "pipeline/Hdf5File.hpp"
 #include "pipeline/Registry.hpp"
 #include "pipeline/StageContext.hpp"
+#include "run/SimulationFile.hpp"
 #include "stages/AnalyseStage.hpp"
 #include "terrain/RasterIo.hpp"
 #include "tests/support/Scratch.hpp"
@@ -59,45 +60,39 @@ class AnalyseStageTest : public ::testing::Test {
             Hdf5File h(m_root / "source/source.h5", Hdf5File::Mode::Create);
             h.setAttribute("/", "porosity", 1 - std::numbers::pi / 6);
         }
-        Hdf5File h(m_root / "simulate/simulation.h5", Hdf5File::Mode::Create);
-        h.setAttribute("/", "origin_x", kWest);
-        h.setAttribute("/", "origin_y", kSouth);
-        h.setAttribute("/", "epsg", std::int64_t{32648});
+        // simulation.h5 through its one writer (run/SimulationFile.hpp).
+        SimulationFile sim;
+        sim.originX = kWest;
+        sim.originY = kSouth;
+        sim.epsg = 32648;
         const int n = 100;
-        h.write("/particles/radius", std::vector<double>(n, 3.0));
-        h.write("/particles/part", std::vector<std::int32_t>(n, 1));
-        std::vector<double> pos, vel;
+        sim.radius.assign(n, 3.0);
+        sim.part.assign(n, 1);
         for (int s = 0; s < 2; ++s)
             for (int j = 0; j < 10; ++j)
                 for (int i = 0; i < 10; ++i) {
                     const double x0 = s == 0 ? 90.0 : 900.0;
-                    pos.insert(pos.end(), {x0 + 3 + 6 * i, 270.0 + 3 + 6 * j, 1800.0});
-                    vel.insert(vel.end(), {s == 0 ? 30.0 : 0.0, s == 0 ? 40.0 : 0.0, 0.0});
+                    sim.snapshotPosition.insert(sim.snapshotPosition.end(), {x0 + 3 + 6 * i, 270.0 + 3 + 6 * j, 1800.0});
+                    sim.snapshotVelocity.insert(sim.snapshotVelocity.end(), {s == 0 ? 30.0 : 0.0, s == 0 ? 40.0 : 0.0, 0.0});
                 }
-        h.write("/snapshots/time", std::vector<double>{0.0, 10.0});
-        h.write("/snapshots/position", pos, {2, n, 3});
-        h.write("/snapshots/velocity", vel, {2, n, 3});
-        std::vector<double> t, maxS, meanS, front, mv, p95;
+        sim.snapshotTime = {0.0, 10.0};
         for (int k = 0; k <= 100; ++k) {
-            t.push_back(0.1 * k);
-            p95.push_back(k < 50 ? 45.0 : 0.0);  // one part (every particle's part is 1)
-            maxS.push_back(k < 50 ? 50.0 : 0.0);
-            meanS.push_back(k < 50 ? 40.0 : 0.0);
-            front.push_back(9.0 * k);
-            mv.insert(mv.end(), {k < 50 ? 30.0 : 0.0, k < 50 ? 40.0 : 0.0, 0.0});
+            sim.seriesTime.push_back(0.1 * k);
+            sim.partSpeedP95.push_back(k < 50 ? 45.0 : 0.0);  // one part (every particle's part is 1)
+            sim.maxSpeed.push_back(k < 50 ? 50.0 : 0.0);
+            sim.meanSpeed.push_back(k < 50 ? 40.0 : 0.0);
+            sim.frontPosition.push_back(9.0 * k);
+            sim.brokenBonds.push_back(0.0);
+            sim.brokenBondsByPart.push_back(0.0);
+            for (auto* mv : {&sim.monitorVelocity, &sim.monitorVelocityPaper})
+                mv->insert(mv->end(), {k < 50 ? 30.0 : 0.0, k < 50 ? 40.0 : 0.0, 0.0});
         }
-        h.write("/series/time", t);
-        h.write("/series/max_speed", maxS);
-        h.write("/series/mean_speed", meanS);
-        h.write("/series/front_position", front);
-        h.write("/series/broken_bonds", std::vector<double>(t.size(), 0.0));
-        h.write("/series/monitor_velocity", mv, {101, 1, 3});
-        h.write("/monitors/ids", std::vector<std::int32_t>{0});
-        h.write("/monitors/part", std::vector<std::int32_t>{1});
-        h.write("/series/part_speed_p95", p95, {101, 1});
-        h.write("/parts/release_time", std::vector<double>{0.0});
-        h.write("/parts/stop_time", std::vector<double>{5.0});
-        h.setAttribute("/parts/stop_time", "stop_speed_m_s", 0.5);
+        sim.monitorIds = {0};
+        sim.monitorPart = {1};
+        sim.partReleaseTime = {0.0};
+        sim.partStopTime = {5.0};
+        sim.stopSpeed = 0.5;
+        writeSimulationFile(m_root / "simulate/simulation.h5", sim, Provenance{});
     }
     void TearDown() override { fs::remove_all(m_root); }
 
