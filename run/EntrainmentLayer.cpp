@@ -1,8 +1,11 @@
 #include "run/EntrainmentLayer.hpp"
 
 #include <cmath>
+#include <numbers>
 
 #include "pipeline/Errors.hpp"
+#include "terrain/ErodibleDepth.hpp"
+#include "terrain/RasterIo.hpp"
 
 namespace rockslide {
 
@@ -34,6 +37,31 @@ Raster layerRaster(const std::vector<double>& cells, const Raster& grid) {
     for (int row = 0; row < ny; ++row)
         for (int col = 0; col < nx; ++col) out.at(col, ny - 1 - row) = cells[static_cast<std::size_t>(row) * nx + col];
     return out;
+}
+
+RunErodibleBed loadErodibleBed(const std::filesystem::path& siteDir, const std::string& depthRaster,
+                               const std::string& depthKey, const std::map<int, double>& depthBySurface,
+                               double originX, double originY) {
+    RunErodibleBed bed;
+    bed.grid = readRaster(siteDir / "dem.tif");
+    Raster depth;
+    if (!depthRaster.empty()) {
+        depth = erodibleDepthFromRaster(depthRaster, bed.grid, depthKey);
+    } else {
+        const Raster classes = readRaster(siteDir / "surface_ids.tif");
+        if (classes.cols() != bed.grid.cols() || classes.rows() != bed.grid.rows())
+            throw IoError((siteDir / "surface_ids.tif").string(), "is not on the grid of dem.tif", "rerun terrain.site");
+        depth = erodibleDepthBySurface(classes, depthBySurface);
+    }
+    bed.layer = erodibleLayer(depth, bed.grid, originX, originY);
+    for (double d : bed.layer.depth) bed.availableM3 += d * bed.layer.cellArea();
+    return bed;
+}
+
+double sourceBulkVolume(const std::vector<double>& radius, double porosity) {
+    double solid = 0.0;
+    for (double r : radius) solid += 4.0 / 3.0 * std::numbers::pi * r * r * r;
+    return solid / (1.0 - porosity);
 }
 
 }  // namespace rockslide

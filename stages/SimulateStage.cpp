@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cmath>
 #include <map>
-#include <numbers>
 #include <string>
 
 #include <fmt/format.h>
@@ -23,7 +22,6 @@
 #include "run/SimulationFile.hpp"
 #include "run/SourceFile.hpp"
 #include "run/WallFrictionMap.hpp"
-#include "terrain/ErodibleDepth.hpp"
 #include "terrain/FrictionMap.hpp"
 #include "terrain/MeshIo.hpp"
 #include "terrain/PaperFrame.hpp"
@@ -424,32 +422,20 @@ void SimulateStage::runAvalanche(StageContext& ctx) const {
     Raster siteGrid;
     double sourceVolume = 0.0;  // bulk m^3, as the analyse stage counts it
     if (settings.entrainmentOn()) {
-        const auto siteDir = ctx.inputDir("terrain.site");
-        siteGrid = readRaster(siteDir / "dem.tif");
-        const std::string depthFile = ctx.options().string("entrainment_depth_raster");
-        Raster depth;
-        if (!depthFile.empty()) {
-            depth = erodibleDepthFromRaster(depthFile, siteGrid, "simulate.entrainment_depth_raster");
-        } else {
-            std::map<int, double> byId;
-            for (const auto& [id, d] : ctx.options().raw("entrainment_depth_by_surface_m").items())
-                byId[std::stoi(id)] = d.get<double>();
-            const Raster classes = readRaster(siteDir / "surface_ids.tif");
-            if (classes.cols() != siteGrid.cols() || classes.rows() != siteGrid.rows())
-                throw IoError((siteDir / "surface_ids.tif").string(), "is not on the grid of dem.tif", "rerun terrain.site");
-            depth = erodibleDepthBySurface(classes, byId);
-        }
+        std::map<int, double> byId;
+        for (const auto& [id, d] : ctx.options().raw("entrainment_depth_by_surface_m").items())
+            byId[std::stoi(id)] = d.get<double>();
+        RunErodibleBed bed = loadErodibleBed(ctx.inputDir("terrain.site"), ctx.options().string("entrainment_depth_raster"),
+                                             "simulate.entrainment_depth_raster", byId, source.originX, source.originY);
         const Hdf5File src(sourceFile, Hdf5File::Mode::ReadOnly);
         if (!src.hasAttribute("/", "porosity"))
             throw IoError(sourceFile.string(), "has no root attribute 'porosity'", "rerun the source stage");
         settings.entrainment.porosity = src.numberAttribute("/", "porosity");
-        settings.erodibleLayer = erodibleLayer(depth, siteGrid, source.originX, source.originY);
-        for (double r : source.radius) sourceVolume += 4.0 / 3.0 * std::numbers::pi * r * r * r;
-        sourceVolume /= 1.0 - settings.entrainment.porosity;
-        double available = 0.0;
-        for (double d : settings.erodibleLayer.depth) available += d * settings.erodibleLayer.cellArea();
+        settings.erodibleLayer = std::move(bed.layer);
+        siteGrid = std::move(bed.grid);
+        sourceVolume = sourceBulkVolume(source.radius, settings.entrainment.porosity);
         log::info("simulate: entrainment on (Es {:.3g} 1/m), {:.4g} m^3 of erodible bed", settings.entrainment.growthRatePerM,
-                  available);
+                  bed.availableM3);
     }
     // Friction that varies in space (run/WallFrictionMap.hpp), written as applied.
     if (const auto& opt = ctx.options(); !opt.isNull("wall_friction_map")) {
