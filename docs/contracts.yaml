@@ -79,6 +79,7 @@ run_folder:
               status: {type: string, description: "ran, up to date or failed"}
               seconds: {type: number, units: s, description: wall time, when: status is ran}
               error: {type: string, description: the error message, when: status is failed}
+              made_by: {type: string, description: "\"another process\": one beside this run (a --jobs sweep, another host on the output folder) computed it while this run waited on its stage lock", when: another process computed the stage}
         failed:
           type: object
           when: a stage failed
@@ -115,6 +116,7 @@ every_stage:
         summary: {type: object, open: true, description: "the stage's headline numbers (a few keys of its JSON outputs)"}
         seconds: {type: number, units: s, description: the stage's wall time}
         threads: {type: integer, description: threads used}
+        made_by: {type: string, description: "<host>-<pid> of the process that computed it (the holder of the stage lock, pipeline/StageLock.hpp)"}
         files:
           type: object
           open: true

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <memory>
 #include <set>
 #include <thread>
 
@@ -17,6 +18,7 @@
 #include "pipeline/Registry.hpp"
 #include "pipeline/StageContext.hpp"
 #include "pipeline/StageError.hpp"
+#include "pipeline/StageLock.hpp"
 
 namespace rockslide {
 using nlohmann::json;
@@ -234,6 +236,29 @@ RunReport Runner::run(const ResolvedConfig& config, const RunRequest& request) c
                 if (fs::exists(dir / kManifest)) log::info("[{}] {}: running it again", name, why);
             }
 
+            // One process computes a key; others that need it (a --jobs sweep, another machine
+            // on the output folder) wait for it and link it (pipeline/StageLock.hpp). The lock
+            // lies beside the keyed folder, in .stages/, which a fresh output folder lacks.
+            fs::create_directories(dir.parent_path());
+            const std::unique_ptr<StageLock> lock = StageLock::acquire(
+                dir.string() + ".lock", [&] { return !force && isComplete(dir, key); }, {},
+                [&](const json& holder) {
+                    log::info("[{}] waiting: {} ({}) is computing it", name, holder.value("host", "?"),
+                              holder.value("pid", 0L));
+                },
+                [&](const json& stale, const std::string& why) {
+                    log::info("[{}] taking over the lock of {} ({}): {}", name, stale.value("host", "?"),
+                              stale.value("pid", 0L), why);
+                });
+            if (!lock) {
+                log::info("[{}] made by another process ({})", name, shortKey(key));
+                link(name, dir);
+                report.stages.push_back({name, key, StageOutcome::Status::UpToDate, 0.0, dir});
+                runLog["stages"].push_back(
+                    {{"stage", name}, {"key", key}, {"status", "up to date"}, {"made_by", "another process"}});
+                continue;
+            }
+
             const Stage& stage = m_registry.get(name);
             const Options& opts = config.options.at(name);
             Provenance prov;
@@ -268,12 +293,20 @@ RunReport Runner::run(const ResolvedConfig& config, const RunRequest& request) c
                 json manifest = {{"stage", name},         {"stage_key", key},
                                  {"options", opts.json()}, {"provenance", prov.toJson()},
                                  {"summary", ctx.summary()}, {"seconds", seconds},
-                                 {"threads", threads},     {"files", files}};
+                                 {"threads", threads},     {"files", files},
+                                 {"made_by", processTag()}};
                 writeFileAtomic(tmp / kManifest, manifest.dump(2) + "\n");
-                // Replace the keyed folder: an incomplete one (no manifest) may be left from a crash.
                 std::error_code ec;
-                fs::remove_all(dir, ec);
-                fs::rename(tmp, dir);
+                if (lock->lost() && !force && isComplete(dir, key)) {
+                    // Presumed dead while computing, another process made and installed the
+                    // same key meanwhile: its output stays (the same bytes), ours goes.
+                    log::warn("[{}] lock lost while computing; keeping the output another process installed", name);
+                    fs::remove_all(tmp, ec);
+                } else {
+                    // Replace the keyed folder: an incomplete one (no manifest) may be left from a crash.
+                    fs::remove_all(dir, ec);
+                    fs::rename(tmp, dir);
+                }
                 fs::remove_all(scratch, ec);
                 link(name, dir);
             } catch (const std::exception& e) {
