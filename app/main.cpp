@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <thread>
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -31,6 +32,19 @@ void printStages(const Registry& registry) {
         for (const auto& o : opts.specs()) std::cout << "    " << o.describe() << "\n";
         std::cout << "\n";
     }
+}
+
+// `--jobs` when not given: measured on a 2-core machine (README, "Running ensembles").
+constexpr int kDefaultJobs = 2;
+
+// Runs of `sweep` and `backanalyse`: `jobs` child processes (0: kDefaultJobs), each with
+// `threads` (0: the config's when one job runs at a time, else the cores shared out).
+rockslide::EnsembleRunOptions ensembleRun(int jobs, int threads) {
+    rockslide::EnsembleRunOptions run;
+    run.jobs = jobs > 0 ? jobs : kDefaultJobs;
+    const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    run.threads = threads > 0 ? threads : run.jobs > 1 ? std::max(1, cores / run.jobs) : 0;
+    return run;
 }
 
 int runCommand(const Registry& registry, const RunRequest& req) {
@@ -82,7 +96,13 @@ int main(int argc, char** argv) {
     int sweepThreads = 0;
     auto* sweep = app.add_subcommand("sweep", "Run a parameter sweep (the paper's Table 4) and write table4.{md,csv}");
     sweep->add_option("sweep_file", sweepFile, "Sweep file, e.g. configs/sweep-table4.yaml")->required();
-    sweep->add_option("--threads", sweepThreads, "Threads per run, >= 1 (default: the config's)");
+    sweep->add_option("--threads", sweepThreads,
+                      "Threads per run, >= 1 (default: the config's with --jobs 1, else cores / jobs)");
+    int sweepJobs = 0;
+    std::vector<std::string> sweepSets;
+    sweep->add_option("--jobs", sweepJobs, "Pipeline runs at once, each a child process (default: " + std::to_string(kDefaultJobs) + ")")
+        ->check(CLI::PositiveNumber);
+    sweep->add_option("--set", sweepSets, "Override an option of every variant: key.path=value (repeatable)");
 
     std::string baConfig;
     rockslide::BackAnalysisOptions ba;
@@ -96,7 +116,14 @@ int main(int argc, char** argv) {
     back->add_option("--runout-field", ba.runoutField, "metrics.json field compared (path_runout_m or runout_m)");
     back->add_option("--set", ba.baseOverrides, "Override an option of every run: key.path=value");
     int baThreads = 0;
-    back->add_option("--threads", baThreads, "Threads per run, >= 1 (default: the config's)");
+    back->add_option("--threads", baThreads,
+                     "Threads per run, >= 1 (default: the config's with --jobs 1, else cores / jobs)");
+    int baJobs = 0;
+    back->add_option("--jobs", baJobs, "Pipeline runs at once, each a child process (default: " + std::to_string(kDefaultJobs) + ")")
+        ->check(CLI::PositiveNumber);
+    back->add_option("--batch", ba.batch,
+                     "Friction values per round (the answer depends on it, never on --jobs; default 2)")
+        ->check(CLI::PositiveNumber);
 
     rockslide::DiagnoseRequest dg;
     std::string dgConfig, dgObservation, dgOut;
@@ -151,12 +178,13 @@ int main(int argc, char** argv) {
             return 0;
         }
         if (sweep->parsed()) {
-            const auto result = rockslide::runTable4(sweepFile, registry, sweepThreads);
+            const auto result =
+                rockslide::runTable4(sweepFile, registry, ensembleRun(sweepJobs, sweepThreads), sweepSets);
             std::cout << rockslide::table4Markdown(result);
             return 0;
         }
         if (back->parsed()) {
-            const auto result = rockslide::runBackAnalysis(baConfig, registry, ba, baThreads);
+            const auto result = rockslide::runBackAnalysis(baConfig, registry, ba, ensembleRun(baJobs, baThreads));
             std::cout << result.markdown();
             return result.converged ? 0 : 3;
         }

@@ -113,14 +113,14 @@ SweepSpec parseSweepSpec(const std::string& text, const std::filesystem::path& f
     return spec;
 }
 
-SweepResult runSweep(const SweepSpec& spec, const MetricFunction& metrics) {
+SweepResult runSweep(const SweepSpec& spec, const MetricBatch& metrics) {
     SweepResult result;
     result.fieldRunout = spec.fieldRunout;
     result.fieldFallHeight = spec.fieldFallHeight;
     result.runoutField = spec.runoutField;
     result.fallHeightField = spec.fallHeightField;
-    for (const auto& group : spec.groups) {
-        std::vector<double> runouts;
+    std::vector<MetricRequest> requests;
+    for (const auto& group : spec.groups)
         for (const auto& v : group.variants) {
             SweepRow row;
             row.parameter = group.parameter;
@@ -134,14 +134,24 @@ SweepResult runSweep(const SweepSpec& spec, const MetricFunction& metrics) {
             std::vector<std::string> overrides = spec.baseOverrides;
             for (const auto& key : group.keys)
                 overrides.push_back(fmt::format("{}={:.17g}", key, v.value));
-            const nlohmann::json m = metrics(overrides, row.runName);
+            requests.push_back({overrides, row.runName});
+            result.rows.push_back(row);
+        }
+    const std::vector<nlohmann::json> all = metrics(requests);
+    if (all.size() != requests.size())
+        throw Error(fmt::format("sweep: {} results for {} variants", all.size(), requests.size()));
+    std::size_t at = 0;
+    for (const auto& group : spec.groups) {
+        std::vector<double> runouts;
+        for (std::size_t k = 0; k < group.variants.size(); ++k, ++at) {
+            SweepRow& row = result.rows[at];
+            const nlohmann::json& m = all[at];
             row.runout = numberField(m, spec.runoutField, row.runName);
             row.fallHeight = numberField(m, spec.fallHeightField, row.runName);
             row.wallTime = m.contains("wall_time_s") && m["wall_time_s"].is_number()
                                ? m["wall_time_s"].get<double>()
                                : kNaN;
             runouts.push_back(row.runout);
-            result.rows.push_back(row);
         }
         if (group.trend.empty() || runouts.size() < 2) continue;
         TrendCheck t;
@@ -159,6 +169,18 @@ SweepResult runSweep(const SweepSpec& spec, const MetricFunction& metrics) {
         result.trends.push_back(t);
     }
     return result;
+}
+
+SweepResult runSweep(const SweepSpec& spec, const MetricFunction& metrics) {
+    return runSweep(spec, serialMetricBatch(metrics));
+}
+
+MetricBatch serialMetricBatch(MetricFunction metrics) {
+    return [metrics = std::move(metrics)](const std::vector<MetricRequest>& list) {
+        std::vector<nlohmann::json> out;
+        for (const auto& r : list) out.push_back(metrics(r.overrides, r.runName));
+        return out;
+    };
 }
 
 std::string table4Csv(const SweepResult& r) {
@@ -205,24 +227,35 @@ std::string table4Markdown(const SweepResult& r) {
     return out;
 }
 
-BackAnalysisResult backAnalyse(const BackAnalysisOptions& o, const MetricFunction& metrics) {
+BackAnalysisResult backAnalyse(const BackAnalysisOptions& o, const MetricBatch& metrics) {
     if (!(o.lower < o.upper) || o.lower < 0)
         throw Error(fmt::format(
             "backanalyse: the friction bracket [{}, {}] must satisfy 0 <= lower < upper", o.lower,
             o.upper));
+    if (o.batch < 1) throw Error(fmt::format("backanalyse: the batch must be >= 1 (got {})", o.batch));
     BackAnalysisResult result;
     result.targetRunout = o.targetRunout;
-    auto f = [&](double mu) {
-        std::vector<std::string> overrides = o.baseOverrides;
-        for (const auto& key : o.keys) overrides.push_back(fmt::format("{}={:.17g}", key, mu));
-        const std::string run = safeName(fmt::format("{}-mu{:.5f}", o.runPrefix, mu));
-        const nlohmann::json m = metrics(overrides, run);
-        const double runout = numberField(m, o.runoutField, run);
-        result.runs.emplace_back(mu, runout);
-        return runout - o.targetRunout;
+    result.batch = o.batch;
+    const BatchFunction f = [&](const std::vector<double>& mus) {
+        std::vector<MetricRequest> requests;
+        for (double mu : mus) {
+            std::vector<std::string> overrides = o.baseOverrides;
+            for (const auto& key : o.keys) overrides.push_back(fmt::format("{}={:.17g}", key, mu));
+            // Seven decimals: the points of one round are at least frictionTolerance / 2 apart.
+            requests.push_back({overrides, safeName(fmt::format("{}-mu{:.7f}", o.runPrefix, mu))});
+        }
+        const std::vector<nlohmann::json> all = metrics(requests);
+        if (all.size() != requests.size())
+            throw Error(fmt::format("backanalyse: {} results for {} runs", all.size(), requests.size()));
+        std::vector<double> errors;
+        for (std::size_t i = 0; i < mus.size(); ++i) {
+            const double runout = numberField(all[i], o.runoutField, requests[i].runName);
+            result.runs.emplace_back(mus[i], runout);
+            errors.push_back(runout - o.targetRunout);
+        }
+        return errors;
     };
-    result.root =
-        illinoisRoot(f, o.lower, o.upper, o.frictionTolerance, o.runoutTolerance, o.maxRuns);
+    result.root = batchedRoot(f, o.lower, o.upper, o.batch, o.frictionTolerance, o.runoutTolerance, o.maxRuns);
     result.friction = result.root.x;
     result.error = result.root.fx;
     result.runout = o.targetRunout + result.root.fx;
@@ -230,22 +263,27 @@ BackAnalysisResult backAnalyse(const BackAnalysisOptions& o, const MetricFunctio
     return result;
 }
 
+BackAnalysisResult backAnalyse(const BackAnalysisOptions& o, const MetricFunction& metrics) {
+    return backAnalyse(o, serialMetricBatch(metrics));
+}
+
 nlohmann::json BackAnalysisResult::toJson() const {
     nlohmann::json runsJson = nlohmann::json::array();
     for (const auto& [mu, l] : runs) runsJson.push_back({{"wall_friction", mu}, {"runout_m", l}});
     return {{"target_runout_m", targetRunout}, {"wall_friction", friction}, {"runout_m", runout},
-            {"runout_error_m", error},         {"converged", converged},    {"runs", runsJson}};
+            {"runout_error_m", error},         {"converged", converged},    {"runs", runsJson},
+            {"rounds", root.rounds},           {"batch", batch}};
 }
 
 std::string BackAnalysisResult::markdown() const {
     std::string out = fmt::format(
         "# Back-analysis of the wall friction\n\nTarget run-out {:.0f} m. Found wall friction "
         "{:.4f}, "
-        "run-out {:.0f} m (error {:+.0f} m), {} after {} pipeline runs.\n\n| run | wall friction | "
+        "run-out {:.0f} m (error {:+.0f} m), {} after {} pipeline runs in {} rounds of up to {}.\n\n| run | wall friction | "
         "run-out (m) |\n"
         "|---|---|---|\n",
         targetRunout, friction, runout, error, converged ? "converged" : "NOT converged",
-        runs.size());
+        runs.size(), root.rounds, batch);
     for (std::size_t k = 0; k < runs.size(); ++k)
         out += fmt::format("| {} | {:.4f} | {:.0f} |\n", k + 1, runs[k].first, runs[k].second);
     return out;

@@ -59,6 +59,37 @@ using MetricFunction = std::function<nlohmann::json(const std::vector<std::strin
 MetricFunction pipelineMetricFunction(const Registry& registry,
                                       const std::filesystem::path& baseConfig, int threads = 0);
 
+// Several pipeline runs at once: the requests in, each run's metrics (as MetricFunction's) out,
+// in the requests' order.
+struct MetricRequest {
+    std::vector<std::string> overrides;
+    std::string runName;
+};
+using MetricBatch = std::function<std::vector<nlohmann::json>(const std::vector<MetricRequest>&)>;
+
+// One request after another through `metrics`, in this process.
+MetricBatch serialMetricBatch(MetricFunction metrics);
+
+// How `rockslide sweep|backanalyse --jobs N` runs its pipelines: each run one child
+// `rockslide run BASE --set ... --set run=NAME [--threads T]` (ensemble/ProcessPool.hpp), `jobs`
+// at a time, its log in <logDir>/<run>.log. Children that need the same stage key compute it
+// once (the stage lock, pipeline/StageLock.hpp). Runs of equal effective options (the best fit
+// repeated in every Table 4 group) go in a second pass, after the others, where they only link
+// what the first made instead of holding a slot while they wait on its lock. The numbers do not
+// depend on `jobs`: each run is the same process with the same threads whatever runs beside it.
+// A failed run fails the batch after every run has ended (naming the run, its error and log);
+// the finished runs' stages stay in the cache, so running the command again runs only the rest.
+struct ProcessBatchOptions {
+    int jobs = 1;        // processes at once, >= 1
+    int threads = 0;     // threads per run; 0: the config's
+    std::filesystem::path logDir;
+    std::string stage = "sweep";   // the progress line's name
+    std::string what = "variants";  // what the progress line counts
+    std::filesystem::path executable;  // empty: this executable (ProcessPool's selfExecutable)
+};
+MetricBatch processMetricBatch(const Registry& registry, const std::filesystem::path& baseConfig,
+                               ProcessBatchOptions options);
+
 struct SweepRow {
     std::string parameter, displayUnit, runName;
     double value = 0, displayValue = 0;
@@ -79,7 +110,8 @@ struct SweepResult {
     std::string runoutField, fallHeightField;  // the metrics.json fields used
 };
 
-// Runs every variant (in file order) through `metrics` and checks the trends.
+// Runs every variant through `metrics` (one batch, rows in file order) and checks the trends.
+SweepResult runSweep(const SweepSpec& spec, const MetricBatch& metrics);
 SweepResult runSweep(const SweepSpec& spec, const MetricFunction& metrics);
 std::string table4Csv(const SweepResult& result);
 std::string table4Markdown(const SweepResult& result);
@@ -94,6 +126,9 @@ struct BackAnalysisOptions {
     double runoutTolerance = 10;      // m: stop when |run-out - target| <= this
     double frictionTolerance = 1e-3;  // stop when the bracket is this narrow
     int maxRuns = 8;
+    // Friction values per round of the batched Illinois search (ensemble/RootFinder.hpp): the
+    // runs of a round can go side by side. The answer depends on the batch, never on --jobs.
+    int batch = 2;
     // Travel along the thalweg: on our reconstruction the path is the field run-out long.
     std::string runoutField = "path_runout_m";
     std::string runPrefix = "backanalysis";
@@ -106,21 +141,32 @@ struct BackAnalysisResult {
     RootResult root;
     std::vector<std::pair<double, double>> runs;  // (friction, run-out)
     double targetRunout = 0;
+    int batch = 1;  // friction values per round
     nlohmann::json toJson() const;
     std::string markdown() const;
 };
 
+BackAnalysisResult backAnalyse(const BackAnalysisOptions& options, const MetricBatch& metrics);
 BackAnalysisResult backAnalyse(const BackAnalysisOptions& options, const MetricFunction& metrics);
+
+// How runTable4 and runBackAnalysis run their pipelines.
+struct EnsembleRunOptions {
+    int threads = 0;  // per pipeline run; 0: the config's
+    // 0: in this process, one run after another (the library's default; what tests with stages
+    // of their own use). N >= 1: N child `rockslide run` processes at a time (the CLI's --jobs).
+    int jobs = 0;
+    std::filesystem::path outDir;  // empty: <output_dir>/<run_prefix>/
+};
 
 // `rockslide sweep SWEEP_FILE`: loads every variant's config first (a bad key fails before any
 // simulation runs), runs them, writes table4.{csv,md,json} into `outDir` (empty: the base
 // config's <output_dir>/<run_prefix>/) and returns the result.
+// `overrides` are added to the sweep file's `set` (the CLI's --set).
 SweepResult runTable4(const std::filesystem::path& sweepFile, const Registry& registry,
-                      int threads = 0, std::filesystem::path outDir = {});
+                      const EnsembleRunOptions& run = {}, const std::vector<std::string>& overrides = {});
 // `rockslide backanalyse CONFIG --target-runout M`: checks both bracket configs load, runs the
 // search, writes backanalysis.{json,md} into `outDir` (empty: <output_dir>/<run_prefix>/).
 BackAnalysisResult runBackAnalysis(const std::filesystem::path& config, const Registry& registry,
-                                   const BackAnalysisOptions& options, int threads = 0,
-                                   std::filesystem::path outDir = {});
+                                   const BackAnalysisOptions& options, const EnsembleRunOptions& run = {});
 
 }  // namespace rockslide

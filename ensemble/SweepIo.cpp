@@ -1,13 +1,17 @@
 // The parts of the sweep that touch files and the pipeline (kept apart from the bookkeeping in
 // Sweep.cpp so that can be tested without running pipelines).
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <map>
 
 #include <fmt/format.h>
 
+#include "ensemble/ProcessPool.hpp"
 #include "pipeline/AtomicFile.hpp"
 #include "pipeline/Config.hpp"
 #include "pipeline/Errors.hpp"
+#include "pipeline/Progress.hpp"
 #include "pipeline/Registry.hpp"
 #include "pipeline/Runner.hpp"
 #include "ensemble/Sweep.hpp"
@@ -55,6 +59,95 @@ MetricFunction pipelineMetricFunction(const Registry& registry,
     };
 }
 
+namespace {
+
+// The run's own error message: the last line of its log that starts with "rockslide:".
+std::string lastErrorLine(const fs::path& log) {
+    std::string last = "no error message", text;
+    try {
+        text = readFile(log);
+    } catch (const std::exception&) {
+        return last;
+    }
+    std::size_t pos = 0;
+    while (pos < text.size()) {
+        const std::size_t end = std::min(text.find('\n', pos), text.size());
+        const std::string line = text.substr(pos, end - pos);
+        if (line.rfind("rockslide:", 0) == 0) last = line;
+        pos = end + 1;
+    }
+    return last;
+}
+
+// What makes two runs compute the same stages: the stage list and every stage's resolved
+// options (the run name aside).
+std::string effectiveOptions(const ResolvedConfig& c) {
+    std::string id = c.outputDir.string();
+    for (const auto& s : c.stages) id += "\n" + s + " " + c.options.at(s).json().dump();
+    return id;
+}
+
+}  // namespace
+
+MetricBatch processMetricBatch(const Registry& registry, const fs::path& baseConfig, ProcessBatchOptions o) {
+    if (o.jobs < 1) throw ConfigError("--jobs", "--jobs", fmt::format("must be >= 1 (got {})", o.jobs));
+    if (o.executable.empty()) o.executable = selfExecutable();
+    return [&registry, baseConfig, o](const std::vector<MetricRequest>& list) {
+        std::vector<ProcessJob> jobs;
+        std::vector<fs::path> runDirs;
+        std::vector<std::size_t> first, repeats;  // indices of the first pass and the second
+        std::map<std::string, std::size_t> seen;
+        for (std::size_t i = 0; i < list.size(); ++i) {
+            std::vector<std::string> all = list[i].overrides;
+            all.push_back("run=" + list[i].runName);
+            const ResolvedConfig c = loadConfig(baseConfig, registry, all);
+            if (std::find(c.stages.begin(), c.stages.end(), "analyse") == c.stages.end())
+                throw ConfigError(baseConfig.string(), "stages", "the pipeline has no 'analyse' stage",
+                                  "add analyse to the config's stages so the sweep can read metrics.json");
+            ProcessJob j;
+            j.argv = {o.executable.string(), "run", baseConfig.string()};
+            if (o.threads > 0) j.argv.insert(j.argv.end(), {"--threads", std::to_string(o.threads)});
+            for (const auto& s : all) j.argv.insert(j.argv.end(), {"--set", s});
+            j.log = o.logDir / (list[i].runName + ".log");
+            jobs.push_back(j);
+            runDirs.push_back(c.outputDir / c.runName);
+            (seen.emplace(effectiveOptions(c), i).second ? first : repeats).push_back(i);
+        }
+        std::vector<ProcessOutcome> outcomes(list.size());
+        Progress progress(o.stage);
+        progress.begin(fmt::format("{} at a time", o.jobs), static_cast<double>(list.size()), o.what);
+        std::size_t done = 0;
+        for (const auto* pass : {&first, &repeats}) {
+            std::vector<ProcessJob> batch;
+            for (std::size_t i : *pass) batch.push_back(jobs[i]);
+            const auto got = runProcesses(batch, o.jobs, [&](std::size_t k, const ProcessOutcome& out) {
+                ++done;
+                progress.update(static_cast<double>(done),
+                                fmt::format("{} {}", list[(*pass)[k]].runName, out.exitCode == 0 ? "done" : "FAILED"));
+            });
+            for (std::size_t k = 0; k < pass->size(); ++k) outcomes[(*pass)[k]] = got[k];
+        }
+        progress.end(fmt::format("{}/{} {}", done, list.size(), o.what));
+        std::string failures;
+        int failed = 0;
+        for (std::size_t i = 0; i < list.size(); ++i)
+            if (outcomes[i].exitCode != 0 && failed++ == 0)
+                failures = fmt::format("run '{}' failed: {} (exit {}; log {})", list[i].runName,
+                                       lastErrorLine(jobs[i].log), outcomes[i].exitCode, jobs[i].log.string());
+        if (failed)
+            throw Error(fmt::format("{}{}; the finished runs' stages are kept: running again runs only the rest",
+                                    failures, failed > 1 ? fmt::format(" (and {} more)", failed - 1) : ""));
+        std::vector<nlohmann::json> out;
+        for (std::size_t i = 0; i < list.size(); ++i) {
+            nlohmann::json m = nlohmann::json::parse(readFile(runDirs[i] / "analyse" / "metrics.json"));
+            m["wall_time_s"] = outcomes[i].seconds;
+            m["run_dir"] = runDirs[i].string();
+            out.push_back(std::move(m));
+        }
+        return out;
+    };
+}
+
 void writeSweep(const SweepResult& r, const std::filesystem::path& dir) {
     std::filesystem::create_directories(dir);
     writeFileAtomic(dir / "table4.csv", table4Csv(r));
@@ -93,28 +186,44 @@ std::vector<std::string> variantOverrides(const std::vector<std::string>& base,
 
 }  // namespace
 
-SweepResult runTable4(const fs::path& sweepFile, const Registry& registry, int threads,
-                      fs::path outDir) {
-    const SweepSpec spec = loadSweepSpec(sweepFile);
+namespace {
+MetricBatch ensembleBatch(const Registry& registry, const fs::path& config, const EnsembleRunOptions& run,
+                          const fs::path& outDir, const std::string& stage, const std::string& what) {
+    if (run.jobs <= 0) return serialMetricBatch(pipelineMetricFunction(registry, config, run.threads));
+    ProcessBatchOptions p;
+    p.jobs = run.jobs;
+    p.threads = run.threads;
+    p.logDir = outDir / "logs";
+    p.stage = stage;
+    p.what = what;
+    return processMetricBatch(registry, config, p);
+}
+}  // namespace
+
+SweepResult runTable4(const fs::path& sweepFile, const Registry& registry, const EnsembleRunOptions& run,
+                      const std::vector<std::string>& overrides) {
+    SweepSpec spec = loadSweepSpec(sweepFile);
+    spec.baseOverrides.insert(spec.baseOverrides.end(), overrides.begin(), overrides.end());
     // Validate every variant before the first (hours-long) run.
     ResolvedConfig base = loadConfig(spec.baseConfig, registry, spec.baseOverrides);
     for (const auto& g : spec.groups)
         for (const auto& v : g.variants)
             loadConfig(spec.baseConfig, registry,
                        variantOverrides(spec.baseOverrides, g.keys, v.value));
-    if (outDir.empty()) outDir = base.outputDir / spec.runPrefix;
-    SweepResult result = runSweep(spec, pipelineMetricFunction(registry, spec.baseConfig, threads));
+    const fs::path outDir = run.outDir.empty() ? base.outputDir / spec.runPrefix : run.outDir;
+    SweepResult result =
+        runSweep(spec, ensembleBatch(registry, spec.baseConfig, run, outDir, "sweep", "variants"));
     writeSweep(result, outDir);
     return result;
 }
 
 BackAnalysisResult runBackAnalysis(const fs::path& config, const Registry& registry,
-                                   const BackAnalysisOptions& o, int threads, fs::path outDir) {
+                                   const BackAnalysisOptions& o, const EnsembleRunOptions& run) {
     ResolvedConfig base = loadConfig(config, registry, o.baseOverrides);
     loadConfig(config, registry, variantOverrides(o.baseOverrides, o.keys, o.lower));
     loadConfig(config, registry, variantOverrides(o.baseOverrides, o.keys, o.upper));
-    if (outDir.empty()) outDir = base.outputDir / o.runPrefix;
-    BackAnalysisResult r = backAnalyse(o, pipelineMetricFunction(registry, config, threads));
+    const fs::path outDir = run.outDir.empty() ? base.outputDir / o.runPrefix : run.outDir;
+    BackAnalysisResult r = backAnalyse(o, ensembleBatch(registry, config, run, outDir, "backanalyse", "runs"));
     fs::create_directories(outDir);
     writeFileAtomic(outDir / "backanalysis.json", r.toJson().dump(2) + "\n");
     writeFileAtomic(outDir / "backanalysis.md", r.markdown());

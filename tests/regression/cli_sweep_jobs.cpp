@@ -1,0 +1,114 @@
+// `rockslide sweep` and `rockslide backanalyse` with --jobs: the tiny-chute sweep
+// (configs/sweep-tiny-chute.yaml) and a back-analysis on it, once with one run at a time and once
+// with two child processes side by side, into separate output folders. Every result column of
+// the tables is the same, bit for bit (wall times aside), and the runs that share a stage key
+// computed it once (the stage lock, pipeline/StageLock.hpp).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <map>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "pipeline/AtomicFile.hpp"
+#include "tests/support/Cli.hpp"
+#include "tests/support/Scratch.hpp"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using rockslide::readFile;
+using rockslide::testing::runCli;
+
+namespace {
+
+const std::string kSweep = std::string(ROCKSLIDE_SOURCE_DIR) + "/configs/sweep-tiny-chute.yaml";
+const std::string kConfig = std::string(ROCKSLIDE_SOURCE_DIR) + "/configs/diagnosis-chute.yaml";
+
+// The table's rows without their wall times.
+json resultColumns(const fs::path& table4Json) {
+    json rows = json::parse(readFile(table4Json))["rows"];
+    for (auto& r : rows) r.erase("wall_time_s");
+    return rows;
+}
+
+// How many runs under `out` ran (computed) each stage, from their run.json.
+std::map<std::string, int> computations(const fs::path& out) {
+    std::map<std::string, int> n;
+    for (const auto& e : fs::directory_iterator(out)) {
+        const fs::path log = e.path() / "run.json";
+        if (!fs::exists(log)) continue;
+        const json run = json::parse(readFile(log));  // kept: the loop below reads into it
+        for (const auto& s : run["stages"])
+            if (s["status"] == "ran") ++n[s["stage"].get<std::string>()];
+    }
+    return n;
+}
+
+}  // namespace
+
+TEST(CliSweepJobs, TablesOfOneAndTwoJobsAreEqualAndSharedStagesRunOnce) {
+    const fs::path dir = rockslide::testing::freshScratchDir("cli_sweep_jobs");
+    const fs::path serial = dir / "serial", parallel = dir / "parallel";
+    const auto one = runCli("sweep " + kSweep + " --jobs 1 --threads 1 --set output_dir=" + serial.string());
+    ASSERT_EQ(one.code, 0) << one.output;
+    const auto two = runCli("sweep " + kSweep + " --jobs 2 --threads 1 --set output_dir=" + parallel.string());
+    ASSERT_EQ(two.code, 0) << two.output;
+    EXPECT_NE(two.output.find("5/5"), std::string::npos) << two.output;  // progress: variants done/total
+
+    const fs::path a = serial / "sweep-tiny-chute", b = parallel / "sweep-tiny-chute";
+    EXPECT_EQ(readFile(a / "table4.csv"), readFile(b / "table4.csv"));
+    const json rowsA = resultColumns(a / "table4.json"), rowsB = resultColumns(b / "table4.json");
+    ASSERT_EQ(rowsA.size(), 5u);
+    EXPECT_EQ(rowsA, rowsB);
+    // Friction moves the run-out: the variants did run with their own values.
+    EXPECT_NE(rowsA[0]["runout_m"], rowsA[2]["runout_m"]);
+
+    // Five variants, four distinct simulations (wall friction 0.5 and bond strength 2 MPa are
+    // the base config's own values); the terrain and source stages are shared by all.
+    for (const fs::path& out : {serial, parallel}) {
+        const auto n = computations(out);
+        const std::map<std::string, int> expected = {{"terrain.site", 1}, {"terrain.ingest", 1}, {"terrain.mesh", 1},
+                                                     {"terrain.products", 1}, {"source", 1}, {"simulate", 4},
+                                                     {"analyse", 4}};
+        EXPECT_EQ(n, expected) << out;
+    }
+
+    // The back-analysis between the sweep's friction 0.3 and 0.7 (their runs are in the cache),
+    // two friction values a round: the same runs and answer with one job and with two.
+    const double low = rowsA[0]["runout_m"], high = rowsA[2]["runout_m"];
+    // A target off the middle: the first secant point is not the bracket's midpoint (the grid
+    // point of a batch of 2), so the second round has two runs.
+    const std::string target = std::to_string(0.3 * low + 0.7 * high);
+    for (const fs::path& out : {serial, parallel}) {
+        const std::string jobs = out == serial ? "1" : "2";
+        const auto r = runCli("backanalyse " + kConfig + " --jobs " + jobs + " --threads 1 --batch 2 --max-runs 4" +
+                              " --lower 0.3 --upper 0.7 --runout-field runout_m --tolerance-m 0.01 --target-runout " +
+                              target + " --set output_dir=" + out.string());
+        // Four runs cannot hit a 1 cm tolerance: "not converged" (exit 3) is the expected end.
+        EXPECT_TRUE(r.code == 0 || r.code == 3) << r.output;
+    }
+    const json baA = json::parse(readFile(serial / "backanalysis" / "backanalysis.json"));
+    const json baB = json::parse(readFile(parallel / "backanalysis" / "backanalysis.json"));
+    EXPECT_EQ(baA, baB);
+    ASSERT_EQ(baA["runs"].size(), 4u);
+    EXPECT_EQ(baA["rounds"], 2);
+    EXPECT_EQ(readFile(serial / "backanalysis" / "backanalysis.md"),
+              readFile(parallel / "backanalysis" / "backanalysis.md"));
+}
+
+TEST(CliSweepJobs, AFailedRunFailsTheSweepNamingItsErrorAndItsLog) {
+    // Every variant fails in its source stage (too few particles for the monitors), after the
+    // configs have loaded: the error comes from the child runs, not from the validation.
+    const fs::path out = rockslide::testing::freshScratchDir("cli_sweep_jobs_fail");
+    const auto r = runCli("sweep " + kSweep + " --jobs 2 --threads 1 --set output_dir=" + out.string() +
+                          " --set source.particle_count=10");
+    EXPECT_NE(r.code, 0) << r.output;
+    const fs::path log = out / "sweep-tiny-chute" / "logs" / "sweep-tiny-chute-wall_friction-0.3.log";
+    EXPECT_NE(r.output.find("run 'sweep-tiny-chute-wall_friction-0.3' failed"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("raise source.particle_count"), std::string::npos) << r.output;  // the child's fix
+    EXPECT_NE(r.output.find("log " + log.string()), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("(and 4 more)"), std::string::npos) << r.output;
+    EXPECT_NE(readFile(log).find("stage source"), std::string::npos);
+    EXPECT_FALSE(fs::exists(out / "sweep-tiny-chute" / "table4.csv"));  // no table from failed runs
+}
