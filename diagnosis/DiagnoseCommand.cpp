@@ -114,24 +114,6 @@ RunOutput readRun(const fs::path& runDir) {
     return o;
 }
 
-// The run's own error message: the last line of its log that starts with "rockslide:".
-std::string lastErrorLine(const fs::path& log) {
-    std::string last = "no error message", text;
-    try {
-        text = readFile(log);
-    } catch (const std::exception&) {
-        return last;
-    }
-    std::size_t pos = 0;
-    while (pos < text.size()) {
-        const std::size_t end = std::min(text.find('\n', pos), text.size());
-        const std::string line = text.substr(pos, end - pos);
-        if (line.rfind("rockslide:", 0) == 0) last = line;
-        pos = end + 1;
-    }
-    return last;
-}
-
 // Runs specs as child processes. The first batch's first run goes alone: it makes the shared
 // stages (terrain, its source) that the others then only link. Runs whose overrides are equal
 // run once.

@@ -7,12 +7,14 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <algorithm>
 #include <chrono>
 #include <cstring>
 #include <map>
 
 #include <fmt/format.h>
 
+#include "pipeline/AtomicFile.hpp"
 #include "pipeline/Errors.hpp"
 
 extern char** environ;
@@ -86,6 +88,23 @@ std::vector<ProcessOutcome> runProcesses(const std::vector<ProcessJob>& list, in
 
 std::filesystem::path selfExecutable() {
     return std::filesystem::read_symlink("/proc/self/exe");
+}
+
+std::string lastErrorLine(const std::filesystem::path& log) {
+    std::string last = "no error message", text;
+    try {
+        text = readFile(log);
+    } catch (const std::exception&) {
+        return last;
+    }
+    std::size_t pos = 0;
+    while (pos < text.size()) {
+        const std::size_t end = std::min(text.find('\n', pos), text.size());
+        const std::string line = text.substr(pos, end - pos);
+        if (line.rfind("rockslide:", 0) == 0) last = line;
+        pos = end + 1;
+    }
+    return last;
 }
 
 }  // namespace rockslide

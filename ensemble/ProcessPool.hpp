@@ -27,6 +27,10 @@ struct ProcessOutcome {
 std::vector<ProcessOutcome> runProcesses(const std::vector<ProcessJob>& list, int jobs,
                                          const std::function<void(std::size_t, const ProcessOutcome&)>& onDone = {});
 
+// A failed child `rockslide run`'s own error message: the last line of its log that starts
+// with "rockslide:" ("no error message" when there is none or the log cannot be read).
+std::string lastErrorLine(const std::filesystem::path& log);
+
 // The path of the running executable (/proc/self/exe), for re-invoking `rockslide run`.
 std::filesystem::path selfExecutable();
 

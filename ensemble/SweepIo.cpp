@@ -61,24 +61,6 @@ MetricFunction pipelineMetricFunction(const Registry& registry,
 
 namespace {
 
-// The run's own error message: the last line of its log that starts with "rockslide:".
-std::string lastErrorLine(const fs::path& log) {
-    std::string last = "no error message", text;
-    try {
-        text = readFile(log);
-    } catch (const std::exception&) {
-        return last;
-    }
-    std::size_t pos = 0;
-    while (pos < text.size()) {
-        const std::size_t end = std::min(text.find('\n', pos), text.size());
-        const std::string line = text.substr(pos, end - pos);
-        if (line.rfind("rockslide:", 0) == 0) last = line;
-        pos = end + 1;
-    }
-    return last;
-}
-
 // What makes two runs compute the same stages: the stage list and every stage's resolved
 // options (the run name aside).
 std::string effectiveOptions(const ResolvedConfig& c) {
