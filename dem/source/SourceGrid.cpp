@@ -100,7 +100,7 @@ void SourceGrid::check() const {
             throw ParameterError("source_grid",
                                  "the source's part ids run to " + std::to_string(parts) + " but part " +
                                      std::to_string(p) + " has no cell with a thickness > 0",
-                                 "number the parts 1.." + std::to_string(parts - 1) + " without gaps");
+                                 "number the parts 1, 2, 3, ... without gaps");
 }
 
 }  // namespace rockslide::dem
