@@ -1,5 +1,7 @@
 #include "stages/TerrainSiteStage.hpp"
 
+#include <functional>
+
 #include <fmt/format.h>
 
 #include "pipeline/AtomicFile.hpp"
@@ -253,6 +255,16 @@ void TerrainSiteStage::run(StageContext& ctx) const {
             throw Error(fmt::format("terrain.site ({}): the site's GIS files read back to other source parts than "
                                     "its generator made (a defect: please report it)",
                                     kind));
+        // The report names the files it read by the stage's working folder; name them by the
+        // site folder instead (inputs/...), so the same config writes the same report.
+        const std::string prefix = inputs.string() + "/";
+        std::function<void(nlohmann::json&)> relative = [&](nlohmann::json& j) {
+            if (j.is_string() && j.get<std::string>().rfind(prefix, 0) == 0)
+                j = "inputs/" + j.get<std::string>().substr(prefix.size());
+            else if (j.is_structured())
+                for (auto& v : j) relative(v);
+        };
+        relative(report);
         site.kind = generated.kind;
         site.surfaceClass = std::move(generated.surfaceClass);
         site.crown = generated.crown;

@@ -62,8 +62,7 @@ TEST(CliTinyChute, WholePipelineStalenessAndBadInput) {
         const json si = json::parse(rockslide::readFile(run / "terrain.site" / "site_inputs.json"));
         EXPECT_TRUE(fs::exists(run / "terrain.site" / "inputs" / "dem.tif"));
         ASSERT_TRUE(si.contains("thickness")) << si.dump(1);
-        EXPECT_NE(si["thickness"].value("raster", std::string()).find("release_thickness.tif"), std::string::npos)
-            << si.dump(1);
+        EXPECT_EQ(si["thickness"].value("raster", std::string()), "inputs/release_thickness.tif") << si.dump(1);
         ASSERT_TRUE(si.contains("parts")) << si.dump(1);
         EXPECT_EQ(si["parts"].size(), 3u);
     }
