@@ -5,9 +5,15 @@
 // computed it once (the stage lock, pipeline/StageLock.hpp).
 #include <gtest/gtest.h>
 
+#include <signal.h>
+#include <sys/types.h>
+
+#include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <string>
+#include <thread>
 
 #include <nlohmann/json.hpp>
 
@@ -111,4 +117,55 @@ TEST(CliSweepJobs, AFailedRunFailsTheSweepNamingItsErrorAndItsLog) {
     EXPECT_NE(r.output.find("(and 4 more)"), std::string::npos) << r.output;
     EXPECT_NE(readFile(log).find("stage source"), std::string::npos);
     EXPECT_FALSE(fs::exists(out / "sweep-tiny-chute" / "table4.csv"));  // no table from failed runs
+}
+
+TEST(CliSweepJobs, ASweepKilledInASimulationRunsOnFromItsStagesToTheSameTable) {
+    // A sweep killed (SIGKILL, the whole process group: the sweep and its child run) while a
+    // variant's simulate holds its stage lock, then run again on the same output folder: the
+    // dead run's lock is taken over at once (its PID is gone on this host), the stages finished
+    // before the kill are not computed again, nothing of the killed run is left behind, and the
+    // table is the one an uninterrupted sweep writes.
+    const fs::path dir = rockslide::testing::freshScratchDir("cli_sweep_jobs_kill");
+    const fs::path whole = dir / "whole", killed = dir / "killed";
+    const auto ref = runCli("sweep " + kSweep + " --jobs 1 --threads 1 --set output_dir=" + whole.string());
+    ASSERT_EQ(ref.code, 0) << ref.output;
+
+    // In its own session (setsid), so that its process group is its PID.
+    const fs::path pidFile = dir / "sweep.pid";
+    const std::string start = "cd " + dir.string() + " && (CI=true setsid " + ROCKSLIDE_CLI + " sweep " + kSweep +
+                              " --jobs 1 --threads 1 --set output_dir=" + killed.string() + " > sweep.log 2>&1 & echo $! > " +
+                              pidFile.string() + ")";
+    ASSERT_EQ(std::system(start.c_str()), 0);
+    const pid_t pid = static_cast<pid_t>(std::stol(readFile(pidFile)));
+    bool locked = false;
+    for (int k = 0; k < 6000 && !locked; ++k) {  // up to 60 s
+        if (fs::exists(killed / ".stages"))
+            for (const auto& e : fs::directory_iterator(killed / ".stages"))
+                if (e.path().filename().string().rfind("simulate-", 0) == 0 && e.path().extension() == ".lock") locked = true;
+        if (!locked) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    ASSERT_TRUE(locked) << readFile(dir / "sweep.log");
+    ASSERT_EQ(kill(-pid, SIGKILL), 0);
+    // Until the group is gone (the killed processes are reaped by init once setsid's shell ends).
+    for (int k = 0; k < 500 && kill(-pid, 0) == 0; ++k) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+
+    const auto again = runCli("sweep " + kSweep + " --jobs 1 --threads 1 --set output_dir=" + killed.string());
+    ASSERT_EQ(again.code, 0) << again.output;
+    EXPECT_EQ(resultColumns(killed / "sweep-tiny-chute" / "table4.json"),
+              resultColumns(whole / "sweep-tiny-chute" / "table4.json"));
+    EXPECT_EQ(readFile(killed / "sweep-tiny-chute" / "table4.csv"), readFile(whole / "sweep-tiny-chute" / "table4.csv"));
+    // The terrain and source stages had finished before the kill: the second sweep ran none of
+    // them; it ran the four simulations (the killed one again).
+    const auto n = computations(killed);
+    EXPECT_EQ(n.count("terrain.site"), 0u);
+    EXPECT_EQ(n.count("source"), 0u);
+    EXPECT_EQ(n.at("simulate"), 4);
+    std::string logs;
+    for (const auto& e : fs::directory_iterator(killed / "sweep-tiny-chute" / "logs")) logs += readFile(e.path());
+    EXPECT_NE(logs.find("taking over the lock of"), std::string::npos) << logs;
+    for (const auto& e : fs::directory_iterator(killed / ".stages")) {
+        const std::string name = e.path().filename().string();
+        EXPECT_EQ(name.find(".lock"), std::string::npos) << name;
+        EXPECT_EQ(name.find(".tmp-"), std::string::npos) << name;
+    }
 }
