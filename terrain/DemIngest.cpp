@@ -404,6 +404,7 @@ Raster ingestDem(const std::filesystem::path& file, const DemIngestOptions& opt,
     const std::string containKey = opt.containKey.empty() ? key + ".contain" : opt.containKey;
     std::optional<CellWindow> required;
     std::string containNames;
+    std::vector<std::pair<std::string, std::array<double, 4>>> containBoxes;  // each file's features
     if (!opt.contain.empty()) {
         std::array<double, 4> box{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
                                   -std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
@@ -422,6 +423,7 @@ Raster ingestDem(const std::filesystem::path& file, const DemIngestOptions& opt,
             }
             box = {std::min(box[0], b[0]), std::min(box[1], b[1]), std::max(box[2], b[2]), std::max(box[3], b[3])};
             rep.containFiles.push_back(c.string());
+            containBoxes.emplace_back(c.string(), b);
             containNames += (containNames.empty() ? "" : ", ") + c.string();
         }
         rep.containExtent = box;
@@ -483,14 +485,23 @@ Raster ingestDem(const std::filesystem::path& file, const DemIngestOptions& opt,
         rep.cropReason = "domain";
     } else if (rep.edgeNodataCells > 0) {
         window = largestFreeWindow(free, dem.cols(), dem.rows(), required);
-        if (!window && required)
+        if (!window && required) {
+            // Which files are the trouble: those that no valid rectangle holds even on their own.
+            std::string alone;
+            for (const auto& [name, b] : containBoxes)
+                if (!largestFreeWindow(free, dem.cols(), dem.rows(), cellsOf(dem, b)))
+                    alone += fmt::format("{}{} (its features in {})", alone.empty() ? "" : ", ", name, boxText(b));
+            const std::string culprit = alone.empty() ? "each file fits on its own, not all of them together"
+                                                      : "on its own, no such rectangle holds " + alone;
             throw ConfigError(f, containKey,
                               fmt::format("no rectangle free of edge nodata (nodata connected to the DEM's border: a "
                                           "reprojection's wedges or the DEM's own margin) contains the features of {}, "
-                                          "which lie in {} ({}); the largest rectangle free of edge nodata is {}",
-                                          containNames, boxText(*rep.containExtent), epsgText, validExtentText()),
+                                          "which lie in {} ({}); {}; the largest rectangle free of edge nodata is {}",
+                                          containNames, boxText(*rep.containExtent), epsgText, culprit,
+                                          validExtentText()),
                               "give a DEM whose data reaches farther past the features, or set " + key +
                                   ".domain to an extent inside the valid one and drop " + containKey);
+        }
         if (!window || window->cols() < 2 || window->rows() < 2)
             throw IoError(f, "no rectangle of 2 x 2 cells is free of nodata connected to the DEM's border",
                           "check the file is the DEM you meant, or fill its nodata in a GIS");

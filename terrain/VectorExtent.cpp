@@ -34,19 +34,21 @@ void rasterExtent(GDALDataset& ds, OGRCoordinateTransformation& ct, const std::s
     if (ds.GetGeoTransform(gt) != CE_None) throw IoError(f, "has no georeferencing (geotransform)", fix);
     const int nc = ds.GetRasterXSize(), nr = ds.GetRasterYSize();
     GDALRasterBand* band = ds.GetRasterBand(1);
-    std::vector<double> v(static_cast<std::size_t>(nc) * nr);
-    if (band->RasterIO(GF_Read, 0, 0, nc, nr, v.data(), nc, nr, GDT_Float64, 0, 0, nullptr) != CE_None)
-        throw IoError(f, "reading the raster failed: " + gdal::takeLastError(), fix);
     int hasNodata = 0;
     const double nodata = band->GetNoDataValue(&hasNodata);
+    // Row by row: a release thickness raster can be large.
+    std::vector<double> line(static_cast<std::size_t>(nc));
     int c0 = nc, c1 = -1, r0 = nr, r1 = -1;
-    for (int r = 0; r < nr; ++r)
+    for (int r = 0; r < nr; ++r) {
+        if (band->RasterIO(GF_Read, 0, r, nc, 1, line.data(), nc, 1, GDT_Float64, 0, 0, nullptr) != CE_None)
+            throw IoError(f, "reading the raster failed: " + gdal::takeLastError(), fix);
         for (int c = 0; c < nc; ++c) {
-            const double z = v[static_cast<std::size_t>(r) * nc + c];
+            const double z = line[static_cast<std::size_t>(c)];
             if (std::isnan(z) || (hasNodata && z == nodata)) continue;
             c0 = std::min(c0, c), c1 = std::max(c1, c), r0 = std::min(r0, r), r1 = std::max(r1, r);
             out.features++;
         }
+    }
     if (out.features == 0) throw IoError(f, "holds no valid cell (all nodata)", fix);
     // The valid cells' corners in the file's CRS (a rotated geotransform: the box of its corners).
     std::array<double, 4> src{kInf, kInf, -kInf, -kInf};

@@ -443,6 +443,11 @@ TEST_F(TerrainDemIngest, ContainKeepsTheFeaturesOrSaysWhichExtentIsValid) {
         "properties": {}, "geometry": {"type": "Polygon", "coordinates": [[)" + coords + "]]}}]}")};
     std::string what = expectError<ConfigError>(file, opt, "terrain.ingest.contain");
     EXPECT_NE(what.find("path.geojson"), std::string::npos) << what;
+    // The file that is the trouble is named: the release fits on its own, the path does not.
+    EXPECT_NE(what.find("on its own, no such rectangle holds " + (m_dir / "path.geojson").string() + " (its features in"),
+              std::string::npos)
+        << what;
+    EXPECT_EQ(what.find("holds " + westFile.string()), std::string::npos) << what;
     EXPECT_NE(what.find("the largest rectangle free of edge nodata is " +
                         fmt::format("[{:.1f}, {:.1f}, {:.1f}, {:.1f}]", free.extent[0], free.extent[1], free.extent[2],
                                     free.extent[3])),
