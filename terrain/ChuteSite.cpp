@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "pipeline/Errors.hpp"
+#include "terrain/PaperFrame.hpp"
 #include "terrain/RasterIo.hpp"
 #include "terrain/TerrainAnalysis.hpp"
 #include "terrain/TriMesh.hpp"
@@ -77,9 +78,10 @@ SiteData ChuteSite::generate() const {
         sp.polygonAreaM2 = polygonArea(sp.polygon);
         sp.releaseTimeS = p.releaseTimesS[part - 1];
         sp.monitors = p.monitors[part - 1];
-        completeBundledPart(site, p.initialVelocities[part - 1], p.velocityFrameYAzimuthDeg, sp);
+        sp.initialVelocity = paperToEastNorthUp(p.initialVelocities[part - 1], p.velocityFrameYAzimuthDeg);
         site.sourceParts.push_back(sp);
     }
+    measureSourceParts(site);
     const char* pnames[6] = {"I-I'", "II-II'", "III-III'", "IV-IV'", "V-V'", "VI-VI'"};
     for (int i = 0; i < 6; ++i) {
         double x = p.chuteFootX + 250.0 - i * 80.0;  // 600 ... 200 m

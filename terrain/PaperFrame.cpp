@@ -20,6 +20,11 @@ dem::Vec3 paperToLocal(const dem::Vec3& v, double yAzimuthDeg) {
     return e.ex * v.x() + e.ey * v.y() + dem::Vec3::UnitZ() * v.z();
 }
 
+std::array<double, 3> paperToEastNorthUp(const std::array<double, 3>& v, double yAzimuthDeg) {
+    const dem::Vec3 l = paperToLocal(dem::Vec3(v[0], v[1], v[2]), yAzimuthDeg);
+    return {l.x(), l.y(), l.z()};
+}
+
 dem::Vec3 localToPaper(const dem::Vec3& v, double yAzimuthDeg) {
     const Axes e = axes(yAzimuthDeg);
     return dem::Vec3(v.dot(e.ex), v.dot(e.ey), v.z());

@@ -8,7 +8,6 @@
 #include "pipeline/AtomicFile.hpp"
 #include "pipeline/Errors.hpp"
 #include "terrain/GeoJson.hpp"
-#include "terrain/PaperFrame.hpp"
 #include "terrain/RasterIo.hpp"
 #include "terrain/TriMesh.hpp"
 
@@ -167,17 +166,16 @@ SitePath sitePathFromJson(const nlohmann::json& site, const std::string& file) {
     return out;
 }
 
-void completeBundledPart(const SiteData& site, const std::array<double, 3>& paperVelocity, double yAzimuthDeg,
-                         SourcePart& part) {
-    const dem::Vec3 enu = paperToLocal(dem::Vec3(paperVelocity[0], paperVelocity[1], paperVelocity[2]), yAzimuthDeg);
-    part.initialVelocity = {enu.x(), enu.y(), enu.z()};
+void measureSourceParts(SiteData& site) {
     const double cellArea = site.dem.cellSize() * site.dem.cellSize();
-    part.rasterAreaM2 = part.volumeM3 = 0.0;
-    for (std::size_t i = 0; i < site.parts.data().size(); ++i)
-        if (static_cast<int>(site.parts.data()[i]) == part.id) {
-            part.rasterAreaM2 += cellArea;
-            part.volumeM3 += site.thickness.data()[i] * cellArea;
-        }
+    for (SourcePart& p : site.sourceParts) p.rasterAreaM2 = p.volumeM3 = 0.0;
+    for (std::size_t i = 0; i < site.parts.data().size(); ++i) {
+        const int id = static_cast<int>(site.parts.data()[i]);
+        if (id < 1 || id > static_cast<int>(site.sourceParts.size())) continue;
+        SourcePart& p = site.sourceParts[static_cast<std::size_t>(id) - 1];
+        p.rasterAreaM2 += cellArea;
+        p.volumeM3 += site.thickness.data()[i] * cellArea;
+    }
 }
 
 std::vector<SitePoint> sitePointsFromJson(const nlohmann::json& site, const std::string& file) {

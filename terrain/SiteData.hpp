@@ -83,11 +83,9 @@ nlohmann::json measureSiteBasics(const SiteData& site);
 // edited on the site's grid (a twin's berm) passes.
 void checkSiteOnDem(const std::filesystem::path& siteDir, const Raster& dem, const std::filesystem::path& demFile);
 
-// A bundled site's part `part.id`: its raster area and volume from site.parts and
-// site.thickness, and its velocity at release from the paper's X/Y/Z (+Y at yAzimuthDeg) turned
-// to east/north/up.
-void completeBundledPart(const SiteData& site, const std::array<double, 3>& paperVelocity, double yAzimuthDeg,
-                         SourcePart& part);
+// Each of site.sourceParts' raster area and volume, from site.parts and site.thickness (one
+// pass over the cells; the parts' ids are 1..P in order).
+void measureSourceParts(SiteData& site);
 
 // site.json's "path" and "field_toe" as read by every stage that uses them.
 struct SitePath {

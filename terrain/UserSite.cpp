@@ -386,9 +386,6 @@ SiteData buildUserSite(const UserSiteSpec& spec, nlohmann::json* reportOut) {
             const int p = static_cast<int>(site.parts.at(c, r));
             if (p <= 0) continue;
             const double t = site.thickness.at(c, r);
-            SourcePart& sp = site.sourceParts[p - 1];
-            sp.rasterAreaM2 += cellArea;
-            sp.volumeM3 += t * cellArea;
             total += t * cellArea;
             cx += t * dem.cellCenterX(c);
             cy += t * dem.cellCenterY(r);
@@ -397,6 +394,7 @@ SiteData buildUserSite(const UserSiteSpec& spec, nlohmann::json* reportOut) {
                 crown = {dem.cellCenterX(c), dem.cellCenterY(r)};
             }
         }
+    measureSourceParts(site);
     for (const SourcePart& sp : site.sourceParts)
         if (!(sp.volumeM3 > 0.0))
             throw IoError(rf, fmt::format("part '{}' has no volume (its thickness is 0 in every cell)", sp.name),

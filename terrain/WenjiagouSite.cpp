@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "pipeline/Errors.hpp"
+#include "terrain/PaperFrame.hpp"
 #include "terrain/RasterIo.hpp"
 #include "terrain/TerrainAnalysis.hpp"
 #include "terrain/TriMesh.hpp"
@@ -400,9 +401,10 @@ SiteData WenjiagouSite::generate() const {
         sp.polygonAreaM2 = polygonArea(sp.polygon);
         sp.releaseTimeS = p.releaseTimesS[part - 1];
         sp.monitors = p.monitors[part - 1];
-        completeBundledPart(site, p.initialVelocities[part - 1], p.velocityFrameYAzimuthDeg, sp);
+        sp.initialVelocity = paperToEastNorthUp(p.initialVelocities[part - 1], p.velocityFrameYAzimuthDeg);
         site.sourceParts.push_back(sp);
     }
+    measureSourceParts(site);
 
     // Six profile lines across the path, from the Hanjia plane to the exit, crown -> deposit: I
     // on the 290 deg leg below the Hanjia point, II and III on the 230 deg reach, IV on the short
