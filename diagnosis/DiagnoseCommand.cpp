@@ -127,14 +127,10 @@ class ProcessBatch {
         std::set<std::string> seen;
         for (const auto& s : specs) {
             if (!seen.insert(s.name).second) throw Error("diagnose: two runs named " + s.name);
-            ProcessJob j;
-            j.argv = {m_exe.string(), "run", m_p.config.file.string(), "--threads", "1"};
             std::vector<std::string> all = m_p.overrides;
             all.insert(all.end(), s.overrides.begin(), s.overrides.end());
             all.push_back("run=" + s.name);
-            for (const auto& o : all) j.argv.insert(j.argv.end(), {"--set", o});
-            j.log = m_p.runsDir / "logs" / (s.name + ".log");
-            jobs.push_back(j);
+            jobs.push_back(pipelineRunJob(m_exe, m_p.config.file, 1, all, m_p.runsDir / "logs" / (s.name + ".log")));
             names.push_back(s.name);
         }
         Progress progress("diagnose");
@@ -157,8 +153,7 @@ class ProcessBatch {
             if (outcomes[i].exitCode != 0) {
                 RunOutput failed;
                 failed.ok = false;
-                failed.failure = fmt::format("{} (exit {}; log {})", lastErrorLine(jobs[i].log), outcomes[i].exitCode,
-                                             jobs[i].log.string());
+                failed.failure = failureText(jobs[i], outcomes[i]);
                 out.push_back(failed);
                 continue;
             }

@@ -90,6 +90,19 @@ std::filesystem::path selfExecutable() {
     return std::filesystem::read_symlink("/proc/self/exe");
 }
 
+ProcessJob pipelineRunJob(const std::filesystem::path& executable, const std::filesystem::path& config, int threads,
+                          const std::vector<std::string>& overrides, const std::filesystem::path& log) {
+    ProcessJob j;
+    j.argv = {executable.string(), "run", config.string()};
+    if (threads > 0) j.argv.insert(j.argv.end(), {"--threads", std::to_string(threads)});
+    for (const auto& o : overrides) j.argv.insert(j.argv.end(), {"--set", o});
+    j.log = log;
+    return j;
+}
+
+namespace {
+
+// The last line of a child's log that starts with "rockslide:" (its own error message).
 std::string lastErrorLine(const std::filesystem::path& log) {
     std::string last = "no error message", text;
     try {
@@ -105,6 +118,12 @@ std::string lastErrorLine(const std::filesystem::path& log) {
         pos = end + 1;
     }
     return last;
+}
+
+}  // namespace
+
+std::string failureText(const ProcessJob& job, const ProcessOutcome& outcome) {
+    return fmt::format("{} (exit {}; log {})", lastErrorLine(job.log), outcome.exitCode, job.log.string());
 }
 
 }  // namespace rockslide

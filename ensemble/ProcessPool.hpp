@@ -27,9 +27,14 @@ struct ProcessOutcome {
 std::vector<ProcessOutcome> runProcesses(const std::vector<ProcessJob>& list, int jobs,
                                          const std::function<void(std::size_t, const ProcessOutcome&)>& onDone = {});
 
-// A failed child `rockslide run`'s own error message: the last line of its log that starts
-// with "rockslide:" ("no error message" when there is none or the log cannot be read).
-std::string lastErrorLine(const std::filesystem::path& log);
+// A child `rockslide run CONFIG [--threads T] --set O ...` (threads 0: the config's own) with
+// its output in `log`: what sweep, backanalyse and diagnose launch for each pipeline run.
+ProcessJob pipelineRunJob(const std::filesystem::path& executable, const std::filesystem::path& config, int threads,
+                          const std::vector<std::string>& overrides, const std::filesystem::path& log);
+
+// A failed child run as "<its error line> (exit N; log FILE)": the error line is the last line
+// of its log that starts with "rockslide:" ("no error message" when there is none).
+std::string failureText(const ProcessJob& job, const ProcessOutcome& outcome);
 
 // The path of the running executable (/proc/self/exe), for re-invoking `rockslide run`.
 std::filesystem::path selfExecutable();

@@ -86,12 +86,7 @@ MetricBatch processMetricBatch(const Registry& registry, const fs::path& baseCon
             if (std::find(c.stages.begin(), c.stages.end(), "analyse") == c.stages.end())
                 throw ConfigError(baseConfig.string(), "stages", "the pipeline has no 'analyse' stage",
                                   "add analyse to the config's stages so the sweep can read metrics.json");
-            ProcessJob j;
-            j.argv = {o.executable.string(), "run", baseConfig.string()};
-            if (o.threads > 0) j.argv.insert(j.argv.end(), {"--threads", std::to_string(o.threads)});
-            for (const auto& s : all) j.argv.insert(j.argv.end(), {"--set", s});
-            j.log = o.logDir / (list[i].runName + ".log");
-            jobs.push_back(j);
+            jobs.push_back(pipelineRunJob(o.executable, baseConfig, o.threads, all, o.logDir / (list[i].runName + ".log")));
             runDirs.push_back(c.outputDir / c.runName);
             (seen.emplace(effectiveOptions(c), i).second ? first : repeats).push_back(i);
         }
@@ -114,8 +109,7 @@ MetricBatch processMetricBatch(const Registry& registry, const fs::path& baseCon
         int failed = 0;
         for (std::size_t i = 0; i < list.size(); ++i)
             if (outcomes[i].exitCode != 0 && failed++ == 0)
-                failures = fmt::format("run '{}' failed: {} (exit {}; log {})", list[i].runName,
-                                       lastErrorLine(jobs[i].log), outcomes[i].exitCode, jobs[i].log.string());
+                failures = fmt::format("run '{}' failed: {}", list[i].runName, failureText(jobs[i], outcomes[i]));
         if (failed)
             throw Error(fmt::format("{}{}; the finished runs' stages are kept: running again runs only the rest",
                                     failures, failed > 1 ? fmt::format(" (and {} more)", failed - 1) : ""));
