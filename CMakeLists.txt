@@ -43,6 +43,8 @@ find_package(yaml-cpp REQUIRED)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+# Ensembles over the ranks of an mpirun job (ensemble/MpiSlots.hpp); Open MPI from Debian.
+find_package(MPI REQUIRED COMPONENTS C)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 find_package(VTK 9.1 REQUIRED COMPONENTS

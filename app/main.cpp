@@ -1,9 +1,12 @@
 // The rockslide command line: run a pipeline config, list stages and their options, sweeps,
 // the back-analysis and the engine benchmark. The only code that knows every stage (through
 // stages/StageList.cpp); the pipeline library below it knows none.
+#include <sched.h>
+
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <optional>
 #include <thread>
 
 #include <CLI/CLI.hpp>
@@ -12,6 +15,7 @@
 #include "dem/OpenMpWaitPolicy.hpp"
 #include "dem/bench/AvalancheScenario.hpp"
 #include "diagnosis/DiagnoseCommand.hpp"
+#include "ensemble/MpiSlots.hpp"
 #include "ensemble/Sweep.hpp"
 #include "pipeline/Config.hpp"
 #include "pipeline/Errors.hpp"
@@ -34,16 +38,27 @@ void printStages(const Registry& registry) {
     }
 }
 
-// `--jobs` when not given: measured on a 2-core machine (README, "Running ensembles").
+// `--jobs` when not given: measured on a 2-core machine (README, "Running ensembles"). Under
+// mpirun, --jobs counts runs per rank and defaults to 1.
 constexpr int kDefaultJobs = 2;
 
-// Runs of `sweep` and `backanalyse`: `jobs` child processes (0: kDefaultJobs), each with
-// `threads` (0: the config's when one job runs at a time, else the cores shared out).
-rockslide::EnsembleRunOptions ensembleRun(int jobs, int threads) {
+// The cores this process may run on: its affinity mask (mpirun binds each rank to one core by
+// default, and the child runs inherit the binding), else every core.
+int usableCores() {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    if (sched_getaffinity(0, sizeof set, &set) == 0) return std::max(1, CPU_COUNT(&set));
+    return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
+// Runs of `sweep` and `backanalyse`: `jobs` child processes (0: kDefaultJobs, or 1 per rank
+// under mpirun), each with `threads` (0: the config's when one job runs at a time on this
+// machine, else the usable cores shared out).
+rockslide::EnsembleRunOptions ensembleRun(int jobs, int threads, rockslide::mpi::Session* mpi) {
     rockslide::EnsembleRunOptions run;
-    run.jobs = jobs > 0 ? jobs : kDefaultJobs;
-    const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-    run.threads = threads > 0 ? threads : run.jobs > 1 ? std::max(1, cores / run.jobs) : 0;
+    run.jobs = jobs > 0 ? jobs : mpi ? 1 : kDefaultJobs;
+    run.threads = threads > 0 ? threads : run.jobs > 1 || mpi ? std::max(1, usableCores() / run.jobs) : 0;
+    if (mpi) run.slots = mpi->slots(run.jobs);
     return run;
 }
 
@@ -100,7 +115,7 @@ int main(int argc, char** argv) {
                       "Threads per run, >= 1 (default: the config's with --jobs 1, else cores / jobs)");
     int sweepJobs = 0;
     std::vector<std::string> sweepSets;
-    sweep->add_option("--jobs", sweepJobs, "Pipeline runs at once, each a child process (default: " + std::to_string(kDefaultJobs) + ")")
+    sweep->add_option("--jobs", sweepJobs, "Pipeline runs at once, each a child process (default: " + std::to_string(kDefaultJobs) + "; under mpirun, per rank, default 1)")
         ->check(CLI::PositiveNumber);
     sweep->add_option("--set", sweepSets, "Override an option of every variant: key.path=value (repeatable)");
 
@@ -119,7 +134,7 @@ int main(int argc, char** argv) {
     back->add_option("--threads", baThreads,
                      "Threads per run, >= 1 (default: the config's with --jobs 1, else cores / jobs)");
     int baJobs = 0;
-    back->add_option("--jobs", baJobs, "Pipeline runs at once, each a child process (default: " + std::to_string(kDefaultJobs) + ")")
+    back->add_option("--jobs", baJobs, "Pipeline runs at once, each a child process (default: " + std::to_string(kDefaultJobs) + "; under mpirun, per rank, default 1)")
         ->check(CLI::PositiveNumber);
     back->add_option("--batch", ba.batch,
                      "Friction values per round (the answer depends on it, never on --jobs; default 2)")
@@ -132,7 +147,7 @@ int main(int argc, char** argv) {
     diag->add_option("config", dgConfig, "Pipeline config (terrain.site .. analyse)")->required();
     diag->add_option("--observation", dgObservation, "Observation folder (docs/observation.md)")->required();
     diag->add_option("--out", dgOut, "Output folder (default: <output_dir>/diagnose-<observation folder name>)");
-    diag->add_option("--jobs", dg.jobs, "Simulations at once (processes of one thread each)")->check(CLI::PositiveNumber);
+    diag->add_option("--jobs", dg.jobs, "Simulations at once (processes of one thread each; under mpirun, per rank, default its cores)")->check(CLI::PositiveNumber);
     diag->add_option("--seeds", dg.options.seeds, "Source seeds of the noise floor (>= 4)");
     diag->add_option("--confirmation-seeds", dg.options.confirmationSeeds, "Fresh seeds each fitted candidate runs with")
         ->check(CLI::PositiveNumber);
@@ -172,6 +187,17 @@ int main(int argc, char** argv) {
             return 2;
         }
     }
+    // Under mpirun, the commands that fan out run on every rank: rank 0 runs the command and
+    // hands out its pipeline runs, the other ranks serve them (ensemble/MpiSlots.hpp).
+    std::optional<rockslide::mpi::Session> mpi;
+    if ((sweep->parsed() || back->parsed() || diag->parsed()) && rockslide::mpi::launchedAsRank()) {
+        mpi.emplace();
+        if (mpi->rank() != 0) {
+            const int jobs = sweep->parsed() ? sweepJobs : back->parsed() ? baJobs : diag->count("--jobs") ? dg.jobs : 0;
+            return mpi->serve(jobs > 0 ? jobs : diag->parsed() ? usableCores() : 1);
+        }
+    }
+    rockslide::mpi::Session* ranks = mpi ? &*mpi : nullptr;
     try {
         if (app.got_subcommand("stages")) {
             printStages(registry);
@@ -179,16 +205,17 @@ int main(int argc, char** argv) {
         }
         if (sweep->parsed()) {
             const auto result =
-                rockslide::runTable4(sweepFile, registry, ensembleRun(sweepJobs, sweepThreads), sweepSets);
+                rockslide::runTable4(sweepFile, registry, ensembleRun(sweepJobs, sweepThreads, ranks), sweepSets);
             std::cout << rockslide::table4Markdown(result);
             return 0;
         }
         if (back->parsed()) {
-            const auto result = rockslide::runBackAnalysis(baConfig, registry, ba, ensembleRun(baJobs, baThreads));
+            const auto result = rockslide::runBackAnalysis(baConfig, registry, ba, ensembleRun(baJobs, baThreads, ranks));
             std::cout << result.markdown();
             return result.converged ? 0 : 3;
         }
         if (diag->parsed()) {
+            if (ranks) dg.slots = ranks->slots(diag->count("--jobs") ? dg.jobs : usableCores());
             dg.config = dgConfig;
             dg.observation = dgObservation;
             std::filesystem::path obsName = std::filesystem::path(dgObservation).lexically_normal();

@@ -114,12 +114,11 @@ RunOutput readRun(const fs::path& runDir) {
     return o;
 }
 
-// Runs specs as child processes. The first batch's first run goes alone: it makes the shared
-// stages (terrain, its source) that the others then only link. Runs whose overrides are equal
-// run once.
+// Runs specs as child processes of one thread each, in `slots`. Runs that need the same stage
+// key (the terrain, a seed's source) compute it once under the stage lock.
 class ProcessBatch {
   public:
-    ProcessBatch(const Prepared& p, int jobs) : m_p(p), m_jobs(jobs), m_exe(selfExecutable()) {}
+    ProcessBatch(const Prepared& p, ProcessSlots& slots) : m_p(p), m_slots(slots), m_exe(selfExecutable()) {}
 
     std::vector<RunOutput> operator()(const std::vector<RunSpec>& specs, const std::string& what) {
         std::vector<ProcessJob> jobs;
@@ -134,19 +133,11 @@ class ProcessBatch {
             names.push_back(s.name);
         }
         Progress progress("diagnose");
-        progress.begin(what, static_cast<double>(jobs.size()), "runs");
+        progress.begin(what + ", " + m_slots.describe(), static_cast<double>(jobs.size()), "runs");
         std::size_t done = 0;
-        auto onDone = [&](std::size_t, const ProcessOutcome&) { progress.update(static_cast<double>(++done)); };
-        std::vector<ProcessOutcome> outcomes(jobs.size());
-        std::size_t from = 0;
-        if (!m_warm && !jobs.empty()) {
-            outcomes[0] = runProcesses({jobs[0]}, 1, onDone).front();
-            from = 1;
-            m_warm = true;
-        }
-        const std::vector<ProcessJob> rest(jobs.begin() + static_cast<long>(from), jobs.end());
-        const auto more = runProcesses(rest, m_jobs, onDone);
-        std::copy(more.begin(), more.end(), outcomes.begin() + static_cast<long>(from));
+        const auto outcomes = runProcesses(jobs, m_slots, [&](std::size_t, const ProcessOutcome&) {
+            progress.update(static_cast<double>(++done));
+        });
         progress.end();
         std::vector<RunOutput> out;
         for (std::size_t i = 0; i < jobs.size(); ++i) {
@@ -164,9 +155,8 @@ class ProcessBatch {
 
   private:
     const Prepared& m_p;
-    int m_jobs;
+    ProcessSlots& m_slots;
     fs::path m_exe;
-    bool m_warm = false;
 };
 
 void writeResidual(const Raster& r, const fs::path& file, const std::string& what, const nlohmann::json& prov) {
@@ -188,7 +178,8 @@ nlohmann::json provenanceOf(const fs::path& config, const std::vector<std::strin
 }  // namespace
 
 DiagnosisResult runDiagnoseCommand(const DiagnoseRequest& request, const Registry& registry) {
-    if (request.jobs < 1) throw ConfigError("diagnose", "--jobs", "must be >= 1", "give --jobs 1 or more");
+    if (!request.slots && request.jobs < 1)
+        throw ConfigError("diagnose", "--jobs", "must be >= 1", "give --jobs 1 or more");
     checkDiagnosisOptions(request.options);  // before the terrain runs
     // The observation first: a bad folder fails before anything runs.
     Observation::inspect(request.observation);
@@ -200,7 +191,9 @@ DiagnosisResult runDiagnoseCommand(const DiagnoseRequest& request, const Registr
     const Observation obs = Observation::read(request.observation, base.dem);
     DiagnosisOptions options = request.options;
     options.inputsDir = fs::absolute(request.outDir / "inputs");
-    ProcessBatch runner(p, request.jobs);
+    const std::shared_ptr<ProcessSlots> slots =
+        request.slots ? request.slots : std::make_shared<LocalSlots>(request.jobs);
+    ProcessBatch runner(p, *slots);
     int batchNo = 0;
     const char* names[] = {"seed ensemble", "candidate designs", "confirmation runs"};
     const RunBatch batch = [&](const std::vector<RunSpec>& specs) {
@@ -215,7 +208,8 @@ DiagnosisResult runDiagnoseCommand(const DiagnoseRequest& request, const Registr
     j["provenance"]["observation"] = fs::absolute(request.observation).string();
     j["provenance"]["observation_files"] = nlohmann::json::array();
     for (const auto& f : Observation::files(request.observation)) j["provenance"]["observation_files"].push_back(f.filename().string());
-    j["provenance"]["jobs"] = request.jobs;
+    j["provenance"]["jobs"] = slots->capacity();
+    j["provenance"]["slots"] = slots->describe();
     j["provenance"]["seeds"] = options.seeds;
     j["provenance"]["confirmation_seeds"] = options.confirmationSeeds;
     j["observation"] = obs.toJson();
@@ -351,7 +345,8 @@ nlohmann::json runTwinCommand(const TwinRequest& request, const Registry& regist
 
     // A draw whose run fails (the debris leaves the site, say) is halved towards no effect, at
     // most three times; the truth records the scale that ran.
-    ProcessBatch runner(p, 1);
+    LocalSlots one(1);
+    ProcessBatch runner(p, one);
     nlohmann::json truth;
     std::vector<std::string> overrides;
     RunOutput run;

@@ -8,6 +8,7 @@
 // where the keyed stage folders are shared: the terrain and each seed's source are made once.
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -18,11 +19,15 @@
 namespace rockslide {
 
 class Registry;
+class ProcessSlots;
 
 struct DiagnoseRequest {
     std::filesystem::path config, observation, outDir;
     std::vector<std::string> overrides;  // --set, applied to every run
-    int jobs = 2;
+    int jobs = 2;  // simulations at once on this machine (when `slots` is null)
+    // Not null: where the simulations run instead (the ranks of an mpirun job,
+    // ensemble/MpiSlots.hpp).
+    std::shared_ptr<ProcessSlots> slots;
     DiagnosisOptions options;
 };
 

@@ -66,6 +66,8 @@ run_folder:
         code_version: {type: string, description: rockslide version and git commit}
         threads: {type: integer, description: threads used}
         started_utc: {type: string, description: "start time, ISO 8601, UTC"}
+        host: {type: string, description: the machine the run ran on}
+        mpi_rank: {type: integer, description: "the rank of the mpirun ensemble (sweep, backanalyse, diagnose) that started this run", when: a rank of an mpirun job started the run}
         finished_utc: {type: string, description: "end time, ISO 8601, UTC", when: the run did not fail}
         config: {type: object, open: true, description: "the effective config: every stage's options resolved, defaults included"}
         stages:

@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cstring>
 #include <map>
+#include <string_view>
 
 #include <fmt/format.h>
 
@@ -24,7 +25,7 @@ namespace rockslide {
 namespace {
 using Clock = std::chrono::steady_clock;
 
-pid_t spawn(const ProcessJob& job) {
+pid_t spawn(const ProcessJob& job, const std::vector<std::string>& extraEnvironment) {
     if (job.argv.empty()) throw Error("runProcesses: a job without a command");
     std::filesystem::create_directories(job.log.parent_path());
     posix_spawn_file_actions_t actions;
@@ -35,55 +36,124 @@ pid_t spawn(const ProcessJob& job) {
     std::vector<char*> args;
     for (const auto& a : job.argv) args.push_back(const_cast<char*>(a.c_str()));
     args.push_back(nullptr);
+    // The child's environment is ours without the variables by which an MPI launcher (Open MPI,
+    // PMI, PMIx) tells a process that it is a rank: a child run is a plain process, even when
+    // this one is a rank of an mpirun job (ensemble/MpiSlots.hpp).
+    std::vector<char*> env;
+    for (char** e = environ; *e; ++e) {
+        const std::string_view v(*e);
+        if (v.rfind("OMPI_", 0) == 0 || v.rfind("PMIX_", 0) == 0 || v.rfind("PMI_", 0) == 0) continue;
+        env.push_back(*e);
+    }
+    for (const auto& e : extraEnvironment) env.push_back(const_cast<char*>(e.c_str()));
+    env.push_back(nullptr);
     pid_t pid = 0;
-    const int rc = posix_spawn(&pid, args[0], &actions, nullptr, args.data(), environ);
+    const int rc = posix_spawn(&pid, args[0], &actions, nullptr, args.data(), env.data());
     posix_spawn_file_actions_destroy(&actions);
     if (rc != 0) throw Error(fmt::format("cannot start {}: {}", job.argv[0], std::strerror(rc)));
     return pid;
 }
+
+
+double nowSeconds() {
+    return std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
+}
 }  // namespace
 
-std::vector<ProcessOutcome> runProcesses(const std::vector<ProcessJob>& list, int jobs,
-                                         const std::function<void(std::size_t, const ProcessOutcome&)>& onDone) {
+LocalSlots::LocalSlots(int jobs) : m_jobs(jobs) {
     if (jobs < 1) throw Error(fmt::format("runProcesses: jobs must be >= 1 (got {})", jobs));
-    std::vector<ProcessOutcome> out(list.size());
-    std::map<pid_t, std::pair<std::size_t, Clock::time_point>> running;
-    std::size_t next = 0;
-    auto reapOne = [&] {
+}
+
+LocalSlots::~LocalSlots() {
+    while (!m_running.empty()) {
+        int status = 0;
+        const pid_t pid = waitpid(-1, &status, 0);
+        if (pid < 0 && errno != EINTR) break;
+        m_running.erase(pid);
+    }
+}
+
+void LocalSlots::start(std::size_t index, const ProcessJob& job) {
+    m_running[spawn(job, m_environment)] = {index, nowSeconds()};
+}
+
+std::string LocalSlots::describe() const {
+    return fmt::format("{} at a time", m_jobs);
+}
+
+bool LocalSlots::reap(int pid, int status, std::pair<std::size_t, ProcessOutcome>& ended) {
+    const auto it = m_running.find(pid);
+    if (it == m_running.end()) return false;  // not one of ours
+    ProcessOutcome o;
+    o.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    o.seconds = nowSeconds() - it->second.second;
+    ended = {it->second.first, o};
+    m_running.erase(it);
+    return true;
+}
+
+std::pair<std::size_t, ProcessOutcome> LocalSlots::waitAny() {
+    if (m_running.empty()) throw Error("runProcesses: waiting with no child running");
+    std::pair<std::size_t, ProcessOutcome> ended;
+    for (;;) {
         int status = 0;
         pid_t pid = 0;
         do {
             pid = waitpid(-1, &status, 0);
         } while (pid < 0 && errno == EINTR);
         if (pid < 0) throw Error(std::string("runProcesses: waitpid: ") + std::strerror(errno));
-        const auto it = running.find(pid);
-        if (it == running.end()) return;  // not one of ours
-        ProcessOutcome& o = out[it->second.first];
-        o.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-        o.seconds = std::chrono::duration<double>(Clock::now() - it->second.second).count();
-        const std::size_t index = it->second.first;
-        running.erase(it);
-        if (onDone) onDone(index, o);
-    };
+        if (reap(pid, status, ended)) return ended;
+    }
+}
+
+bool LocalSlots::poll(std::pair<std::size_t, ProcessOutcome>& ended) {
+    for (const auto& [pid, what] : m_running) {
+        int status = 0;
+        pid_t got = 0;
+        do {
+            got = waitpid(pid, &status, WNOHANG);
+        } while (got < 0 && errno == EINTR);
+        if (got < 0) throw Error(std::string("runProcesses: waitpid: ") + std::strerror(errno));
+        if (got == pid) return reap(pid, status, ended);
+    }
+    return false;
+}
+
+std::vector<ProcessOutcome> runProcesses(const std::vector<ProcessJob>& list, ProcessSlots& slots,
+                                         const std::function<void(std::size_t, const ProcessOutcome&)>& onDone) {
+    if (slots.running() != 0) throw Error("runProcesses: the slots are still running another list's children");
+    std::vector<ProcessOutcome> out(list.size());
+    std::size_t next = 0;
     try {
-        while (next < list.size() || !running.empty()) {
-            while (next < list.size() && static_cast<int>(running.size()) < jobs) {
-                running[spawn(list[next])] = {next, Clock::now()};
+        while (next < list.size() || slots.running() > 0) {
+            while (next < list.size() && static_cast<int>(slots.running()) < slots.capacity()) {
+                slots.start(next, list[next]);
                 ++next;
             }
-            if (!running.empty()) reapOne();
+            if (slots.running() > 0) {
+                const auto [index, outcome] = slots.waitAny();
+                out[index] = outcome;
+                if (onDone) onDone(index, outcome);
+            }
         }
     } catch (...) {
         // Leave no orphan behind: wait for the children already started.
-        while (!running.empty()) {
-            int status = 0;
-            const pid_t pid = waitpid(-1, &status, 0);
-            if (pid < 0 && errno != EINTR) break;
-            running.erase(pid);
+        while (slots.running() > 0) {
+            try {
+                slots.waitAny();
+            } catch (...) {
+                break;
+            }
         }
         throw;
     }
     return out;
+}
+
+std::vector<ProcessOutcome> runProcesses(const std::vector<ProcessJob>& list, int jobs,
+                                         const std::function<void(std::size_t, const ProcessOutcome&)>& onDone) {
+    LocalSlots slots(jobs);
+    return runProcesses(list, slots, onDone);
 }
 
 std::filesystem::path selfExecutable() {

@@ -8,6 +8,7 @@
 // shared, and each variant's analyse/metrics.json gives run-out and fall height.
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,7 @@
 namespace rockslide {
 
 class Registry;
+class ProcessSlots;
 
 struct SweepVariant {
     double value = 0;            // SI, as set in the config
@@ -80,7 +82,10 @@ MetricBatch serialMetricBatch(MetricFunction metrics);
 // A failed run fails the batch after every run has ended (naming the run, its error and log);
 // the finished runs' stages stay in the cache, so running the command again runs only the rest.
 struct ProcessBatchOptions {
-    int jobs = 1;        // processes at once, >= 1
+    int jobs = 1;        // processes at once, >= 1 (when `slots` is null)
+    // Where the runs go (ensemble/ProcessPool.hpp): the ranks of an mpirun job
+    // (ensemble/MpiSlots.hpp); null: `jobs` processes on this machine.
+    std::shared_ptr<ProcessSlots> slots;
     int threads = 0;     // threads per run; 0: the config's
     std::filesystem::path logDir;
     std::string stage = "sweep";   // the progress line's name
@@ -155,6 +160,8 @@ struct EnsembleRunOptions {
     // 0: in this process, one run after another (the library's default; what tests with stages
     // of their own use). N >= 1: N child `rockslide run` processes at a time (the CLI's --jobs).
     int jobs = 0;
+    // Not null: the child runs go to these slots instead (the ranks of an mpirun job).
+    std::shared_ptr<ProcessSlots> slots;
     std::filesystem::path outDir;  // empty: <output_dir>/<run_prefix>/
 };
 

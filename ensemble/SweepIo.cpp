@@ -72,7 +72,10 @@ std::string effectiveOptions(const ResolvedConfig& c) {
 }  // namespace
 
 MetricBatch processMetricBatch(const Registry& registry, const fs::path& baseConfig, ProcessBatchOptions o) {
-    if (o.jobs < 1) throw ConfigError("--jobs", "--jobs", fmt::format("must be >= 1 (got {})", o.jobs));
+    if (!o.slots) {
+        if (o.jobs < 1) throw ConfigError("--jobs", "--jobs", fmt::format("must be >= 1 (got {})", o.jobs));
+        o.slots = std::make_shared<LocalSlots>(o.jobs);
+    }
     if (o.executable.empty()) o.executable = selfExecutable();
     return [&registry, baseConfig, o](const std::vector<MetricRequest>& list) {
         std::vector<ProcessJob> jobs;
@@ -92,12 +95,12 @@ MetricBatch processMetricBatch(const Registry& registry, const fs::path& baseCon
         }
         std::vector<ProcessOutcome> outcomes(list.size());
         Progress progress(o.stage);
-        progress.begin(fmt::format("{} at a time", o.jobs), static_cast<double>(list.size()), o.what);
+        progress.begin(o.slots->describe(), static_cast<double>(list.size()), o.what);
         std::size_t done = 0;
         for (const auto* pass : {&first, &repeats}) {
             std::vector<ProcessJob> batch;
             for (std::size_t i : *pass) batch.push_back(jobs[i]);
-            const auto got = runProcesses(batch, o.jobs, [&](std::size_t k, const ProcessOutcome& out) {
+            const auto got = runProcesses(batch, *o.slots, [&](std::size_t k, const ProcessOutcome& out) {
                 ++done;
                 progress.update(static_cast<double>(done),
                                 fmt::format("{} {}", list[(*pass)[k]].runName, out.exitCode == 0 ? "done" : "FAILED"));
@@ -165,9 +168,10 @@ std::vector<std::string> variantOverrides(const std::vector<std::string>& base,
 namespace {
 MetricBatch ensembleBatch(const Registry& registry, const fs::path& config, const EnsembleRunOptions& run,
                           const fs::path& outDir, const std::string& stage, const std::string& what) {
-    if (run.jobs <= 0) return serialMetricBatch(pipelineMetricFunction(registry, config, run.threads));
+    if (run.jobs <= 0 && !run.slots) return serialMetricBatch(pipelineMetricFunction(registry, config, run.threads));
     ProcessBatchOptions p;
     p.jobs = run.jobs;
+    p.slots = run.slots;
     p.threads = run.threads;
     p.logDir = outDir / "logs";
     p.stage = stage;

@@ -1,5 +1,6 @@
 #include "pipeline/Runner.hpp"
 
+#include <cstdlib>
 #include <unistd.h>
 
 #include <chrono>
@@ -183,7 +184,10 @@ RunReport Runner::run(const ResolvedConfig& config, const RunRequest& request) c
     bool forcing = false;
     json runLog = {{"config_file", config.file.string()}, {"config_hash", config.hash},
                    {"code_version", codeVersionString()}, {"threads", threads},
-                   {"started_utc", utcNowIso8601()}, {"config", config.resolved}, {"stages", json::array()}};
+                   {"started_utc", utcNowIso8601()}, {"host", hostName()}, {"config", config.resolved},
+                   {"stages", json::array()}};
+    // A run started by a rank of an mpirun ensemble (ensemble/MpiSlots.hpp) says which.
+    if (const char* rank = std::getenv("ROCKSLIDE_MPI_RANK")) runLog["mpi_rank"] = std::atoi(rank);
     auto writeRunLog = [&]() { writeFileAtomic(report.runDir / "run.json", runLog.dump(2) + "\n"); };
     std::set<std::string> linked;
     auto link = [&](const std::string& name, const fs::path& dir) {

@@ -7,6 +7,7 @@ PKGS=(
   libeigen3-dev libgdal-dev gdal-bin libvtk9-dev libosmesa6-dev libhdf5-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libyaml-cpp-dev libcli11-dev libfmt-dev nlohmann-json3-dev
+  libopenmpi-dev openmpi-bin
 )
 missing=()
 for p in "${PKGS[@]}"; do

@@ -2,7 +2,8 @@
 // (configs/sweep-tiny-chute.yaml) and a back-analysis on it, once with one run at a time and once
 // with two child processes side by side, into separate output folders. Every result column of
 // the tables is the same, bit for bit (wall times aside), and the runs that share a stage key
-// computed it once (the stage lock, pipeline/StageLock.hpp).
+// computed it once (the stage lock, pipeline/StageLock.hpp). The same under `mpirun -np 2`, the
+// runs spread over two MPI ranks (ensemble/MpiSlots.hpp).
 #include <gtest/gtest.h>
 
 #include <signal.h>
@@ -12,6 +13,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <map>
+#include <set>
 #include <string>
 #include <thread>
 
@@ -49,6 +51,21 @@ std::map<std::string, int> computations(const fs::path& out) {
             if (s["status"] == "ran") ++n[s["stage"].get<std::string>()];
     }
     return n;
+}
+
+// Two ranks on this machine, whatever its core count, as root too (CI runs as root).
+const std::string kMpirun = std::string(ROCKSLIDE_MPIEXEC) + " --allow-run-as-root --oversubscribe -np 2";
+
+// The MPI ranks that started the runs under `out` (run.json's mpi_rank).
+std::set<int> ranksOf(const fs::path& out) {
+    std::set<int> ranks;
+    for (const auto& e : fs::directory_iterator(out)) {
+        const fs::path log = e.path() / "run.json";
+        if (!fs::exists(log)) continue;
+        const json run = json::parse(readFile(log));
+        ranks.insert(run.contains("mpi_rank") ? run["mpi_rank"].get<int>() : -1);
+    }
+    return ranks;
 }
 
 }  // namespace
@@ -168,4 +185,50 @@ TEST(CliSweepJobs, ASweepKilledInASimulationRunsOnFromItsStagesToTheSameTable) {
         EXPECT_EQ(name.find(".lock"), std::string::npos) << name;
         EXPECT_EQ(name.find(".tmp-"), std::string::npos) << name;
     }
+}
+
+TEST(CliSweepJobs, TwoMpiRanksGiveTheSerialTablesBitForBit) {
+    const fs::path dir = rockslide::testing::freshScratchDir("cli_sweep_mpi");
+    const fs::path serial = dir / "serial", ranks = dir / "ranks";
+    const auto one = runCli("sweep " + kSweep + " --jobs 1 --threads 1 --set output_dir=" + serial.string());
+    ASSERT_EQ(one.code, 0) << one.output;
+    const auto two = runCli("sweep " + kSweep + " --threads 1 --set output_dir=" + ranks.string(), kMpirun);
+    ASSERT_EQ(two.code, 0) << two.output;
+    EXPECT_NE(two.output.find("2 ranks x 1 at a time"), std::string::npos) << two.output;
+    EXPECT_NE(two.output.find("5/5"), std::string::npos) << two.output;  // rank 0's progress
+
+    const fs::path a = serial / "sweep-tiny-chute", b = ranks / "sweep-tiny-chute";
+    EXPECT_EQ(readFile(a / "table4.csv"), readFile(b / "table4.csv"));
+    EXPECT_EQ(resultColumns(a / "table4.json"), resultColumns(b / "table4.json"));
+    // Both ranks started runs, and every shared stage was computed once across them.
+    EXPECT_EQ(ranksOf(ranks), (std::set<int>{0, 1}));
+    EXPECT_EQ(ranksOf(serial), (std::set<int>{-1}));
+    const std::map<std::string, int> expected = {{"terrain.site", 1}, {"terrain.ingest", 1}, {"terrain.mesh", 1},
+                                                 {"terrain.products", 1}, {"source", 1}, {"simulate", 4},
+                                                 {"analyse", 4}};
+    EXPECT_EQ(computations(ranks), expected);
+
+    // The batched back-analysis: the same rounds, runs and answer under the ranks as serially.
+    const json rows = json::parse(readFile(a / "table4.json"))["rows"];
+    const std::string target = std::to_string(0.3 * rows[0]["runout_m"].get<double>() + 0.7 * rows[2]["runout_m"].get<double>());
+    const std::string args = "backanalyse " + kConfig + " --threads 1 --batch 2 --max-runs 4 --lower 0.3 --upper 0.7" +
+                             " --runout-field runout_m --tolerance-m 0.01 --target-runout " + target;
+    const auto baOne = runCli(args + " --jobs 1 --set output_dir=" + serial.string());
+    EXPECT_TRUE(baOne.code == 0 || baOne.code == 3) << baOne.output;
+    const auto baTwo = runCli(args + " --set output_dir=" + ranks.string(), kMpirun);
+    EXPECT_TRUE(baTwo.code == 0 || baTwo.code == 3) << baTwo.output;
+    const json baA = json::parse(readFile(serial / "backanalysis" / "backanalysis.json"));
+    EXPECT_EQ(baA, json::parse(readFile(ranks / "backanalysis" / "backanalysis.json")));
+    EXPECT_EQ(baA["runs"].size(), 4u);
+}
+
+TEST(CliSweepJobs, ABadKeyUnderMpirunFailsOnceBeforeAnyRunAndEndsEveryRank) {
+    // Rank 0 refuses the config before it hands out a run; the serving rank is told to stop, so
+    // the job ends (a hang would time the test out) with rank 0's error and exit code.
+    const fs::path out = rockslide::testing::freshScratchDir("cli_sweep_mpi_bad");
+    const auto r = runCli("sweep " + kSweep + " --set simulate.wall_fricton=0.4 --set output_dir=" + out.string(), kMpirun);
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find("config error"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("wall_fricton"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(out / ".stages"));  // nothing ran
 }

@@ -1,5 +1,5 @@
 #pragma once
-// The CLI under test as a user runs it: `CI=true rockslide ARGS`, stderr folded into stdout;
+// The CLI under test as a user runs it: `CI=true [LAUNCHER] rockslide ARGS`, stderr folded into stdout;
 // its exit code (-1 if it did not exit normally) and everything it printed.
 #include <sys/wait.h>
 
@@ -15,8 +15,10 @@ struct CliResult {
     std::string output;
 };
 
-inline CliResult runCli(const std::string& args) {
-    const std::string cmd = std::string("CI=true ") + ROCKSLIDE_CLI + " " + args + " 2>&1";
+// `launcher` goes before the CLI: "mpirun -np 2" runs it as the ranks of an MPI job.
+inline CliResult runCli(const std::string& args, const std::string& launcher = "") {
+    const std::string cmd = std::string("CI=true ") + launcher + (launcher.empty() ? "" : " ") + ROCKSLIDE_CLI + " " +
+                            args + " 2>&1";
     CliResult r{-1, ""};
     FILE* p = popen(cmd.c_str(), "r");
     if (!p) return r;
