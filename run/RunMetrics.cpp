@@ -4,6 +4,7 @@
 #include <limits>
 #include <string>
 
+#include "dem/source/PartIds.hpp"
 #include "pipeline/Errors.hpp"
 
 namespace rockslide {
@@ -24,18 +25,13 @@ double frontPosition(std::span<const dem::Vec3> positions, const Polyline& path)
 }
 
 int sourcePartCount(std::span<const std::int32_t> part) {
-    std::int32_t n = 0;
-    for (const std::int32_t p : part) {
+    for (const std::int32_t p : part)
         if (p < 1) throw Error("part id " + std::to_string(p) + ": the source's part ids are 1..N");
-        n = std::max(n, p);
-    }
-    std::vector<char> seen(static_cast<std::size_t>(n) + 1, 0);
-    for (const std::int32_t p : part) seen[static_cast<std::size_t>(p)] = 1;
-    for (std::int32_t p = 1; p <= n; ++p)
-        if (!seen[static_cast<std::size_t>(p)])
-            throw Error("the part ids run to " + std::to_string(n) + " but part " + std::to_string(p) +
-                        " has no particle (the parts must be 1..N without gaps)");
-    return n;
+    const dem::PartIdScan scan = dem::scanPartIds(part);
+    if (scan.missing)
+        throw Error("the part ids run to " + std::to_string(scan.parts) + " but part " + std::to_string(scan.missing) +
+                    " has no particle (the parts must be 1..N without gaps)");
+    return scan.parts;
 }
 
 std::vector<double> partSpeedP95(std::span<const double> speeds, std::span<const std::int32_t> part, int parts) {

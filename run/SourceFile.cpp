@@ -24,6 +24,7 @@ SourceParticles readSourceFile(const std::filesystem::path& file) {
     s.originX = h.numberAttribute("/", "origin_x");
     s.originY = h.numberAttribute("/", "origin_y");
     s.epsg = static_cast<int>(h.numberAttribute("/", "epsg"));
+    if (h.hasAttribute("/", "porosity")) s.porosity = h.numberAttribute("/", "porosity");
     const std::size_t n = s.radius.size();
     if (flat.size() != 3 * n || s.part.size() != n || s.monitor.size() != n || s.bondPairs.size() % 2)
         throw IoError(file.string(), "particle arrays have inconsistent lengths", kFix);

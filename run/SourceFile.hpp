@@ -3,6 +3,7 @@
 // parts, the monitoring points and the bond pairs, checked for presence and shape.
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <vector>
 
 #include "dem/Types.hpp"
@@ -17,6 +18,7 @@ struct SourceParticles {
     std::vector<std::int32_t> bondPairs; // B x 2
     double originX = 0, originY = 0;     // local frame origin in the CRS
     int epsg = 0;
+    double porosity = std::numeric_limits<double>::quiet_NaN();  // of the packing; NaN when the file has none
     std::size_t size() const { return radius.size(); }
 };
 

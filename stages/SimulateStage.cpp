@@ -12,21 +12,18 @@
 
 #include "pipeline/AtomicFile.hpp"
 #include "pipeline/Errors.hpp"
-#include "pipeline/Hdf5File.hpp"
 #include "pipeline/Log.hpp"
 #include "pipeline/StageContext.hpp"
 #include "dem/Errors.hpp"
+#include "run/AvalancheFiles.hpp"
 #include "run/AvalancheRun.hpp"
-#include "stages/BondOptions.hpp"
 #include "run/EntrainmentLayer.hpp"
 #include "run/SimulationFile.hpp"
-#include "run/SourceFile.hpp"
 #include "run/WallFrictionMap.hpp"
+#include "stages/BondOptions.hpp"
 #include "terrain/FrictionMap.hpp"
-#include "terrain/MeshIo.hpp"
 #include "terrain/PaperFrame.hpp"
 #include "terrain/RasterIo.hpp"
-#include "terrain/SiteData.hpp"
 #include "terrain/SiteRelease.hpp"
 #include "terrain/TriMesh.hpp"
 
@@ -129,7 +126,29 @@ std::string joinedKeys(const std::vector<std::string>& fields) {
     return out;
 }
 
-nlohmann::json finiteOrNull(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+// Refuses a fresh run whose step count (settling plus end time over the timestep) is above
+// simulate.max_steps, naming the options that set the timestep.
+void refuseEndlessRun(const AvalancheRun& run, std::int64_t maxSteps) {
+    const double dt = run.runTimestep();
+    const std::int64_t steps = run.estimatedSteps();
+    if (steps > maxSteps)
+        throw ConfigError("", "simulate.max_steps",
+                          fmt::format("the run needs about {:.3g} steps (end_time_s {:.6g} s / timestep {:.3g} s + "
+                                      "settle_steps {}), more than max_steps {}; the timestep is set by {}",
+                                      static_cast<double>(steps), run.settings().endTime, dt,
+                                      run.settings().settleSteps, maxSteps, kTimestepOptions),
+                          "check those values (a density of 2,720 kg/m^3 and stiffness of 2e11 N/m give a "
+                          "timestep near 1e-4 s), or raise simulate.max_steps if the run is meant to be this long");
+}
+
+// A GeoTIFF of this stage: its provenance in the metadata, one band described with its unit.
+GeoTiffOptions tiffOptions(const StageContext& ctx, const std::string& band, const std::string& unit) {
+    GeoTiffOptions tif;
+    tif.metadata = ctx.provenance().attributes();
+    tif.bandDescription = band;
+    tif.unit = unit;
+    return tif;
+}
 
 }  // namespace
 
@@ -391,32 +410,11 @@ void SimulateStage::run(StageContext& ctx) const {
 void SimulateStage::runAvalanche(StageContext& ctx) const {
     const auto wallStart = std::chrono::steady_clock::now();
     const auto sourceFile = ctx.inputDir("source") / "source.h5";
-    const auto meshFile = ctx.inputDir("terrain.mesh") / "mesh.h5";
-    const auto siteFile = ctx.inputDir("terrain.site") / "site.json";
-    SourceParticles source = readSourceFile(sourceFile);
-    TinResult tin = readMeshHdf5(meshFile);
-    if (std::abs(tin.originX - source.originX) > 1e-6 || std::abs(tin.originY - source.originY) > 1e-6)
-        throw IoError(meshFile.string(), "its local origin differs from source.h5's", "rerun source after terrain.mesh");
-    // The front is a chainage along the whole path (past the field toe, and on past the
-    // polyline's last vertex: never capped at its end).
-    const nlohmann::json siteJson = readJsonFile(siteFile);
-    std::vector<Point2> path = sitePathFromJson(siteJson, siteFile.string()).points;
-    for (auto& q : path) q = {q[0] - source.originX, q[1] - source.originY};
-
+    AvalancheInputs in = readAvalancheInputs(sourceFile, ctx.inputDir("terrain.mesh") / "mesh.h5",
+                                             ctx.inputDir("terrain.site") / "site.json");
     AvalancheSettings settings = avalancheSettings(ctx.options(), ctx.threads());
     // The parts 1..P of the packed source, each with its release (before any work starts).
-    int parts = 0;
-    try {
-        parts = sourcePartCount(source.part);
-    } catch (const Error& e) {
-        throw IoError(sourceFile.string(), std::string("/particles/part: ") + e.what(), "rerun the source stage");
-    }
-    const std::vector<SiteReleasePart> release = siteReleaseFromJson(siteJson, siteFile.string());
-    if (!release.empty() && static_cast<int>(release.size()) != parts)
-        throw IoError(sourceFile.string(),
-                      fmt::format("holds {} part(s), site.json's release.parts {}", parts, release.size()),
-                      "rerun source after terrain.site");
-    applyRelease(ctx.options(), release, parts, settings);
+    applyRelease(ctx.options(), in.release, in.parts, settings);
     // terrain.site's DEM grid: the erodible layer's (run/EntrainmentLayer.hpp) and the grid the
     // friction applied is written on; read once, when either needs it.
     Raster siteGrid;
@@ -426,48 +424,34 @@ void SimulateStage::runAvalanche(StageContext& ctx) const {
         for (const auto& [id, d] : ctx.options().raw("entrainment_depth_by_surface_m").items())
             byId[std::stoi(id)] = d.get<double>();
         RunErodibleBed bed = loadErodibleBed(ctx.inputDir("terrain.site"), ctx.options().string("entrainment_depth_raster"),
-                                             "simulate.entrainment_depth_raster", byId, source.originX, source.originY);
-        const Hdf5File src(sourceFile, Hdf5File::Mode::ReadOnly);
-        if (!src.hasAttribute("/", "porosity"))
+                                             "simulate.entrainment_depth_raster", byId, in.source.originX,
+                                             in.source.originY);
+        if (!std::isfinite(in.source.porosity))
             throw IoError(sourceFile.string(), "has no root attribute 'porosity'", "rerun the source stage");
-        settings.entrainment.porosity = src.numberAttribute("/", "porosity");
+        settings.entrainment.porosity = in.source.porosity;
         settings.erodibleLayer = std::move(bed.layer);
         siteGrid = std::move(bed.grid);
-        sourceVolume = sourceBulkVolume(source.radius, settings.entrainment.porosity);
+        sourceVolume = sourceBulkVolume(in.source.radius, in.source.porosity);
         log::info("simulate: entrainment on (Es {:.3g} 1/m), {:.4g} m^3 of erodible bed", settings.entrainment.growthRatePerM,
                   bed.availableM3);
     }
     // Friction that varies in space (run/WallFrictionMap.hpp), written as applied.
     if (const auto& opt = ctx.options(); !opt.isNull("wall_friction_map")) {
-        const FrictionMap map = FrictionMap::open(opt.path("wall_friction_map"), source.epsg,
+        const FrictionMap map = FrictionMap::open(opt.path("wall_friction_map"), in.source.epsg,
                                                   opt.string("wall_friction_map_attribute"));
         if (siteGrid.cols() == 0) siteGrid = readRaster(ctx.inputDir("terrain.site") / "dem.tif");
-        SampledWallFriction mu = sampleWallFriction(map, tin.mesh, source.originX, source.originY, settings, siteGrid);
-        GeoTiffOptions tif;
-        tif.metadata = ctx.provenance().attributes();
-        tif.bandDescription = "wall friction coefficient applied (1)";
-        tif.unit = "1";
-        writeGeoTiff(mu.applied, ctx.output("friction_applied.tif"), tif);
+        SampledWallFriction mu =
+            sampleWallFriction(map, in.tin.mesh, in.source.originX, in.source.originY, settings, siteGrid);
+        writeGeoTiff(mu.applied, ctx.output("friction_applied.tif"), tiffOptions(ctx, "wall friction coefficient applied (1)", "1"));
         settings.wallFrictionPerTriangle = std::move(mu.perTriangle);
-        log::info("simulate: wall friction from {} on {} triangles", map.path().string(), tin.mesh.triangles.size());
+        log::info("simulate: wall friction from {} on {} triangles", map.path().string(), in.tin.mesh.triangles.size());
     }
-    AvalancheRun run(std::move(source),
-                     dem::WallMesh{std::move(tin.mesh.vertices), std::move(tin.mesh.triangles),
-                                   std::move(tin.mesh.surfaceIds)},
-                     Polyline(std::move(path)), std::move(settings));
+    AvalancheRun run(std::move(in.source),
+                     dem::WallMesh{std::move(in.tin.mesh.vertices), std::move(in.tin.mesh.triangles),
+                                   std::move(in.tin.mesh.surfaceIds)},
+                     Polyline(std::move(in.path)), std::move(settings));
     const bool resuming = AvalancheRun::hasCheckpoint(ctx.scratchDir());
-    if (!resuming) {
-        const double dt = run.runTimestep();
-        const std::int64_t steps = run.estimatedSteps(), maxSteps = ctx.options().integer("max_steps");
-        if (steps > maxSteps)
-            throw ConfigError("", "simulate.max_steps",
-                              fmt::format("the run needs about {:.3g} steps (end_time_s {:.6g} s / timestep {:.3g} s + "
-                                          "settle_steps {}), more than max_steps {}; the timestep is set by {}",
-                                          static_cast<double>(steps), run.settings().endTime, dt,
-                                          run.settings().settleSteps, maxSteps, kTimestepOptions),
-                              "check those values (a density of 2,720 kg/m^3 and stiffness of 2e11 N/m give a "
-                              "timestep near 1e-4 s), or raise simulate.max_steps if the run is meant to be this long");
-    }
+    if (!resuming) refuseEndlessRun(run, ctx.options().integer("max_steps"));
     // On resume the checkpoint holds the settled state.
     const SettleReport settled = resuming ? SettleReport{} : run.settle();
     run.start(ctx.scratchDir());
@@ -477,50 +461,13 @@ void SimulateStage::runAvalanche(StageContext& ctx) const {
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wallStart).count();
 
     writeSimulationFile(ctx.output("simulation.h5"), run.toFile(), ctx.provenance());
-    const RunSummary r = run.summary();
-    nlohmann::json stopTimes = nlohmann::json::object();
-    for (int g = 0; g < run.parts(); ++g)
-        stopTimes[sitePartName(release, g + 1)] = finiteOrNull(r.partStopTime[static_cast<std::size_t>(g)]);
-    nlohmann::json summary = {
-        {"peak_speed_m_s", r.peakSpeed},
-        {"peak_speed_time_s", r.peakSpeedTime},
-        {"part_stop_time_s", stopTimes},
-        {"bonds", r.bonds},
-        {"bonds_broken", r.bondsBroken},
-        {"bonds_broken_tension", r.bondsBrokenTension},
-        {"bonds_broken_fraction_20s", r.bondsBrokenFraction20s},
-        {"particles_lost", r.particlesLost},
-        {"settle_largest_move_m", settled.largestMove},
-        {"settle_largest_move_radii", settled.largestMoveRadii},
-        {"particles_lifted_above_mesh", settled.lifted},
-        {"wall_time_s", wall},
-        {"simulated_time_s", r.simulatedTime},
-        {"stopped_early", run.stoppedEarly()},
-        {"timestep_s", r.timestep},
-        {"steps", r.steps},
-        {"final_front_position_m", r.finalFront},
-        {"n_particles", run.engine().size()},
-        {"provenance", ctx.provenance().toJson()},
-    };
     if (const dem::EntrainmentModule* mod = run.entrainment()) {
-        GeoTiffOptions tif;
-        tif.metadata = ctx.provenance().attributes();
-        tif.bandDescription = "erosion depth (m)";
-        tif.unit = "m";
-        writeGeoTiff(layerRaster(mod->erodedDepth(), siteGrid), ctx.output("erosion_depth.tif"), tif);
-        double deposit = 0.0;
-        for (std::size_t i = 0; i < run.engine().size(); ++i) deposit += mod->bulkVolume(run.engine(), static_cast<std::int32_t>(i));
-        summary["entrainment"] = {
-            {"source_volume_m3", sourceVolume},
-            {"entrained_volume_m3", mod->entrainedVolume()},
-            {"entrained_mass_kg", mod->entrainedMass()},
-            {"deposit_volume_m3", deposit},
-            {"work_of_entrainment_j", mod->captureLoss()},
-            {"supplied_energy_j", mod->suppliedEnergy()},
-            {"lift_energy_j", mod->liftEnergy()},
-        };
+        writeGeoTiff(layerRaster(mod->erodedDepth(), siteGrid), ctx.output("erosion_depth.tif"),
+                     tiffOptions(ctx, "erosion depth (m)", "m"));
         ctx.summary()["entrained_volume_m3"] = mod->entrainedVolume();
     }
+    nlohmann::json summary = runSummaryJson(run, settled, in.release, wall, sourceVolume);
+    summary["provenance"] = ctx.provenance().toJson();
     writeFileAtomic(ctx.output("summary.json"), summary.dump(2));
     for (const char* k : {"peak_speed_m_s", "peak_speed_time_s", "bonds_broken_fraction_20s", "particles_lost",
                           "wall_time_s", "part_stop_time_s"})

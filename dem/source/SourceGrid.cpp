@@ -6,6 +6,7 @@
 
 #include "dem/Bilinear.hpp"
 #include "dem/Errors.hpp"
+#include "dem/source/PartIds.hpp"
 
 namespace rockslide::dem {
 
@@ -91,16 +92,15 @@ void SourceGrid::check() const {
     if (inside == 0)
         throw ParameterError("source_grid", "no cell has both a part id and a thickness > 0");
     // Parts 1..N, each with a cell: the run and its outputs index the parts 1..N.
-    const int parts = partCount();
-    std::vector<char> seen(static_cast<std::size_t>(parts) + 1, 0);
+    std::vector<std::int32_t> ids;
     for (std::size_t i = 0; i < n; ++i)
-        if (part[i] > 0 && thickness[i] > 0) seen[static_cast<std::size_t>(part[i])] = 1;
-    for (int p = 1; p <= parts; ++p)
-        if (!seen[static_cast<std::size_t>(p)])
-            throw ParameterError("source_grid",
-                                 "the source's part ids run to " + std::to_string(parts) + " but part " +
-                                     std::to_string(p) + " has no cell with a thickness > 0",
-                                 "number the parts 1, 2, 3, ... without gaps");
+        if (part[i] > 0 && thickness[i] > 0) ids.push_back(part[i]);
+    const PartIdScan scan = scanPartIds(ids);
+    if (scan.missing)
+        throw ParameterError("source_grid",
+                             "the source's part ids run to " + std::to_string(scan.parts) + " but part " +
+                                 std::to_string(scan.missing) + " has no cell with a thickness > 0",
+                             "number the parts 1, 2, 3, ... without gaps");
 }
 
 }  // namespace rockslide::dem

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "dem/Simulation.hpp"
+#include "tests/support/GridMesh.hpp"
 
 using namespace rockslide::dem;
 
@@ -22,19 +23,8 @@ constexpr double kG = 9.81, kR = 0.5, kRho = 2500.0;
 
 // The floor z = 0, x in [-2, 40], y in [-2, 2], squares of side h, two triangles each.
 WallMesh floorMesh(double h) {
-    WallMesh m;
     const int nx = static_cast<int>(std::lround(42.0 / h)), ny = static_cast<int>(std::lround(4.0 / h));
-    for (int j = 0; j <= ny; ++j)
-        for (int i = 0; i <= nx; ++i) m.vertices.emplace_back(-2.0 + i * h, -2.0 + j * h, 0.0);
-    auto id = [&](int i, int j) { return j * (nx + 1) + i; };
-    for (int j = 0; j < ny; ++j)
-        for (int i = 0; i < nx; ++i) {
-            m.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
-            m.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
-            m.surfaceIds.push_back(0);
-            m.surfaceIds.push_back(0);
-        }
-    return m;
+    return rockslide::testing::gridMesh(nx, ny, [&](int i, int j) { return Vec3(-2.0 + i * h, -2.0 + j * h, 0.0); });
 }
 
 // The stopping distance of the block from x = 0 at u0, zone boundary at x1.

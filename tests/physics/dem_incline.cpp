@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "dem/Simulation.hpp"
+#include "tests/support/GridMesh.hpp"
 
 using namespace rockslide::dem;
 
@@ -19,28 +20,13 @@ constexpr double kTheta = 20.0 * std::numbers::pi / 180.0;
 constexpr double kR = 0.05, kRho = 2500.0, kG = 9.81;
 
 // Triangulated incline z = -tan(theta) x, squares of side h split along a diagonal.
+// Alternate diagonals: vertices of degree 4 and 8.
 WallMesh inclineMesh(double h) {
-    WallMesh m;
     const int nx = static_cast<int>(std::ceil(3.0 / h)), ny = static_cast<int>(std::ceil(0.6 / h));
-    for (int j = 0; j <= ny; ++j)
-        for (int i = 0; i <= nx; ++i) {
-            const double x = -0.5 + i * h, y = -0.3 + j * h;
-            m.vertices.emplace_back(x, y, -std::tan(kTheta) * x);
-        }
-    auto id = [&](int i, int j) { return j * (nx + 1) + i; };
-    for (int j = 0; j < ny; ++j)
-        for (int i = 0; i < nx; ++i) {
-            if ((i + j) % 2 == 0) {  // alternate diagonals: vertices of degree 4 and 8
-                m.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
-                m.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
-            } else {
-                m.triangles.push_back({id(i, j), id(i + 1, j), id(i, j + 1)});
-                m.triangles.push_back({id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)});
-            }
-            m.surfaceIds.push_back(0);
-            m.surfaceIds.push_back(0);
-        }
-    return m;
+    return rockslide::testing::gridMesh(nx, ny, [&](int i, int j) {
+        const double x = -0.5 + i * h, y = -0.3 + j * h;
+        return Vec3(x, y, -std::tan(kTheta) * x);
+    }, true);
 }
 
 struct Result {

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "dem/MeshSurface.hpp"
+#include "tests/support/GridMesh.hpp"
 
 using namespace rockslide::dem;
 
@@ -12,19 +13,8 @@ namespace {
 
 // A tilted plane z = 0.5 x + 0.2 y + 10 over [0, 40] x [0, 30], as a grid of triangles.
 WallMesh tiltedPlane() {
-    WallMesh m;
-    const int nx = 8, ny = 6;
-    for (int j = 0; j <= ny; ++j)
-        for (int i = 0; i <= nx; ++i) m.vertices.emplace_back(5.0 * i, 5.0 * j, 0.5 * 5.0 * i + 0.2 * 5.0 * j + 10.0);
-    for (int j = 0; j < ny; ++j)
-        for (int i = 0; i < nx; ++i) {
-            const int a = j * (nx + 1) + i;
-            m.triangles.push_back({a, a + 1, a + nx + 2});
-            m.triangles.push_back({a, a + nx + 2, a + nx + 1});
-            m.surfaceIds.push_back(0);
-            m.surfaceIds.push_back(0);
-        }
-    return m;
+    return rockslide::testing::gridMesh(
+        8, 6, [](int i, int j) { return Vec3(5.0 * i, 5.0 * j, 0.5 * 5.0 * i + 0.2 * 5.0 * j + 10.0); });
 }
 
 }  // namespace

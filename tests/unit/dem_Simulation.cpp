@@ -12,6 +12,7 @@
 #include "dem/Simulation.hpp"
 #include "dem/bonds/ParallelBondModule.hpp"
 #include "dem/Errors.hpp"
+#include "tests/support/GridMesh.hpp"
 
 using namespace rockslide;
 using namespace rockslide::dem;
@@ -33,19 +34,9 @@ std::unique_ptr<Simulation> makeAvalanche(int threads) {
     sim->setContactLaw(0, 0, law);
     sim->setContactLaw(0, 1, wall);
     sim->setContactLaw(0, 2, wall);
-    WallMesh m;
-    const int nx = 30, ny = 10;
-    for (int j = 0; j <= ny; ++j)
-        for (int i = 0; i <= nx; ++i)
-            m.vertices.emplace_back(i * 0.2, j * 0.2, -0.35 * i * 0.2 + 0.03 * std::sin(i * 1.3 + j * 0.7));
-    for (int j = 0; j < ny; ++j)
-        for (int i = 0; i < nx; ++i) {
-            const int a = j * (nx + 1) + i;
-            m.triangles.push_back({a, a + 1, a + nx + 2});
-            m.triangles.push_back({a, a + nx + 2, a + nx + 1});
-            m.surfaceIds.push_back(i < 15 ? 0 : 1);
-            m.surfaceIds.push_back(i < 15 ? 0 : 1);
-        }
+    const WallMesh m = rockslide::testing::gridMesh(
+        30, 10, [](int i, int j) { return Vec3(i * 0.2, j * 0.2, -0.35 * i * 0.2 + 0.03 * std::sin(i * 1.3 + j * 0.7)); },
+        false, [](int i, int) { return i < 15 ? 0 : 1; });
     sim->setWallMesh(m);
     sim->setSurfaceMaterial(0, 1);
     sim->setSurfaceMaterial(1, 2);

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "dem/source/PartIds.hpp"
 #include "dem/source/SourcePacker.hpp"
 #include "dem/Errors.hpp"
 
@@ -99,6 +100,25 @@ TEST(SourcePacker, RejectsAnEmptySource) {
     SourceGrid g = slab();
     std::fill(g.part.begin(), g.part.end(), 0);
     EXPECT_THROW(SourcePacker(PackingOptions{}).pack(g), rockslide::dem::ParameterError);
+}
+
+TEST(SourcePacker, RejectsPartIdsWithAGap) {
+    // Parts 1 and 3 (the slab's middle band renumbered): part 2 has no cell, and the grid says so.
+    SourceGrid g = slab();
+    for (auto& p : g.part)
+        if (p == 2) p = 1;
+    try {
+        g.check();
+        FAIL() << "a grid with parts 1 and 3 was accepted";
+    } catch (const rockslide::dem::ParameterError& e) {
+        EXPECT_NE(std::string(e.what()).find("part 2 has no cell"), std::string::npos) << e.what();
+    }
+    // The rule itself: the largest id, and the first of 1..P that no entry holds; 0 is outside.
+    using rockslide::dem::scanPartIds;
+    EXPECT_EQ(scanPartIds(std::vector<std::int32_t>{}).parts, 0);
+    EXPECT_EQ(scanPartIds(std::vector<std::int32_t>{0, 2, 1, 0}).parts, 2);
+    EXPECT_EQ(scanPartIds(std::vector<std::int32_t>{0, 2, 1, 0}).missing, 0);
+    EXPECT_EQ(scanPartIds(std::vector<std::int32_t>{4, 1, 0, 2}).missing, 3);
 }
 
 namespace {
