@@ -30,7 +30,6 @@ enum class DampingModel : std::uint8_t {
     //  form as in LIGGGHTS/Antypov & Elliott 2011); beta' is solved numerically at set-up so the
     //  restitution of a head-on Hertz impact equals e (velocity independent for this form).
     Restitution,
-    DampingRatio,      // Linear only: c = 2 zeta sqrt(m* k), zeta = dampingRatio
     MassProportional,  // c = dampingRate * m* (LIGGGHTS hooke/stiffness gamma, LAMMPS gamma_n)
 };
 
@@ -51,7 +50,6 @@ struct ContactLaw {
     double weakeningSpeed = 0.0;   // U_w, m/s, > 0
     DampingModel damping = DampingModel::None;
     double restitution = 1.0;      // e in (0, 1]
-    double dampingRatio = 0.0;     // zeta >= 0
     double dampingRate = 0.0;      // 1/s
     bool shearDamping = true;      // tangential dashpot as well (same ratio / rate)
     // Rolling resistance coefficient mu_r (dimensionless, >= 0; 0 = free rolling): a torque

@@ -200,7 +200,8 @@ void SimulateStage::declareOptions(OptionSet& o) const {
                 if (!v.is_number() || v.get<double>() < 0) return "friction of surface " + k + " must be >= 0";
                 try {
                     const int id = std::stoi(k);
-                    if (id < 0 || id >= kSurfaceIdCount) return "surface id " + k + " is not in 0..6";
+                    if (id < 0 || id >= kSurfaceIdCount)
+                        return fmt::format("surface id {} is not in 0..{}", k, kSurfaceIdCount - 1);
                 } catch (...) {
                     return "surface id " + k + " is not a number";
                 }
@@ -312,7 +313,8 @@ void SimulateStage::declareOptions(OptionSet& o) const {
                 if (!v.is_number() || !(v.get<double>() >= 0)) return "depth of surface " + k + " must be >= 0 m";
                 try {
                     const int id = std::stoi(k);
-                    if (id < 0 || id > 6) return "surface id " + k + " is not in 0..6";
+                    if (id < 0 || id >= kSurfaceIdCount)
+                        return fmt::format("surface id {} is not in 0..{}", k, kSurfaceIdCount - 1);
                 } catch (...) {
                     return "surface id " + k + " is not a number";
                 }

@@ -23,9 +23,6 @@ enum class SurfaceId : std::int32_t {
 };
 const char* surfaceIdName(SurfaceId id);
 constexpr int kSurfaceIdCount = static_cast<int>(SurfaceId::Other) + 1;
-// The engine material of the walls of surface id s is kWallMaterialBase + s (the particles'
-// is 0), so each surface gets its own ball-wall contact law.
-constexpr int kWallMaterialBase = 10;
 
 struct TriMesh {
     std::vector<Eigen::Vector3d> vertices;          // m, projected CRS (x east, y north, z up)

@@ -76,9 +76,6 @@ void contact::DampingViscous::compile(const ContactLaw& law, CompiledLaw& c) {
             }
         }
         break;
-    case DampingModel::DampingRatio:
-        cs = 2.0 * law.dampingRatio;
-        break;
     case DampingModel::MassProportional:
         cm = law.dampingRate;
         break;

@@ -9,7 +9,6 @@
 //                  linear spring-dashpot: Tsuji et al. 1992; Chung & Ooi 2011 sec. 2);
 //                  Hertz: cSqrt solved at set-up so a head-on impact of the Tsuji-form dashpot
 //                  rebounds at e (velocity independent for this form; hertzDampingForRestitution)
-//   DampingRatio   linear only: cSqrt = 2 zeta
 //   MassProportional  cMass = dampingRate (LIGGGHTS hooke/stiffness gamma, LAMMPS gamma_n)
 // The tangential dashpot takes the same coefficients when ContactLaw::shearDamping is set;
 // it acts only while the contact sticks. Energy: it stores none; it dissipates c v^2 dt per
@@ -26,11 +25,6 @@ struct DampingViscous {
     static void validate(const ContactLaw& law) {
         if (law.damping == DampingModel::Restitution && !(law.restitution > 0.0 && law.restitution <= 1.0))
             failLaw("restitution", "must be in (0, 1]", "set 0 < e <= 1");
-        if (law.damping == DampingModel::DampingRatio && !(std::isfinite(law.dampingRatio) && law.dampingRatio >= 0.0))
-            failLaw("damping_ratio", "must be >= 0", "set a critical damping ratio >= 0");
-        if (law.damping == DampingModel::DampingRatio && law.normal == NormalModel::Hertz)
-            failLaw("damping_ratio", "a damping ratio is defined for the linear model only",
-                    "use restitution for Hertz-Mindlin");
         if (law.damping == DampingModel::MassProportional &&
             !(std::isfinite(law.dampingRate) && law.dampingRate >= 0.0))
             failLaw("damping_rate_per_s", "must be >= 0", "set a mass-proportional rate >= 0");
