@@ -1,8 +1,9 @@
-// fork/exec with posix_spawn, one log file per child, waitpid for whichever ends first.
+// fork/exec, one log file per child, waitpid for whichever ends first.
 #include "ensemble/ProcessPool.hpp"
 
 #include <fcntl.h>
-#include <spawn.h>
+#include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -25,14 +26,15 @@ namespace rockslide {
 namespace {
 using Clock = std::chrono::steady_clock;
 
+// fork and exec, not posix_spawn: the child asks the kernel to send it SIGTERM when its parent
+// dies (PR_SET_PDEATHSIG), so that a sweep or an MPI rank that is killed (mpirun ends every
+// rank when one dies) leaves no run computing on. A killed run's stage lock and temporary folder
+// are taken over and removed by the next run on the same output folder (pipeline/StageLock.hpp).
+// An exec that fails reports its errno through a close-on-exec pipe, so a command that cannot
+// start is an error here, as posix_spawn's would be.
 pid_t spawn(const ProcessJob& job, const std::vector<std::string>& extraEnvironment) {
     if (job.argv.empty()) throw Error("runProcesses: a job without a command");
     std::filesystem::create_directories(job.log.parent_path());
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, job.log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
-    posix_spawn_file_actions_addclose(&actions, STDIN_FILENO);
     std::vector<char*> args;
     for (const auto& a : job.argv) args.push_back(const_cast<char*>(a.c_str()));
     args.push_back(nullptr);
@@ -47,13 +49,49 @@ pid_t spawn(const ProcessJob& job, const std::vector<std::string>& extraEnvironm
     }
     for (const auto& e : extraEnvironment) env.push_back(const_cast<char*>(e.c_str()));
     env.push_back(nullptr);
-    pid_t pid = 0;
-    const int rc = posix_spawn(&pid, args[0], &actions, nullptr, args.data(), env.data());
-    posix_spawn_file_actions_destroy(&actions);
-    if (rc != 0) throw Error(fmt::format("cannot start {}: {}", job.argv[0], std::strerror(rc)));
+    const std::string log = job.log.string();
+    int errPipe[2];
+    if (pipe2(errPipe, O_CLOEXEC) != 0) throw Error(std::string("runProcesses: pipe: ") + std::strerror(errno));
+    const pid_t parent = getpid();
+    const pid_t pid = fork();
+    if (pid < 0) {
+        const int e = errno;
+        close(errPipe[0]);
+        close(errPipe[1]);
+        throw Error(fmt::format("cannot start {}: {}", job.argv[0], std::strerror(e)));
+    }
+    if (pid == 0) {
+        // The child: async-signal-safe calls only until exec.
+        close(errPipe[0]);
+        prctl(PR_SET_PDEATHSIG, SIGTERM);
+        if (getppid() != parent) _exit(128 + SIGTERM);  // the parent died before the prctl
+        int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        if (fd >= 0) {
+            dup2(fd, STDOUT_FILENO);
+            dup2(fd, STDERR_FILENO);
+            if (fd > STDERR_FILENO) close(fd);
+            close(STDIN_FILENO);
+            execve(args[0], args.data(), env.data());
+        }
+        const int e = errno;
+        [[maybe_unused]] const ssize_t n = write(errPipe[1], &e, sizeof e);
+        _exit(127);
+    }
+    close(errPipe[1]);
+    int childErrno = 0;
+    ssize_t got = 0;
+    do {
+        got = read(errPipe[0], &childErrno, sizeof childErrno);
+    } while (got < 0 && errno == EINTR);
+    close(errPipe[0]);
+    if (got > 0) {  // exec (or opening the log) failed: the child has exited
+        int status = 0;
+        while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+        }
+        throw Error(fmt::format("cannot start {}: {}", job.argv[0], std::strerror(childErrno)));
+    }
     return pid;
 }
-
 
 double nowSeconds() {
     return std::chrono::duration<double>(Clock::now().time_since_epoch()).count();

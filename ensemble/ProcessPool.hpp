@@ -43,7 +43,8 @@ class ProcessSlots {
     virtual std::string describe() const = 0;
 };
 
-// `jobs` (>= 1) children at once on this machine (posix_spawn, waitpid).
+// `jobs` (>= 1) children at once on this machine (fork and exec, waitpid); a child gets SIGTERM
+// when this process dies.
 class LocalSlots : public ProcessSlots {
   public:
     explicit LocalSlots(int jobs);
