@@ -12,6 +12,7 @@
 #include "diagnosis/MassAlongPath.hpp"
 #include "diagnosis/PathFrame.hpp"
 #include "pipeline/Errors.hpp"
+#include "pipeline/JsonNumber.hpp"
 #include "terrain/RasterIo.hpp"
 
 namespace rockslide {
@@ -20,9 +21,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-nlohmann::json num(double v) {
-    return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
-}
 
 // ---- rasters of runs ------------------------------------------------------------------------
 
@@ -152,12 +150,12 @@ nlohmann::json misfitMeasures(const Observation& obs, const PathGrid& grid, cons
             ss += (hs - ho) * (hs - ho);
             ++n;
         }
-        out["thickness_rmse_m"] = num(n ? std::sqrt(ss / n) : std::nan(""));
+        out["thickness_rmse_m"] = numberOrNull(n ? std::sqrt(ss / n) : std::nan(""));
         const PathSamples observed = samplesAlongPath(o, grid.chainage, grid.offset);
-        out["earth_movers_distance_m"] = num(earthMoversDistance(observed, sim));
+        out["earth_movers_distance_m"] = numberOrNull(earthMoversDistance(observed, sim));
         const ValidationScores scores = scoresFromCounts(
             confusion(thickness, grid.areaThickness, o, grid.areaThickness, NegativeDomain::Grid));
-        out["csi"] = num(scores.csi);
+        out["csi"] = numberOrNull(scores.csi);
         observedRunout = massQuantile(observed, 0.99);
         observedVolume = observed.total();
     }
@@ -166,8 +164,8 @@ nlohmann::json misfitMeasures(const Observation& obs, const PathGrid& grid, cons
     double runout = massQuantile(sim, 0.99);
     if (obs.scalar("runout_m").given() && metrics.contains("path_runout_m") && metrics["path_runout_m"].is_number())
         runout = metrics["path_runout_m"].get<double>();
-    out["runout_error_m"] = num(runout - observedRunout);
-    out["volume_error_m3"] = num(sim.total() - observedVolume);
+    out["runout_error_m"] = numberOrNull(runout - observedRunout);
+    out["volume_error_m3"] = numberOrNull(sim.total() - observedVolume);
     return out;
 }
 
@@ -600,12 +598,12 @@ nlohmann::json DiagnosisResult::toJson() const {
     for (const auto& c : candidates)
         cands.push_back({{"effect", c.effect},
                          {"weight", c.weight},
-                         {"score", num(c.score)},
+                         {"score", numberOrNull(c.score)},
                          {"parameter_count", c.parameterCount},
                          {"parameters", c.parameters},
                          {"zone", c.zone},
                          {"misfit_before", {{"chi2", before.chi2}, {"measures", beforeMeasures}}},
-                         {"misfit_after", {{"chi2", num(c.misfit.chi2)},
+                         {"misfit_after", {{"chi2", numberOrNull(c.misfit.chi2)},
                                            {"chi2_fit", c.misfit.chi2Fit},
                                            {"chi2_held_out", c.misfit.chi2HeldOut},
                                            {"measures", c.measures},
@@ -619,7 +617,7 @@ nlohmann::json DiagnosisResult::toJson() const {
     nlohmann::json noise = {{"chi2_noise_quantile", noiseChi2},
                             {"features", features.size()},
                             {"scatter", nlohmann::json::object()}};
-    for (std::size_t f = 0; f < features.size(); ++f) noise["scatter"][features[f].name] = num(scatter[f]);
+    for (std::size_t f = 0; f < features.size(); ++f) noise["scatter"][features[f].name] = numberOrNull(scatter[f]);
     return {{"effect", effect},
             {"candidates", cands},
             {"zones", zones.toJson(zoneOptions)["zones"]},

@@ -5,6 +5,7 @@
 #include <numeric>
 
 #include "pipeline/Errors.hpp"
+#include "pipeline/JsonNumber.hpp"
 
 namespace rockslide {
 
@@ -19,9 +20,6 @@ std::vector<std::size_t> order(const PathSamples& p) {
     return idx;
 }
 
-nlohmann::json numberOrNull(double v) {
-    return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
-}
 
 }  // namespace
 

@@ -4,14 +4,11 @@
 #include <utility>
 
 #include "analysis/PointSamples.hpp"
+#include "pipeline/JsonNumber.hpp"
 
 namespace rockslide {
 
 namespace {
-
-nlohmann::json numberOrNull(double v) {
-    return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
-}
 
 // The first of `keys` that metrics.json holds as a number, and its value.
 std::pair<std::string, double> simulatedValue(const nlohmann::json& metrics,

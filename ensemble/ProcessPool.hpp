@@ -24,7 +24,7 @@ struct ProcessOutcome {
 };
 
 // Where child processes run: a fixed number of slots, each running one child at a time. The
-// scheduler (runProcesses) is the same whatever the slots are: this machine's (localSlots, the
+// scheduler (runProcesses) is the same whatever the slots are: this machine's (LocalSlots, the
 // `--jobs N` of sweep, backanalyse and diagnose) or every rank's of an `mpirun` job
 // (ensemble/MpiSlots.hpp).
 class ProcessSlots {

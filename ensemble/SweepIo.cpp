@@ -11,6 +11,7 @@
 #include "pipeline/AtomicFile.hpp"
 #include "pipeline/Config.hpp"
 #include "pipeline/Errors.hpp"
+#include "pipeline/JsonNumber.hpp"
 #include "pipeline/Progress.hpp"
 #include "pipeline/Registry.hpp"
 #include "pipeline/Runner.hpp"
@@ -19,12 +20,6 @@
 namespace rockslide {
 
 namespace fs = std::filesystem;
-
-namespace {
-nlohmann::json num(double v) {
-    return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
-}
-}  // namespace
 
 SweepSpec loadSweepSpec(const std::filesystem::path& file) {
     return parseSweepSpec(readFile(file), file);
@@ -143,9 +138,9 @@ void writeSweep(const SweepResult& r, const std::filesystem::path& dir) {
                              {"run", row.runName},
                              {"runout_m", row.runout},
                              {"fall_height_m", row.fallHeight},
-                             {"paper_runout_m", num(row.paperRunout)},
-                             {"paper_fall_height_m", num(row.paperFallHeight)},
-                             {"wall_time_s", num(row.wallTime)}});
+                             {"paper_runout_m", numberOrNull(row.paperRunout)},
+                             {"paper_fall_height_m", numberOrNull(row.paperFallHeight)},
+                             {"wall_time_s", numberOrNull(row.wallTime)}});
     for (const auto& t : r.trends)
         j["trends"].push_back({{"parameter", t.parameter},
                                {"expected", t.expected},

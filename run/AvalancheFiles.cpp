@@ -6,16 +6,13 @@
 #include <fmt/format.h>
 
 #include "pipeline/Errors.hpp"
+#include "pipeline/JsonNumber.hpp"
 #include "run/RunMetrics.hpp"
 #include "run/SimulationFile.hpp"
 #include "terrain/MeshIo.hpp"
 #include "terrain/SiteData.hpp"
 
 namespace rockslide {
-
-namespace {
-nlohmann::json finiteOrNull(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
-}  // namespace
 
 AvalancheInputs readAvalancheInputs(const std::filesystem::path& sourceFile, const std::filesystem::path& meshFile,
                                     const std::filesystem::path& siteFile) {
@@ -47,7 +44,7 @@ nlohmann::json runSummaryJson(const AvalancheRun& run, const SettleReport& settl
     const RunSummary r = run.summary();
     nlohmann::json stopTimes = nlohmann::json::object();
     for (int g = 0; g < run.parts(); ++g)
-        stopTimes[sitePartName(release, g + 1)] = finiteOrNull(r.partStopTime[static_cast<std::size_t>(g)]);
+        stopTimes[sitePartName(release, g + 1)] = numberOrNull(r.partStopTime[static_cast<std::size_t>(g)]);
     nlohmann::json summary = {
         {"peak_speed_m_s", r.peakSpeed},
         {"peak_speed_time_s", r.peakSpeedTime},

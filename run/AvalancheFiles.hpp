@@ -10,7 +10,6 @@
 
 #include "run/AvalancheRun.hpp"
 #include "run/SourceFile.hpp"
-#include "terrain/Raster.hpp"
 #include "terrain/SiteRelease.hpp"
 #include "terrain/TinMesher.hpp"
 

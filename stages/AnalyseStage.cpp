@@ -10,6 +10,7 @@
 #include "pipeline/AtomicFile.hpp"
 #include "pipeline/Errors.hpp"
 #include "pipeline/Hdf5File.hpp"
+#include "pipeline/JsonNumber.hpp"
 #include "pipeline/Log.hpp"
 #include "pipeline/StageContext.hpp"
 #include "analysis/DepositAnalysis.hpp"
@@ -327,7 +328,6 @@ void AnalyseStage::run(StageContext& ctx) const {
     // The site's monitoring points (terrain.site.points): the flow at each, and its speed history.
     const std::vector<SitePoint> sitePoints = sitePointsFromJson(site, siteFile.string());
     if (!sitePoints.empty()) {
-        const auto orNull = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
         std::vector<PointSample> samples;
         metrics["points"] = nlohmann::json::array();
         for (const SitePoint& pt : sitePoints) {
@@ -337,9 +337,9 @@ void AnalyseStage::run(StageContext& ctx) const {
             metrics["points"].push_back({{"name", pt.name},
                                          {"x", pt.at[0]},
                                          {"y", pt.at[1]},
-                                         {"arrival_s", orNull(s.arrivalS)},
-                                         {"max_speed_m_s", orNull(s.maxSpeedMS)},
-                                         {"deposit_thickness_m", orNull(s.depositThicknessM)}});
+                                         {"arrival_s", numberOrNull(s.arrivalS)},
+                                         {"max_speed_m_s", numberOrNull(s.maxSpeedMS)},
+                                         {"deposit_thickness_m", numberOrNull(s.depositThicknessM)}});
         }
         metrics["points_arrival_speed_m_s"] = ao.durationSpeed;
         // One column per point: the speed (m/s) in its DEM cell at each snapshot.
