@@ -401,13 +401,29 @@ void WallBatch::runLaws(const CompiledLaw* laws, double dt) {
         wallKernel(m_in.data(), m_mu.data(), m_out.data(), m_cap, m_n, laws[m_law[0]], dt);
         return;
     }
-    for (std::int64_t c = 0; c < m_n; ++c) {  // laws differ: one contact at a time
-        const CompiledLaw& law = laws[m_law[c]];
-        const double mu = m_mu[c] < 0.0 ? law.mu : m_mu[c];
-        ContactOut o;
-        contact::withComposed(law, [&]<class Model>() { contactLawOf<Model>(law, in(c), mu, dt, o); });
-        const auto v = std::bit_cast<std::array<double, kOut>>(o);
-        for (int f = 0; f < kOut; ++f) m_out[f * m_cap + c] = v[f];
+    // Laws differ (terrain surfaces with their own law): each law's contacts through the kernel
+    // together, gathered in ascending order and their results put back in place. The kernel
+    // computes each lane as the one-contact law does, so the bits are those of a uniform batch.
+    m_group.resize(static_cast<std::size_t>(m_n));
+    m_gIn.resize(static_cast<std::size_t>(m_n * kIn));
+    m_gOut.resize(static_cast<std::size_t>(m_n * kOut));
+    m_gMu.resize(static_cast<std::size_t>(m_n));
+    m_done.assign(static_cast<std::size_t>(m_n), 0);
+    for (std::int64_t c0 = 0; c0 < m_n; ++c0) {
+        if (m_done[c0]) continue;
+        const std::int32_t law = m_law[c0];
+        std::int64_t k = 0;
+        for (std::int64_t c = c0; c < m_n; ++c)
+            if (m_law[c] == law) {
+                m_group[k++] = c;
+                m_done[c] = 1;
+            }
+        for (int f = 0; f < kIn; ++f)
+            for (std::int64_t j = 0; j < k; ++j) m_gIn[f * m_n + j] = m_in[f * m_cap + m_group[j]];
+        for (std::int64_t j = 0; j < k; ++j) m_gMu[j] = m_mu[m_group[j]];
+        wallKernel(m_gIn.data(), m_gMu.data(), m_gOut.data(), m_n, k, laws[law], dt);
+        for (int f = 0; f < kOut; ++f)
+            for (std::int64_t j = 0; j < k; ++j) m_out[f * m_cap + m_group[j]] = m_gOut[f * m_n + j];
     }
 }
 

@@ -344,6 +344,7 @@ void Simulation::prepare() {
     for (double r : m_r) rMax = std::max(rMax, r);
     s.skin = m_settings.skin > 0.0 ? m_settings.skin : 0.25 * rMax;
     detail::buildTriangleGrid(m_mesh, s.topo, 2.0 * (rMax + s.skin));
+    s.wallAt.clear();  // every wall list queried again (the mesh, the particles or the skin changed)
     s.dt = timestep();
     const double dtc = criticalTimestep();
     if (!(s.dt > 0.0) || !std::isfinite(s.dt))

@@ -145,6 +145,7 @@ void Simulation::loadCheckpoint(const std::filesystem::path& path) {
     r.vec(s.xRef); r.vec(s.pairStart); r.vec(s.pairJ); r.vec(s.pairLaw); r.vec(s.pairShear);
     r.vec(s.pairTouch);
     r.vec(s.wallStart); r.vec(s.wallTri);
+    s.wallAt.clear();  // valid until the next build, which queries every particle again
     r.vec(s.slotNormal); r.vec(s.slotShear); r.vec(s.slotEnergy); r.vec(s.slotCount);
     r.pod(s.dissFriction);
     r.pod(s.dissDamping);

@@ -385,6 +385,7 @@ void Simulation::Impl::reorder(int nt) {
     permute(slotNormal, scratch.tmpVec3, oldPlace, kWallSlots, nt);
     permute(slotShear, scratch.tmpVec3, oldPlace, kWallSlots, nt);
     permute(slotEnergy, scratch.tmpDouble, oldPlace, kWallSlots, nt);
+    if (wallAt.size() == static_cast<std::size_t>(n)) permute(wallAt, scratch.tmpVec3, oldPlace, 1, nt);
 }
 
 void Simulation::Impl::ensureLists(Simulation& sim, int nt) {
@@ -474,10 +475,27 @@ void Simulation::Impl::ensureLists(Simulation& sim, int nt) {
         }
     }
 
-    // Wall candidates.
+    // Wall candidates: queried again for the particles that have moved more than kWallRequery
+    // skin since their list was made (all of them after a change of the particles or the mesh:
+    // wallAt NaN), the others' lists kept (most of a slow deposit's, while a few fast spheres
+    // force builds). A superset of the touching triangles in ascending order gives the same
+    // contacts in the same order, so the bits do not depend on which lists were kept.
     const WallMesh& mesh = sim.m_mesh;
+    scratch.oldWallStart.swap(wallStart);
+    scratch.oldWallTri.swap(wallTri);
+    if (wallAt.size() != static_cast<std::size_t>(n) || scratch.oldWallStart.size() != static_cast<std::size_t>(n + 1))
+        wallAt.assign(static_cast<std::size_t>(n), Vec3::Constant(std::numeric_limits<double>::quiet_NaN()));
+    const double requery2 = kWallRequery * kWallRequery * skin * skin;
+    const double wallReach = (1.0 + kWallRequery) * skin;
     detail::buildCsr(n, nt, wallStart, wallTri, scratch, [&](std::int64_t i, std::vector<std::int32_t>& out) {
-        detail::queryTriangles(mesh, topo, position(i), posr[i].r + skin, out);
+        const Vec3 xi = position(i);
+        if (!((xi - wallAt[i]).squaredNorm() <= requery2)) {  // NaN: never queried
+            detail::queryTriangles(mesh, topo, xi, posr[i].r + wallReach, out);
+            wallAt[i] = xi;
+            return;
+        }
+        const std::int32_t o = scratch.oldPlace[i];
+        out.assign(scratch.oldWallTri.begin() + scratch.oldWallStart[o], scratch.oldWallTri.begin() + scratch.oldWallStart[o + 1]);
     });
     grid.start.swap(cellStart);
     grid.items.swap(cellParticles);

@@ -293,7 +293,8 @@ public:
         m_law[m_n] = law;
         m_first.back() = static_cast<std::int32_t>(++m_n);
     }
-    // The law of each contact (laws[law]), in SIMD lanes when they all share one.
+    // The law of each contact (laws[law]), in SIMD lanes: all at once when they share one law,
+    // else each law's contacts together.
     void runLaws(const CompiledLaw* laws, double dt);
     std::int32_t particles() const { return static_cast<std::int32_t>(m_part.size()); }
     std::int32_t particle(std::int32_t p) const { return m_part[p]; }
@@ -333,6 +334,10 @@ private:
     std::vector<double> m_in, m_out, m_lever, m_mu;
     std::vector<std::int32_t> m_law, m_part, m_first;
     std::int64_t m_cap = 0, m_n = 0;
+    // runLaws' scratch when the laws differ: one law's contacts, gathered.
+    std::vector<std::int64_t> m_group;
+    std::vector<double> m_gIn, m_gOut, m_gMu;
+    std::vector<std::uint8_t> m_done;
 };
 
 // The contact law over n contacts under one law: inputs in[f * cap + c] (ContactIn's fields in

@@ -198,8 +198,14 @@ struct Simulation::Impl {
     std::vector<PosR> posr;
     std::vector<Motion> motion;
 
-    // Wall candidates (CSR per particle) and history slots.
+    // Wall candidates (CSR per particle, ascending triangles) and history slots. A particle's
+    // list holds the triangles within r + (1 + kWallRequery) skin of wallAt, where it was when
+    // the list was made; a build queries again only the particles that have moved more than
+    // kWallRequery skin since (ensureLists), and the list stays a superset of the triangles the
+    // particle touches while it has moved no more than skin since the build (run()'s test).
+    static constexpr double kWallRequery = 0.5;
     std::vector<std::int32_t> wallStart, wallTri;
+    std::vector<Vec3> wallAt;  // NaN: query at the next build
     // Plane candidates per particle, built with the lists: bit p set if plane p was within
     // r + skin of the particle at the build (with at most kMaskPlanes planes; more: all).
     static constexpr std::size_t kMaskPlanes = 32;
@@ -221,7 +227,7 @@ struct Simulation::Impl {
     // Memory that is new to the process costs a page fault per 4 KiB the first time it is
     // written, and a list build that allocated afresh spent most of its time there.
     struct ListScratch {
-        std::vector<std::int32_t> oldStart, oldJ, oldPlace;
+        std::vector<std::int32_t> oldStart, oldJ, oldPlace, oldWallStart, oldWallTri;
         std::vector<Vec3> oldShear;
         std::vector<std::uint8_t> oldTouch;
         std::vector<std::vector<std::int32_t>> buffers;

@@ -149,6 +149,52 @@ TEST(Simulation, ResultsDoNotDependOnTheSkin) {
     }
 }
 
+// A build queries the walls again only for the particles that have moved far since their list
+// was made (SimulationImpl.hpp, wallAt): a slow sphere drifting onto a wall while a fast one
+// far away forces a build every few steps keeps its list for many builds, and that list must
+// still hold the wall when the sphere reaches it. The same bits as with lists made afresh at
+// almost every step (tiny skin); a list queried with too short a reach lets the sphere into the
+// wall and fails this.
+TEST(Simulation, AKeptWallListStillHoldsTheWallItDriftsOnto) {
+    std::vector<std::unique_ptr<Simulation>> runs;
+    for (double skin : {1e-4, 0.03}) {
+        SimulationSettings st;
+        st.threads = 1;
+        st.gravity = Vec3::Zero();
+        st.timestepSafety = 0.2;
+        st.skin = skin;
+        auto c = std::make_unique<Simulation>(st);
+        c->setContactLaw(0, 0, ContactLaw::linear(1e5, 5e4, 0.4, 0.5));
+        c->setContactLaw(0, 1, ContactLaw::linear(1e5, 5e4, 0.3, 0.5));
+        WallMesh wall;  // x = 1, a square of two triangles
+        for (double z : {-1.0, 1.0})
+            for (double y : {-1.0, 1.0}) wall.vertices.emplace_back(1.0, y, z);
+        wall.triangles = {{0, 1, 3}, {0, 3, 2}};
+        wall.surfaceIds = {0, 0};
+        c->setWallMesh(wall);
+        c->setSurfaceMaterial(0, 1);
+        // Twelve slow spheres 0.12 m apart across the wall, their starts staggered by 1/12 of
+        // the distance between two of their queries (half the skin), so that whatever the reach
+        // lacks, one of them meets the wall before the query that would find it.
+        for (int k = 0; k < 12; ++k) {
+            const auto slow = c->addParticle(Vec3(0.85 + 0.00125 * k, -0.8 + 0.12 * k, 0.05), 0.05, 2600.0);
+            c->velocities()[slow] = Vec3(0.1, 0.0, 0.01);
+        }
+        const auto fast = c->addParticle(Vec3(-5.0, 0.0, 0.0), 0.05, 2600.0);
+        c->velocities()[fast] = Vec3(-10.0, 0.0, 0.0);
+        c->run(3000);
+        runs.push_back(std::move(c));
+    }
+    // The wide skin's lists were built every few steps, and every slow sphere bounced off the wall.
+    EXPECT_GT(runs[1]->neighbourRebuilds(), 500);
+    for (int k = 0; k < 12; ++k) {
+        EXPECT_LT(runs[1]->velocities()[k].x(), 0.0) << k;
+        EXPECT_LT(runs[1]->positions()[k].x(), 0.95) << k;
+    }
+    EXPECT_TRUE(bitEqual(runs[0]->positions(), runs[1]->positions()));
+    EXPECT_TRUE(bitEqual(runs[0]->velocities(), runs[1]->velocities()));
+}
+
 // The engine's spatial sort of its internal order changes which sums come first, nothing else:
 // a run that sorts every 37 steps (or every step) follows one that never sorts to rounding
 // (the gap after 200 steps: 2e-14 m, 2e-11 rad/s). The public arrays keep the caller's indices
