@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "pipeline/Errors.hpp"
+#include "run/RunMetrics.hpp"
 
 namespace rockslide {
 
@@ -166,11 +167,8 @@ nlohmann::json AnalysisProducts::metrics(const AnalysisOptions& o) const {
         {"deposit_area_m2", "cells with thickness >= area_thickness_m times the cell area"},
         {"deposit_volume_m3", "sum of bulk thickness times cell area"},
         {"duration_s", "time after which the mean particle speed stays below duration_speed_m_s"},
-        {"part_stop_time_s",
-         "motion.parts.*.stop_time_s: the sample after the last one, after the part's release, at "
-         "which its 95th-percentile particle speed (/series/part_speed_p95) was at or above "
-         "simulate's stop_speed_m_s: from then on 95 % of its particles are slower (null: still "
-         "moving at the end, or never moved)"},
+        {"part_stop_time_s", "motion.parts.*.stop_time_s (of /series/part_speed_p95, with simulate's stop_speed_m_s): " +
+                                 partStopTimeDefinition() + " (null: still moving at the end, or never moved)"},
         {"peak_speed_m_s", "maximum of /series/max_speed"}};
     return m;
 }

@@ -454,7 +454,7 @@ stages:
           part_stop_time_s:
             type: object
             open: true
-            description: "when each part stopped, by its name (site.json's release.parts[].name: I, II, III for Wenjiagou): the first sample after its release from which its 95th-percentile speed stays below simulate.stop_speed_m_s; null if still moving at the end, or never released"
+            description: "when each part stopped, by its name (site.json's release.parts[].name: I, II, III for Wenjiagou): the first sample after its release from which its 95th-percentile speed, median-filtered over 1 s, stays below simulate.stop_speed_m_s (a knock shorter than 0.5 s does not restart it; /parts/stop_time's definition attribute); null if still moving at the end, or never released"
             values: {type: number|null, units: s, description: the part's stop time}
           bonds: {type: integer, description: number of parallel bonds}
           bonds_broken: {type: integer, description: bonds broken by the end}
@@ -654,7 +654,7 @@ stages:
                   type: object
                   keys:
                     monitors: {type: integer, description: "the part's monitoring points"}
-                    stop_time_s: {type: number|null, units: s, description: "when the part stopped: the series sample after the last one, after its release, at which its 95th-percentile particle speed was at or above stop_speed_m_s (simulate's summary part_stop_time_s, the same definition); null if still moving at the end, never moved, or no part speed series"}
+                    stop_time_s: {type: number|null, units: s, description: "when the part stopped: the series sample after the last one, after its release, at which its 95th-percentile particle speed, median-filtered over a 1 s window centred on the sample, was at or above stop_speed_m_s (simulate's summary part_stop_time_s, the same definition); null if still moving at the end, never moved, or no part speed series"}
                     peak_monitor_speed_m_s: {type: number, units: m/s, description: the largest speed of its monitoring points}
                     peak_monitor_speed_time_s: {type: number, units: s, description: when it occurred}
                     peak_abs_vx_m_s: {type: number, units: m/s, description: "largest |vx| (east, local frame) of its monitoring points"}

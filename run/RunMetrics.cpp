@@ -4,10 +4,20 @@
 #include <limits>
 #include <string>
 
+#include <fmt/format.h>
+
 #include "dem/source/PartIds.hpp"
 #include "pipeline/Errors.hpp"
 
 namespace rockslide {
+
+std::string partStopTimeDefinition() {
+    return fmt::format("the series sample after the last one, after the part's release, at which the 95th percentile "
+                       "of its particles' speeds, median-filtered over a {:g} s window centred on the sample, was at "
+                       "or above stop_speed_m_s: from then on 95 % of its particles are slower, but for excursions "
+                       "shorter than {:g} s (knocks)",
+                       kStopFilterWindow, 0.5 * kStopFilterWindow);
+}
 
 double rankQuantile(std::vector<double>& values, double q) {
     if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
@@ -54,9 +64,21 @@ double partStopTime(const std::vector<double>& time, const std::vector<double>& 
     if (part < 1 || static_cast<std::size_t>(part) > parts)
         throw Error("partStopTime: part " + std::to_string(part) + " is not in 1.." + std::to_string(parts));
     const auto speed = [&](std::size_t k) { return p95[k * parts + static_cast<std::size_t>(part - 1)]; };
-    std::size_t moving = T;  // the last sample after the release with p95 >= stopSpeed
-    for (std::size_t k = 0; k < T; ++k)
-        if (time[k] > releaseTime && !(speed(k) < stopSpeed)) moving = k;
+    // The samples after the release within half the window of sample k, and their median (the
+    // lower one of an even count); the window's edges inclusive, to a billionth of a second.
+    const double half = 0.5 * kStopFilterWindow + 1e-9;
+    std::vector<double> window;
+    std::size_t lo = 0, hi = 0;  // [lo, hi): the window of sample k, both ends only advance
+    std::size_t moving = T;  // the last sample after the release whose filtered p95 >= stopSpeed
+    for (std::size_t k = 0; k < T; ++k) {
+        if (!(time[k] > releaseTime)) continue;
+        while (lo < k && (time[lo] <= releaseTime || time[lo] < time[k] - half)) ++lo;
+        hi = std::max(hi, k + 1);
+        while (hi < T && time[hi] <= time[k] + half) ++hi;
+        window.clear();
+        for (std::size_t j = lo; j < hi; ++j) window.push_back(speed(j));
+        if (!(rankQuantile(window, 0.5) < stopSpeed)) moving = k;
+    }
     if (moving == T || moving + 1 == T) return std::numeric_limits<double>::quiet_NaN();
     return time[moving + 1];
 }

@@ -8,12 +8,19 @@
 //   part speed p95    per source part (1..P, any P >= 1), the 95th percentile of its particles'
 //                     speeds;
 //   part stop time    the sample after the last one, after the part's release, at which its p95
-//                     speed is at or above the stop speed: from then on to the end of the series
-//                     95 % of the part's particles are slower than the stop speed (the paper's
-//                     parts' stop times). NaN when the part is still moving at the last sample,
-//                     or never moved after its release (or was never released).
+//                     speed, median-filtered over a window of kStopFilterWindow seconds centred on
+//                     the sample, is at or above the stop speed: from then on to the end of the
+//                     series 95 % of the part's particles are slower than the stop speed, but for
+//                     excursions shorter than half the window (the paper's parts' stop times). The
+//                     filter keeps a knock from ending a part's rest: a late sphere striking a
+//                     deposit shakes some of its particles above the stop speed for a tenth of a
+//                     second, and the bare rule would date the part's stop after it. A p95 that
+//                     falls steadily through the stop speed is unchanged by a median. NaN when the
+//                     part is still moving at the last sample, or never moved after its release
+//                     (or was never released).
 #include <cstdint>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "dem/Types.hpp"
@@ -23,6 +30,10 @@ namespace rockslide {
 
 constexpr double kFrontQuantile = 0.99;
 constexpr double kPartSpeedQuantile = 0.95;
+constexpr double kStopFilterWindow = 1.0;  // s, the part stop time's median filter (centred)
+
+// The part stop time's definition in words, for the files that report it.
+std::string partStopTimeDefinition();
 
 // The value of rank floor(q (n - 1)) in ascending order (values are reordered); NaN when empty.
 double rankQuantile(std::vector<double>& values, double q);

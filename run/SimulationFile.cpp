@@ -216,9 +216,7 @@ void writeSimulationFile(const std::filesystem::path& file, const SimulationFile
              "stop time of each source part (see the definition attribute); NaN: still moving at the end, or never moved");
     h5.setAttribute("parts/stop_time", "stop_speed_m_s", s.stopSpeed);
     h5.setAttribute("parts/stop_time", "definition",
-                    "the series sample after the last one, after the part's release, at which the 95th "
-                    "percentile of its particles' speeds was at or above stop_speed_m_s; NaN: still moving at "
-                    "the end, or never moved");
+                    partStopTimeDefinition() + "; NaN: still moving at the end, or never moved");
 }
 
 }  // namespace rockslide

@@ -16,7 +16,7 @@ class AnalyseStage : public Stage {
     void validate(const Options& options, Validator& v) const override;
     std::vector<std::filesystem::path> externalFiles(const Options& options) const override;
     // 2: along-path run-out no longer capped at the polyline end; path_field_toe_chainage_m.
-    int version() const override { return 3; }
+    int version() const override { return 4; }
     void run(StageContext& ctx) const override;
 };
 

@@ -261,20 +261,21 @@ void SimulateStage::declareOptions(OptionSet& o) const {
     o.add("checkpoint_interval_s", OptionType::Number, "simulated time between checkpoints").unit("s")
         .defaultValue(5.0).min(0.0, true);
     o.add("stop_speed_m_s", OptionType::Number,
-          "a part has stopped when 95 % of its particles are slower than this").unit("m/s").defaultValue(0.5)
+          "a part has stopped when 95 % of its particles are slower than this (the 95th-percentile speed, "
+          "median-filtered over 1 s so that a knock of its deposit does not restart it)").unit("m/s").defaultValue(0.5)
         .min(0.0, true);
     o.add("stop_kinetic_fraction", OptionType::Number,
           "after the last release, stop early when kinetic energy < this x its peak (0 = never)")
         .unit("1").defaultValue(1e-4).min(0.0).max(1.0);
     o.add("stop_hold_s", OptionType::Number,
-          "stop early once every part has stopped (its 95th-percentile speed below stop_speed_m_s, the "
+          "stop early once every part has stopped (its filtered 95th-percentile speed below stop_speed_m_s, the "
           "summary's part stop time) at least this long ago (0 = never)")
-        .unit("s").defaultValue(0.0).min(0.0);
+        .unit("s").defaultValue(5.0).min(0.0);
     o.add("timestep_update_interval_steps", OptionType::Integer,
           "steps between two derivations of the timestep from the state: the bonds intact and the contacts "
           "touching then (the bonds' stiffness sets it while the mass is whole, so it grows as they break); "
-          "0 = the start's timestep for the whole run; 1000 takes the reduced Wenjiagou run from 4.2e5 to 1.4e5 steps")
-        .defaultValue(0).min(0);
+          "0 = the start's timestep for the whole run (about 2.8x the steps on the reduced Wenjiagou run)")
+        .defaultValue(1000).min(0);
     o.add("settle_steps", OptionType::Integer,
           "steepest-descent steps that push the packed spheres out of the wall mesh before bonding")
         .defaultValue(1000).min(0);

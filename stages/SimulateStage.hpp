@@ -16,7 +16,7 @@ public:
     std::string name() const override { return "simulate"; }
     // 2: per-particle timestep, half-list kernel, centres below the mesh lifted, rolling resistance.
     // 3: snapshot k at the first step with t >= k x snapshot_interval_s (they drifted later).
-    int version() const override { return 4; }
+    int version() const override { return 5; }
     std::string summary() const override {
         return "run the bonded-particle avalanche on the terrain mesh with staged release";
     }

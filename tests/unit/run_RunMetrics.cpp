@@ -84,6 +84,30 @@ TEST(RunMetrics, PartStopTimeOfOneAndOfFourParts) {
     EXPECT_THROW(partStopTime(t, four, 5, 0.0, 0.5), std::exception);
 }
 
+TEST(RunMetrics, PartStopTimeIgnoresAKnockShorterThanHalfTheFilterWindow) {
+    // Samples every 0.1 s for 20 s: the p95 falls steadily from 2 m/s through 0.5 m/s at 4 s and
+    // rests at 0.01 m/s; at 10 s a knock lifts it to 3 m/s for `knock` samples.
+    const auto stopWith = [](int knock) {
+        std::vector<double> t, p95;
+        for (int k = 0; k <= 200; ++k) {
+            t.push_back(k / 10.0);
+            const double steady = std::max(0.01, 2.0 - 0.375 * t.back());
+            p95.push_back(k >= 100 && k < 100 + knock ? 3.0 : steady);
+        }
+        return partStopTime(t, p95, 1, 0.0, 0.5);
+    };
+    // No knock: the sample after the last at or above 0.5 m/s (2 - 0.375 t = 0.5 at t = 4 s), as
+    // without a filter (a median of a monotone run is its centre).
+    EXPECT_NEAR(stopWith(0), 4.1, 1e-9);
+    // One, three and five samples (0.1-0.5 s) of knock are a minority of the 11-sample window.
+    EXPECT_NEAR(stopWith(1), 4.1, 1e-9);
+    EXPECT_NEAR(stopWith(3), 4.1, 1e-9);
+    EXPECT_NEAR(stopWith(5), 4.1, 1e-9);
+    // Six samples (0.6 s) are the window's majority at the knock's centre: the part moved again.
+    EXPECT_GT(stopWith(6), 10.0);
+    EXPECT_NEAR(stopWith(8), 10.8, 1e-9);  // knocked 10.0-10.7: 6 or more of the 11 from 10.0 to 10.7
+}
+
 TEST(RunMetrics, PartStopTime) {
     // Samples every 1 s, t = 0..9; part I moves (p95 2 m/s) until t = 5, part II is released at
     // 3 s and is still moving at the end, part III is released at 20 s (after the end).
