@@ -12,6 +12,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include "BenchWenjiagou.hpp"
 #include "dem/OpenMpWaitPolicy.hpp"
 #include "dem/bench/AvalancheScenario.hpp"
 #include "diagnosis/DiagnoseCommand.hpp"
@@ -171,6 +172,17 @@ int main(int argc, char** argv) {
     avalanche->add_option("--threads", benchThreads, "OpenMP threads")->check(CLI::PositiveNumber);
     avalanche->add_option("--steps", benchSteps, "Steps (the peers run 20,000)")->check(CLI::PositiveNumber);
     avalanche->add_option("--data", benchData, "Folder with particles.txt and slope.stl");
+    auto* wenjiagou = bench->add_subcommand(
+        "wenjiagou", "A config's avalanche run (default the reduced Wenjiagou model): particles x steps / loop time");
+    rockslide::WenjiagouBenchRequest wb;
+    wb.config = ROCKSLIDE_SOURCE_DIR "/configs/reduced.yaml";
+    wenjiagou->add_option("config", wb.config, "Pipeline config with a simulate stage")->capture_default_str();
+    wenjiagou->add_option("--threads", wb.threads, "Threads of the run")->check(CLI::PositiveNumber)->capture_default_str();
+    wenjiagou->add_option("--set", wb.overrides, "Override an option: key.path=value (repeatable)");
+    wenjiagou->add_flag("--avalanche", wb.avalanche,
+                        "Also run the engine benchmark's scenario (rockslide bench avalanche) on the same threads, and "
+                        "print the ratio of the two rates");
+    wenjiagou->add_option("--avalanche-steps", wb.avalancheSteps, "Its steps")->check(CLI::PositiveNumber)->capture_default_str();
     bench->require_subcommand(1);
 
     try {
@@ -247,6 +259,10 @@ int main(int argc, char** argv) {
             std::cout << fmt::format("avalanche-bench threads={} particle_steps_per_s={:.4g}\n", r.threads,
                                      r.particleStepsPerSecond);
             return 0;
+        }
+        if (wenjiagou->parsed()) {
+            wb.avalancheData = benchData;
+            return rockslide::runWenjiagouBench(registry, wb);
         }
         if (app.got_subcommand("run")) {
             req.configFile = config;

@@ -465,6 +465,11 @@ stages:
           settle_largest_move_radii: {type: number, units: "1", description: "the same in the moved sphere's radii (bounded by simulate.settle_max_move_radii)"}
           particles_lifted_above_mesh: {type: integer, description: particles lifted onto the mesh before settling}
           wall_time_s: {type: number, units: s, description: wall time of the run}
+          loop_time_s: {type: number, units: s, description: "wall time of the time-stepping loop alone (no reading, settling or writing; a resumed run: since the resume)"}
+          loop_steps: {type: integer, description: steps taken in that loop}
+          particle_steps_per_s: {type: number, units: 1/s, description: "particles (fixed ones included) x loop_steps / loop_time_s: the engine's throughput (rockslide bench wenjiagou)"}
+          threads: {type: integer, description: the engine's threads}
+          neighbour_rebuilds: {type: integer, description: neighbour list builds in that loop}
           simulated_time_s: {type: number, units: s, description: simulated time reached}
           stopped_early: {type: boolean, description: "whether the run ended before simulate.end_time_s because the mass came to rest: every part stopped at least simulate.stop_hold_s before, or the kinetic energy fell below simulate.stop_kinetic_fraction of its peak"}
           timestep_s: {type: number, units: s, description: "the timestep at the end (derived from the state every simulate.timestep_update_interval_steps steps: it grows as bonds break)"}

@@ -64,6 +64,11 @@ nlohmann::json runSummaryJson(const AvalancheRun& run, const SettleReport& settl
         {"steps", r.steps},
         {"final_front_position_m", r.finalFront},
         {"n_particles", run.engine().size()},
+        {"loop_time_s", r.loopSeconds},
+        {"loop_steps", r.loopSteps},
+        {"particle_steps_per_s", r.particleStepsPerSecond},
+        {"threads", r.threads},
+        {"neighbour_rebuilds", r.neighbourRebuilds},
     };
     if (const dem::EntrainmentModule* mod = run.entrainment()) {
         double deposit = 0.0;

@@ -1,6 +1,7 @@
 #include "run/AvalancheRun.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -296,6 +297,8 @@ void AvalancheRun::run(const std::function<void(double)>& progress) {
     double nextCheckpoint = (std::floor(sim.time() / o.checkpointInterval) + 1) * o.checkpointInterval;
     // runUntil(t) stops at the first step at or after t; "at" within a billionth of a step.
     const auto reached = [&](double t) { return sim.time() >= t - 1e-9 * sim.timestep(); };
+    const auto clock0 = std::chrono::steady_clock::now();
+    const std::int64_t step0 = sim.step(), rebuilds0 = sim.neighbourRebuilds();
     while (sim.time() < o.endTime - 1e-9) {
         // Series samples and snapshots on fixed grids k * interval (not last time + interval),
         // so a run resumed from a checkpoint, or one with another end time, steps identically,
@@ -331,6 +334,9 @@ void AvalancheRun::run(const std::function<void(double)>& progress) {
         }
     }
     if (s.snapshotTime.back() < sim.time() - 1e-9) snapshot();
+    m_loopSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - clock0).count();
+    m_loopSteps = sim.step() - step0;
+    m_loopRebuilds = sim.neighbourRebuilds() - rebuilds0;
 }
 
 bool AvalancheRun::partsStoppedFor(double hold) const {
@@ -367,6 +373,12 @@ RunSummary AvalancheRun::summary() const {
     r.timestep = m_sim->timestep();
     r.steps = m_sim->step();
     r.finalFront = s.front.back();
+    r.loopSeconds = m_loopSeconds;
+    r.loopSteps = m_loopSteps;
+    r.particleStepsPerSecond =
+        m_loopSeconds > 0 ? static_cast<double>(m_sim->size()) * static_cast<double>(m_loopSteps) / m_loopSeconds : 0.0;
+    r.threads = m_sim->threads();
+    r.neighbourRebuilds = m_loopRebuilds;
     return r;
 }
 

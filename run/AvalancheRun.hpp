@@ -108,6 +108,14 @@ struct RunSummary {
     double simulatedTime = 0, timestep = 0;             // s
     std::int64_t steps = 0;
     double finalFront = 0;                              // m along the path
+    // The speed of the last run() call (a resumed run: since the resume): its wall time, the
+    // steps it took, particles (fixed ones included) x steps / wall time, the engine's threads
+    // and neighbour list builds then.
+    double loopSeconds = 0;
+    std::int64_t loopSteps = 0;
+    double particleStepsPerSecond = 0;
+    int threads = 0;
+    std::int64_t neighbourRebuilds = 0;
 };
 
 class AvalancheRun {
@@ -177,6 +185,8 @@ private:
     RunSeries m_series;
     std::filesystem::path m_checkpointDir;
     bool m_stoppedEarly = false;
+    double m_loopSeconds = 0;
+    std::int64_t m_loopSteps = 0, m_loopRebuilds = 0;
 };
 
 }  // namespace rockslide

@@ -99,3 +99,38 @@ TEST(CliTinyChute, WholePipelineStalenessAndBadInput) {
     EXPECT_NE(missing.output.find("/nonexistent/wenjiagou.tif"), std::string::npos) << missing.output;
     EXPECT_EQ(rockslide::readFile(run / "analyse" / "metrics.json"), before);
 }
+
+// `rockslide bench wenjiagou CONFIG`: the simulate stage of the config's run, afresh each time
+// under <run>-bench, the stages before it cached; the rate printed is the summary's particles x
+// loop steps / loop time of that run.
+TEST(CliTinyChute, BenchWenjiagouTimesTheSimulateStageAlone) {
+    const fs::path out = fs::temp_directory_path() / "rockslide_cli_bench_wenjiagou";
+    fs::remove_all(out);
+    const std::string args = "bench wenjiagou " + kConfig + " --set output_dir=" + out.string();
+    const Result first = runCli(args);
+    ASSERT_EQ(first.code, 0) << first.output;
+    const fs::path run = out / "tiny-chute-bench";
+    EXPECT_TRUE(fs::exists(run / "simulate" / "summary.json"));
+    EXPECT_FALSE(fs::exists(run / "analyse")) << "the bench stops at simulate";
+    const json s = json::parse(rockslide::readFile(run / "simulate" / "summary.json"));
+    const double n = s["n_particles"].get<double>(), steps = s["loop_steps"].get<double>(),
+                 loop = s["loop_time_s"].get<double>();
+    EXPECT_EQ(s["loop_steps"], s["steps"]);  // a fresh run: the loop took every step
+    EXPECT_GT(loop, 0.0);
+    EXPECT_LT(loop, s["wall_time_s"].get<double>());  // no reading, settling or writing in it
+    EXPECT_NEAR(s["particle_steps_per_s"].get<double>(), n * steps / loop, 1e-9 * n * steps / loop);
+    const std::string line = "wenjiagou-bench threads=1 particle_steps_per_s=";
+    const auto at = first.output.find(line);
+    ASSERT_NE(at, std::string::npos) << first.output;
+    EXPECT_NEAR(std::stod(first.output.substr(at + line.size())), n * steps / loop, 1e-3 * n * steps / loop);
+    // Again: simulate runs afresh, the source is the cached one.
+    const Result second = runCli(args);
+    ASSERT_EQ(second.code, 0) << second.output;
+    EXPECT_NE(second.output.find("[source] up to date"), std::string::npos) << second.output;
+    EXPECT_NE(second.output.find("[simulate] running"), std::string::npos) << second.output;
+    // A config without a simulate stage is refused, naming the key.
+    const Result bad = runCli(args + " --set 'stages=[terrain.site]'");
+    EXPECT_EQ(bad.code, 2) << bad.output;
+    EXPECT_NE(bad.output.find("stages"), std::string::npos) << bad.output;
+    fs::remove_all(out);
+}
