@@ -56,6 +56,19 @@ std::unique_ptr<Simulation> makeAvalanche(int threads) {
     return sim;
 }
 
+// One thread, no gravity, the given skin; particle-particle law 0-0 and wall law 0-1.
+std::unique_ptr<Simulation> weightlessWithWallLaw(double skin) {
+    SimulationSettings st;
+    st.threads = 1;
+    st.gravity = Vec3::Zero();
+    st.timestepSafety = 0.2;
+    st.skin = skin;
+    auto c = std::make_unique<Simulation>(st);
+    c->setContactLaw(0, 0, ContactLaw::linear(1e5, 5e4, 0.4, 0.5));
+    c->setContactLaw(0, 1, ContactLaw::linear(1e5, 5e4, 0.3, 0.5));
+    return c;
+}
+
 bool bitEqual(std::span<const Vec3> a, std::span<const Vec3> b) {
     return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Vec3)) == 0;
 }
@@ -104,14 +117,7 @@ TEST(Simulation, ResultsDoNotDependOnTheSkin) {
     for (bool counter : {true, false}) {
         std::vector<std::unique_ptr<Simulation>> streams;
         for (double skin : {1e-4, 0.03}) {
-            SimulationSettings st;
-            st.threads = 1;
-            st.gravity = Vec3::Zero();
-            st.timestepSafety = 0.2;
-            st.skin = skin;
-            auto c = std::make_unique<Simulation>(st);
-            c->setContactLaw(0, 0, ContactLaw::linear(1e5, 5e4, 0.4, 0.5));
-            c->setContactLaw(0, 1, ContactLaw::linear(1e5, 5e4, 0.3, 0.5));
+            auto c = weightlessWithWallLaw(skin);
             WallMesh ends;
             for (double xw : {-0.08, 2.08}) {
                 const auto v0 = static_cast<std::int32_t>(ends.vertices.size());
@@ -158,14 +164,7 @@ TEST(Simulation, ResultsDoNotDependOnTheSkin) {
 TEST(Simulation, AKeptWallListStillHoldsTheWallItDriftsOnto) {
     std::vector<std::unique_ptr<Simulation>> runs;
     for (double skin : {1e-4, 0.03}) {
-        SimulationSettings st;
-        st.threads = 1;
-        st.gravity = Vec3::Zero();
-        st.timestepSafety = 0.2;
-        st.skin = skin;
-        auto c = std::make_unique<Simulation>(st);
-        c->setContactLaw(0, 0, ContactLaw::linear(1e5, 5e4, 0.4, 0.5));
-        c->setContactLaw(0, 1, ContactLaw::linear(1e5, 5e4, 0.3, 0.5));
+        auto c = weightlessWithWallLaw(skin);
         WallMesh wall;  // x = 1, a square of two triangles
         for (double z : {-1.0, 1.0})
             for (double y : {-1.0, 1.0}) wall.vertices.emplace_back(1.0, y, z);
