@@ -171,9 +171,9 @@ void sumOne(const PairBatch& batch, const std::int32_t* kk, std::int64_t c, Pair
     double* h = s.shear + 3 * k;
     h[0] = get(F::Sx), h[1] = get(F::Sy), h[2] = get(F::Sz);
     const int lane = static_cast<int>(c & 3);
-    s.tally[0][lane] += get(F::FricA);
-    s.tally[1][lane] += get(F::FricB);
-    s.tally[2][lane] += get(F::FricC);
+    s.tally[0][lane] += get(F::SlideWork);
+    s.tally[1][lane] += get(F::SpringCap);
+    s.tally[2][lane] += get(F::RollLoss);
     s.tally[3][lane] += get(F::Damp);
 }
 
@@ -208,9 +208,9 @@ __attribute__((target("avx2"))) void sumPairResultsAvx2(const PairBatch& batch, 
         transpose3(load(F::Tix), load(F::Tiy), load(F::Tiz), ti);
         transpose3(load(F::Tjx), load(F::Tjy), load(F::Tjz), tj);
         transpose3(load(F::Sx), load(F::Sy), load(F::Sz), shear);
-        tally[0] = _mm256_add_pd(tally[0], load(F::FricA));
-        tally[1] = _mm256_add_pd(tally[1], load(F::FricB));
-        tally[2] = _mm256_add_pd(tally[2], load(F::FricC));
+        tally[0] = _mm256_add_pd(tally[0], load(F::SlideWork));
+        tally[1] = _mm256_add_pd(tally[1], load(F::SpringCap));
+        tally[2] = _mm256_add_pd(tally[2], load(F::RollLoss));
         tally[3] = _mm256_add_pd(tally[3], load(F::Damp));
         for (int q = 0; q < 4; ++q) {
             const std::int32_t k = kk[c + q];
@@ -359,8 +359,8 @@ template <class Model>
         out[6 * cap + c] = o.sx;
         out[7 * cap + c] = o.sy;
         out[8 * cap + c] = o.sz;
-        out[9 * cap + c] = o.fricA;
-        out[10 * cap + c] = o.fricB;
+        out[9 * cap + c] = o.slideWork;
+        out[10 * cap + c] = o.springCap;
         out[11 * cap + c] = o.damp;
     }
 }

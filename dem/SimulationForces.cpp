@@ -339,8 +339,8 @@ void Simulation::Impl::forcePass(Simulation& sim, int nt, double dt, bool anyRol
                 const CompiledLaw& law = compiled[wb.law(c)];
                 const double lever = wb.lever(c);
                 const Vec3 nw(in.nx, in.ny, in.nz);
-                tally.friction -= out.fricA;
-                tally.friction -= out.fricB;
+                tally.friction -= out.slideWork;
+                tally.friction -= out.springCap;
                 tally.damping += out.damp;
                 const Vec3 shear(out.sx, out.sy, out.sz);
                 const Vec3 force(out.fx, out.fy, out.fz);

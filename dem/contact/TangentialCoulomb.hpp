@@ -41,7 +41,7 @@ struct TangentialCoulomb {
 struct TangentialForce {
     double ftx, fty, ftz;  // tangential force on i
     double sx, sy, sz;     // updated shear history
-    double fricA, fricB;   // friction tally: -= fricA, then -= fricB (0 when sticking)
+    double slideWork, springCap;   // as ContactOut's (detail/ContactKernel.hpp); 0 when sticking
     bool slide;            // at the limit (the tangential dashpot is off)
 };
 
@@ -88,8 +88,8 @@ template <class T>
     o.sz = o.slide ? gz : sz;
     const double work = (gx * vtx + gy * vty + gz * vtz) * dt;
     const double stored = (lim * lim - fs2) / (2.0 * kt);
-    o.fricA = o.slide ? work : 0.0;
-    o.fricB = (o.slide & (kt > 0.0)) ? stored : 0.0;
+    o.slideWork = o.slide ? work : 0.0;
+    o.springCap = (o.slide & (kt > 0.0)) ? stored : 0.0;
     return o;
 }
 

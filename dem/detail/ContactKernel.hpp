@@ -40,7 +40,9 @@ struct ContactOut {
     double fx, fy, fz;    // force on i
     double tx, ty, tz;    // n x Ft (torque on i is -lever * this)
     double sx, sy, sz;    // updated shear history
-    double fricA, fricB;  // friction tally: -= fricA, then -= fricB (0 when sticking)
+    double slideWork, springCap;  // sliding: the work of the capped tangential force on the relative motion, and
+                                  // the shear spring's energy change at the cap (<= 0); 0 when sticking.
+                                  // The friction tally: -= slideWork, then -= springCap
     double damp;          // damping tally: += damp
 };
 
@@ -64,8 +66,8 @@ template <class Model>
     out.sx = t.sx;
     out.sy = t.sy;
     out.sz = t.sz;
-    out.fricA = t.fricA;
-    out.fricB = t.fricB;
+    out.slideWork = t.slideWork;
+    out.springCap = t.springCap;
     const double fnDamp = cn * vn * vn;
     const double dampSlide = fnDamp * dt, dampStick = (fnDamp + ct * vt2) * dt;
     out.damp = t.slide ? dampSlide : dampStick;
@@ -113,7 +115,7 @@ struct PairBatch {
         Fx, Fy, Fz,           // force on i
         Tix, Tiy, Tiz,        // torque decrement of i
         Tjx, Tjy, Tjz,        // torque decrement of j
-        FricA, FricB, FricC,  // friction tally: -= A, -= B, += C (rolling)
+        SlideWork, SpringCap, RollLoss,  // friction tally: -= SlideWork, -= SpringCap, += RollLoss (rolling)
         Damp,                 // damping tally: += Damp
         kFields
     };
@@ -218,8 +220,8 @@ template <class Model, bool Rolling>
     put(PairBatch::Fx, o.fx);
     put(PairBatch::Fy, o.fy);
     put(PairBatch::Fz, o.fz);
-    put(PairBatch::FricA, o.fricA);
-    put(PairBatch::FricB, o.fricB);
+    put(PairBatch::SlideWork, o.slideWork);
+    put(PairBatch::SpringCap, o.springCap);
     put(PairBatch::Damp, o.damp);
     // n x Ft is the same seen from j (both factors change sign).
     const double tix = li * o.tx, tiy = li * o.ty, tiz = li * o.tz;
@@ -238,7 +240,7 @@ template <class Model, bool Rolling>
         put(PairBatch::Tjx, roll ? ujx : tjx);
         put(PairBatch::Tjy, roll ? ujy : tjy);
         put(PairBatch::Tjz, roll ? ujz : tjz);
-        put(PairBatch::FricC, roll ? diss : 0.0);
+        put(PairBatch::RollLoss, roll ? diss : 0.0);
     } else {  // no law resists rolling
         put(PairBatch::Tix, tix);
         put(PairBatch::Tiy, tiy);
@@ -246,7 +248,7 @@ template <class Model, bool Rolling>
         put(PairBatch::Tjx, tjx);
         put(PairBatch::Tjy, tjy);
         put(PairBatch::Tjz, tjz);
-        put(PairBatch::FricC, 0.0);
+        put(PairBatch::RollLoss, 0.0);
     }
 }
 

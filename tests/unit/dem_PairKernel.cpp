@@ -176,11 +176,11 @@ TEST_P(PairKernelTest, SimdLanesGiveTheBitsOfOneContactAtATime) {
             if (fs > 0.0 && std::abs(fs - law.mu * std::abs(fn)) <= 1e-9 * fs) {
                 ++sliding;
             } else if (fs < law.mu * std::abs(fn) * (1.0 - 1e-9)) {  // sticking: no friction work
-                EXPECT_EQ(at(F::FricA), 0.0) << "contact " << c;
-                EXPECT_EQ(at(F::FricB), 0.0) << "contact " << c;
+                EXPECT_EQ(at(F::SlideWork), 0.0) << "contact " << c;
+                EXPECT_EQ(at(F::SpringCap), 0.0) << "contact " << c;
             }
             // Rolling work and damping work are never negative.
-            EXPECT_GE(at(F::FricC), 0.0);
+            EXPECT_GE(at(F::RollLoss), 0.0);
             EXPECT_GE(at(F::Damp), 0.0);
         }
         EXPECT_GT(sliding, n / 10);
