@@ -65,7 +65,16 @@ std::unique_ptr<Simulation> makeAvalanche(const std::filesystem::path& dataDir, 
     sim->setSurfaceMaterial(0, 1);
     sim->addPlane(Vec3(0, 0, 0), Vec3(0, 0, 1), 1);      // run-out
     sim->addPlane(Vec3(0, 0, 0), Vec3(0, 1, 0), 1);      // side wall y = 0
-    sim->addPlane(Vec3(0, 408, 0), Vec3(0, -1, 0), 1);   // side wall y = 408
+    // The other side wall: y = 408 m, or the width a scaled scenario's channel.txt gives
+    // (bench/data/gen_particles.py --nx --ny).
+    double width = 408.0;
+    if (std::ifstream ch(dataDir / "channel.txt"); ch) {
+        std::string key;
+        if (!(ch >> key >> width) || key != "width_m" || !(width > 0.0))
+            throw FileError((dataDir / "channel.txt").string(), "is not 'width_m W' with W > 0",
+                            "regenerate it with bench/data/gen_particles.py");
+    }
+    sim->addPlane(Vec3(0, width, 0), Vec3(0, -1, 0), 1);  // side wall y = width
     const auto file = dataDir / "particles.txt";
     std::ifstream in(file);
     if (!in)
