@@ -1,7 +1,7 @@
 # The Wenjiagou avalanche at 2,000 particles through the whole event: the small configuration
 # the parameter sweep (configs/sweep-table4-reduced.yaml), the back-analysis and the diagnosis
 # run many times. Same physics as configs/wenjiagou.yaml (best fit, rolling resistance 0.1),
-# spheres about 1.8x larger; a few minutes on one core.
+# spheres about 1.8x larger; 40-50 s on one core.
 # Run with:  rockslide run configs/reduced.yaml
 run: wenjiagou-reduced
 description: Wenjiagou, 2,000 particles, whole event (to rest or 160 s), best-fit micro-parameters

@@ -1,6 +1,6 @@
 # The Table 4 sweep on the 2,000-particle model (configs/reduced.yaml): the same variants,
-# about 3 minutes each on one core, for trends and the back-analysis; the full-resolution
-# sweep is configs/sweep-table4.yaml (about 40 min a variant on 2 cores).
+# 30-80 s each on one core, for trends and the back-analysis; the full-resolution sweep is
+# configs/sweep-table4.yaml (about 4-6 min a variant on 2 cores).
 #
 # The paper's Table 4 parameter study (run-out distance and fall height against wall friction,
 # parallel bond strength and contact stiffness), one parameter varied at a time around the best

@@ -21,9 +21,9 @@ source:
   radius_ratio: 1.66
 
 simulate:
-  # The paper follows the motion for 115 s. With rolling resistance our deposit is still creeping
-  # then, so the run goes on until it has stopped (kinetic energy < 1e-4 of its peak, the
-  # stage's stop_kinetic_fraction) or 160 s; the figures still show 115 s.
+  # The paper follows the motion for 115 s. The run goes on until the mass has stopped: 5 s after
+  # every part has (95 % of its particles below 0.5 m/s: stop_hold_s, stop_speed_m_s; about 126 s),
+  # or its kinetic energy is below 1e-4 of its peak, or 160 s; the figures still show 115 s.
   end_time_s: 160
   release_times_s: [0, 5, 10]          # parts I, II, III start 5 s apart (null: the site's, the same)
   # Table 3 (Shi 2014), the paper's X/Y/Z; +Y points along frame_y_azimuth_deg, +X 90 deg

@@ -32,8 +32,6 @@ simulate:
   wall_friction: 0.25                          # basal friction: the back-analysis's main unknown
   ball_friction: 0.35
   rolling_friction: 0.1                        # without it spheres roll on and never stop
-  timestep_update_interval_steps: 1000         # re-derive the timestep as the mass spreads
-  stop_hold_s: 5                               # stop once every part has been at rest 5 s
   snapshot_interval_s: 5
 
 # analyse:
