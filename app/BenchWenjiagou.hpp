@@ -4,8 +4,8 @@
 // summary's particles (fixed ones included) x steps / loop time. The terrain and source stages
 // are the pipeline's, cached as for any run; simulate runs afresh each time, under the run name
 // <config's run>-bench, and stops there. With `avalanche`, the engine benchmark's scenario
-// (docs/bench-scenario.md) runs in the same go on the same threads, for the ratio the issue
-// tracker's targets are stated in.
+// (docs/bench-scenario.md) runs in the same go on the same threads, and the ratio of the two
+// rates is printed (bench/README.md, "The workload").
 #include <filesystem>
 #include <string>
 #include <vector>
