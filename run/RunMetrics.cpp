@@ -64,23 +64,24 @@ double partStopTime(const std::vector<double>& time, const std::vector<double>& 
     if (part < 1 || static_cast<std::size_t>(part) > parts)
         throw Error("partStopTime: part " + std::to_string(part) + " is not in 1.." + std::to_string(parts));
     const auto speed = [&](std::size_t k) { return p95[k * parts + static_cast<std::size_t>(part - 1)]; };
-    // The samples after the release within half the window of sample k, and their median (the
-    // lower one of an even count); the window's edges inclusive, to a billionth of a second.
+    // Sample k's filtered p95: the median (the lower one of an even count) of the samples after
+    // the release within half the window of it, the edges inclusive to a billionth of a second.
     const double half = 0.5 * kStopFilterWindow + 1e-9;
     std::vector<double> window;
-    std::size_t lo = 0, hi = 0;  // [lo, hi): the window of sample k, both ends only advance
-    std::size_t moving = T;  // the last sample after the release whose filtered p95 >= stopSpeed
-    for (std::size_t k = 0; k < T; ++k) {
-        if (!(time[k] > releaseTime)) continue;
-        while (lo < k && (time[lo] <= releaseTime || time[lo] < time[k] - half)) ++lo;
-        hi = std::max(hi, k + 1);
-        while (hi < T && time[hi] <= time[k] + half) ++hi;
+    const auto movingAt = [&](std::size_t k) {
+        const auto first = std::lower_bound(time.begin(), time.end(), time[k] - half);
+        const auto last = std::upper_bound(time.begin(), time.end(), time[k] + half);
         window.clear();
-        for (std::size_t j = lo; j < hi; ++j) window.push_back(speed(j));
-        if (!(rankQuantile(window, 0.5) < stopSpeed)) moving = k;
-    }
-    if (moving == T || moving + 1 == T) return std::numeric_limits<double>::quiet_NaN();
-    return time[moving + 1];
+        for (auto it = first; it != last; ++it)
+            if (*it > releaseTime) window.push_back(speed(static_cast<std::size_t>(it - time.begin())));
+        return !(rankQuantile(window, 0.5) < stopSpeed);
+    };
+    // The last sample after the release that is moving, found from the end (the times ascend,
+    // so the samples after the release are a suffix): the early stop asks this after every
+    // sample, and a part in motion answers at its last one.
+    for (std::size_t k = T; k-- > 0 && time[k] > releaseTime;)
+        if (movingAt(k)) return k + 1 == T ? std::numeric_limits<double>::quiet_NaN() : time[k + 1];
+    return std::numeric_limits<double>::quiet_NaN();
 }
 
 }  // namespace rockslide

@@ -49,7 +49,8 @@ int sourcePartCount(std::span<const std::int32_t> part);
 // part without particles.
 std::vector<double> partSpeedP95(std::span<const double> speeds, std::span<const std::int32_t> part, int parts);
 
-// `partSpeedP95` is the stored series, T x P (sample-major; P from its length); `part` is 1..P.
+// `time` is the series' ascending sample times, `partSpeedP95` the stored series, T x P
+// (sample-major; P from its length); `part` is 1..P.
 double partStopTime(const std::vector<double>& time, const std::vector<double>& partSpeedP95, int part,
                     double releaseTime, double stopSpeed);
 
